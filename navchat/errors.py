@@ -1,0 +1,85 @@
+"""Typed errors shared by every part of nav-chat.
+
+Each error carries the ``code`` used in JSON records (DESIGN.md section 4) and
+the CLI exit code (0 ok, 1 no plan exists, 2 bad input, 3 internal error).
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "BadFormulaError",
+    "BadInputError",
+    "InternalError",
+    "MapError",
+    "NavChatError",
+    "UnknownPlaceError",
+    "UnreachableError",
+    "UnsatisfiableError",
+]
+
+
+class NavChatError(Exception):
+    """Base class of every error nav-chat raises on purpose.
+
+    Parameters
+    ----------
+    message : str
+        One line naming the problem and what to do about it.
+    """
+
+    code: str = "internal_error"
+    exit_code: int = 3
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
+        self.message = message
+
+    def to_dict(self) -> dict[str, str]:
+        """Return the ``error`` object of a JSON record."""
+        return {"code": self.code, "message": self.message}
+
+
+class BadInputError(NavChatError, ValueError):
+    """The user's input (file, option, utterance) cannot be used."""
+
+    code = "bad_input"
+    exit_code = 2
+
+
+class BadFormulaError(BadInputError):
+    """An LTLf formula is malformed or uses unknown operators."""
+
+    code = "bad_formula"
+
+
+class UnknownPlaceError(BadInputError):
+    """A place name or feature reference matches nothing on the map."""
+
+    code = "unknown_place"
+
+
+class MapError(BadInputError):
+    """A map source or bundle cannot be read, built or loaded."""
+
+    code = "map_error"
+
+
+class UnsatisfiableError(NavChatError):
+    """The formula has no satisfying finite trace at all."""
+
+    code = "unsatisfiable"
+    exit_code = 1
+
+
+class UnreachableError(NavChatError):
+    """The formula is satisfiable but no path on this map satisfies it."""
+
+    code = "unreachable"
+    exit_code = 1
+
+
+class InternalError(NavChatError):
+    """A bug: something nav-chat should have handled was not."""
+
+    code = "internal_error"
+    exit_code = 3

@@ -1,0 +1,1 @@
+"""Grounding referring expressions to map features across the three levels."""

@@ -1,0 +1,1 @@
+"""Language: utterances to lifted LTLf and referring expressions; LTLf syntax."""

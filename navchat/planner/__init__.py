@@ -1,0 +1,1 @@
+"""Planning LTLf tasks over hierarchical maps: DFA, product search, AP-MDP, checking."""
