@@ -225,7 +225,9 @@ class Level:
         """R-tree over the edges of G."""
         return shapely.STRtree(self.edge_lines)
 
-    def nearest(self, lat: float, lon: float, k: int = 1) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    def nearest(
+        self, lat: float, lon: float, k: int = 1
+    ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
         """Return the ``k`` nearest locations and their distances in metres."""
         if len(self) == 0:
             return np.zeros(0, np.int64), np.zeros(0)
@@ -315,4 +317,3 @@ class HierarchicalMap:
             "source": dict(self.source),
             "warnings": list(self.warnings),
         }
-

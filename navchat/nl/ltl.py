@@ -25,7 +25,7 @@ True
 from __future__ import annotations
 
 import re
-from collections.abc import Collection, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass
 
 from navchat.errors import BadFormulaError
@@ -169,12 +169,38 @@ class StrongRelease:
 
 
 Formula = (
-    Prop | Const | Not | And | Or | Implies | Equiv | Next | WeakNext | Eventually | Always
-    | Until | Release | WeakUntil | StrongRelease
+    Prop
+    | Const
+    | Not
+    | And
+    | Or
+    | Implies
+    | Equiv
+    | Next
+    | WeakNext
+    | Eventually
+    | Always
+    | Until
+    | Release
+    | WeakUntil
+    | StrongRelease
 )
 
-_UNARY = {"!": Not, "~": Not, "X": Next, "WX": WeakNext, "N": WeakNext, "F": Eventually, "G": Always}
-_TEMPORAL_BINARY = {"U": Until, "R": Release, "W": WeakUntil, "M": StrongRelease}
+_UNARY: dict[str, Callable[[Formula], Formula]] = {
+    "!": Not,
+    "~": Not,
+    "X": Next,
+    "WX": WeakNext,
+    "N": WeakNext,
+    "F": Eventually,
+    "G": Always,
+}
+_TEMPORAL_BINARY: dict[str, Callable[[Formula, Formula], Formula]] = {
+    "U": Until,
+    "R": Release,
+    "W": WeakUntil,
+    "M": StrongRelease,
+}
 _TOKEN = re.compile(
     r"\s*(?:(?P<op><->|->|=>|&&|\|\||[!~&|()])|(?P<word>[A-Za-z_][A-Za-z0-9_]*)|(?P<bad>\S))"
 )
@@ -190,7 +216,8 @@ def _tokenize(text: str) -> list[tuple[str, int]]:
         if m is None:  # only trailing white space is left
             break
         if m.group("bad") is not None:
-            msg = f"unexpected character {m.group('bad')!r} at position {m.start('bad')} of the formula"
+            bad, at = m.group("bad"), m.start("bad")
+            msg = f"unexpected character {bad!r} at position {at} of the formula"
             raise BadFormulaError(msg)
         tok = m.group("op") or m.group("word")
         tok = {"&&": "&", "||": "|", "=>": "->"}.get(tok, tok)
@@ -322,8 +349,14 @@ def parse(text: str) -> Formula:
     return _Parser(text).parse()
 
 
-_PREFIX_UNARY = {"!": Not, "F": Eventually, "G": Always, "X": Next, "N": WeakNext}
-_PREFIX_BINARY = {
+_PREFIX_UNARY: dict[str, Callable[[Formula], Formula]] = {
+    "!": Not,
+    "F": Eventually,
+    "G": Always,
+    "X": Next,
+    "N": WeakNext,
+}
+_PREFIX_BINARY: dict[str, Callable[[Formula, Formula], Formula]] = {
     "&": lambda a, b: _flat(And, [a, b]),
     "|": lambda a, b: _flat(Or, [a, b]),
     "i": Implies,
@@ -359,7 +392,7 @@ def parse_prefix(text: str) -> Formula:
             return _PREFIX_UNARY[tok](rec())
         if tok in _PREFIX_BINARY:
             left = rec()
-            return _PREFIX_BINARY[tok](left, rec())  # type: ignore[no-any-return]
+            return _PREFIX_BINARY[tok](left, rec())
         if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", tok):
             msg = f"unexpected token {tok!r} in prefix formula {text!r}"
             raise BadFormulaError(msg)
@@ -411,7 +444,7 @@ def _show(f: Formula, top: bool = False) -> str:
         sym = "->" if isinstance(f, Implies) else "<->"
         out = f"{_show(f.left)} {sym} {_show(f.right)}"
         return out if top else f"({out})"
-    sym = _BINARY_SYMBOL[type(f)]  # type: ignore[index]
+    sym = _BINARY_SYMBOL[type(f)]
     left, right = _show(f.left), _show(f.right)  # type: ignore[union-attr]
     if not _is_simple(f.left):  # type: ignore[union-attr]
         left = f"({left})"
@@ -446,7 +479,7 @@ def to_ltlf2dfa(f: Formula) -> str:
         return to_ltlf2dfa(Until(f.right, And((f.left, f.right))))
     if type(f) in _UNARY_SYMBOL:
         return f"{_UNARY_SYMBOL[type(f)]}({to_ltlf2dfa(f.arg)})"  # type: ignore[union-attr]
-    sym = _BINARY_SYMBOL[type(f)]  # type: ignore[index]
+    sym = _BINARY_SYMBOL[type(f)]
     return f"({to_ltlf2dfa(f.left)} {sym} {to_ltlf2dfa(f.right)})"  # type: ignore[union-attr]
 
 
@@ -544,9 +577,10 @@ def _holds(f: Formula, trace: list[frozenset[str]]) -> list[bool]:
         return _holds(Until(f.right, And((f.left, f.right))), trace)
     nxt = isinstance(f, Release)  # value "after the end": U false, R true
     for i in range(n - 1, -1, -1):
-        if isinstance(f, Until):
-            nxt = right[i] or (left[i] and nxt)
-        else:
-            nxt = right[i] and (left[i] or nxt)
+        nxt = (
+            (right[i] or (left[i] and nxt))
+            if isinstance(f, Until)
+            else (right[i] and (left[i] or nxt))
+        )
         out[i] = nxt
     return out
