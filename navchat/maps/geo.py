@@ -1,0 +1,107 @@
+"""Small geometry helpers shared by the OSM reader and the map builder.
+
+Geometries are kept in lon/lat degrees; metric work (Delaunay, Voronoi,
+buffers) is done in a local equirectangular projection around a centre,
+which is accurate to well under 1% over the 80 km maps nav-chat uses.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+
+from navchat.maps.hmap import EARTH_RADIUS_M
+
+__all__ = ["LocalProjection", "disc", "voronoi_cells"]
+
+
+@dataclass(frozen=True)
+class LocalProjection:
+    """Equirectangular projection in metres around ``(lat0, lon0)``.
+
+    Examples
+    --------
+    >>> p = LocalProjection(41.8, -71.4)
+    >>> x, y = p.forward(np.array([-71.4]), np.array([41.8]))
+    >>> float(x[0]), float(y[0])
+    (0.0, 0.0)
+    """
+
+    lat0: float
+    lon0: float
+
+    @property
+    def _kx(self) -> float:
+        return float(np.radians(1.0) * EARTH_RADIUS_M * np.cos(np.radians(self.lat0)))
+
+    @property
+    def _ky(self) -> float:
+        return float(np.radians(1.0) * EARTH_RADIUS_M)
+
+    def forward(
+        self, lon: NDArray[np.float64], lat: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Project lon/lat degrees to x/y metres."""
+        return (np.asarray(lon) - self.lon0) * self._kx, (np.asarray(lat) - self.lat0) * self._ky
+
+    def inverse(
+        self, x: NDArray[np.float64], y: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Unproject x/y metres to lon/lat degrees."""
+        return np.asarray(x) / self._kx + self.lon0, np.asarray(y) / self._ky + self.lat0
+
+    def to_metric(self, geoms: NDArray[np.object_]) -> NDArray[np.object_]:
+        """Project an array of lon/lat shapely geometries to metres."""
+
+        def fwd(c: NDArray[np.float64]) -> NDArray[np.float64]:
+            x, y = self.forward(c[:, 0], c[:, 1])
+            return np.column_stack([x, y])
+
+        return np.asarray(shapely.transform(geoms, fwd), dtype=object)
+
+    def to_lonlat(self, geoms: NDArray[np.object_]) -> NDArray[np.object_]:
+        """Unproject an array of metric shapely geometries to lon/lat."""
+
+        def inv(c: NDArray[np.float64]) -> NDArray[np.float64]:
+            lon, lat = self.inverse(c[:, 0], c[:, 1])
+            return np.column_stack([lon, lat])
+
+        return np.asarray(shapely.transform(geoms, inv), dtype=object)
+
+
+def disc(lat: float, lon: float, radius_m: float, quad_segs: int = 32) -> shapely.Polygon:
+    """A circle of ``radius_m`` metres around a point, as a lon/lat polygon."""
+    proj = LocalProjection(lat, lon)
+    circle = shapely.buffer(shapely.Point(0.0, 0.0), radius_m, quad_segs=quad_segs)
+    return proj.to_lonlat(np.asarray([circle], dtype=object))[0]
+
+
+def voronoi_cells(
+    x: NDArray[np.float64], y: NDArray[np.float64], clip: shapely.Geometry
+) -> NDArray[np.object_]:
+    """Voronoi cell of each point (in the same metric coordinates), clipped to ``clip``.
+
+    Points at the same place share one cell. The result is aligned with the
+    input: ``cells[i]`` is the cell of point ``i``.
+    """
+    n = int(np.asarray(x).shape[0])
+    out = np.empty(n, dtype=object)
+    if n == 0:
+        return out
+    # Round to the centimetre so exact and near-exact duplicates share a generator.
+    pts = np.round(np.column_stack([x, y]), 2)
+    uniq, inverse = np.unique(pts, axis=0, return_inverse=True)
+    inverse = np.asarray(inverse).reshape(-1)
+    if uniq.shape[0] == 1:
+        cells = np.asarray([clip], dtype=object)
+    else:
+        env = shapely.box(*shapely.bounds(shapely.union(clip, shapely.multipoints(uniq))))
+        env = shapely.buffer(env, 1000.0, join_style="mitre")
+        coll = shapely.voronoi_polygons(shapely.multipoints(uniq), extend_to=env, ordered=True)
+        cells = np.asarray(shapely.get_parts(coll), dtype=object)
+        cells = np.asarray(shapely.intersection(cells, clip), dtype=object)
+    out[:] = cells[inverse]
+    return out

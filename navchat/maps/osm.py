@@ -1,0 +1,427 @@
+"""Read OpenStreetMap files (.osm, .osm.pbf, .osm.bz2) into map features.
+
+The level definitions of CONTRIBUTING.md are applied here:
+
+- city: a relation with ``boundary=administrative`` and ``admin_level=8``;
+  its point is the ``admin_centre`` member node when present in the file,
+  else the centroid of its geometry. When libosmium cannot assemble the area
+  (members cut off by the extract), the geometry is approximated by the
+  Voronoi cell of its point among all city points, clipped to the extract's
+  bounding box and minus the boundaries that did close; the seed point is
+  the admin centre or, failing that, the centroid of the member ways present.
+- neighbourhood: a node, way or relation with ``place`` in
+  {neighbourhood, suburb, quarter}.
+- landmark: every other named node, named way, and named
+  ``type=multipolygon`` relation, never one with ``boundary=administrative``.
+
+Ways and areas are placed at their centroid, or on the geometry when the
+centroid falls outside it (a point on the surface for areas, the midpoint
+along the line for lines).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import osmium
+import shapely
+from numpy.typing import NDArray
+
+from navchat.errors import MapError
+from navchat.maps.geo import LocalProjection, voronoi_cells
+from navchat.maps.hmap import MapFeature
+
+__all__ = ["OSM_SUFFIXES", "OsmData", "check_osm_path", "read_features", "read_osm"]
+
+OSM_SUFFIXES: tuple[str, ...] = (".osm.pbf", ".pbf", ".osm", ".osm.bz2", ".osm.gz", ".xml")
+NEIGHBOURHOOD_PLACES = frozenset({"neighbourhood", "suburb", "quarter"})
+# Keys that carry no meaning for grounding and only bloat the bundle.
+_DROP_PREFIXES = ("name:", "tiger:", "source", "note", "fixme", "FIXME", "created_by", "gnis:")
+# Tags that make a closed way an area even when other tags would say line.
+_LINE_KEYS = frozenset({"highway", "barrier", "railway", "waterway", "power", "route"})
+
+
+@dataclass
+class OsmData:
+    """What :func:`read_osm` found in a file.
+
+    Attributes
+    ----------
+    features : list of MapFeature
+    bbox : tuple of float
+        ``(minlon, minlat, maxlon, maxlat)`` of the extract (header box and
+        every geometry read).
+    stats : dict
+        Counts: ``closed`` / ``approximated`` / ``dropped`` admin boundaries,
+        features dropped for missing geometry, objects read.
+    warnings : list of str
+    """
+
+    features: list[MapFeature]
+    bbox: tuple[float, float, float, float]
+    stats: dict[str, int] = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)
+
+
+def check_osm_path(path: str | os.PathLike[str]) -> Path:
+    """Return ``path`` as a Path if it names a readable, non-empty OSM file.
+
+    Raises
+    ------
+    MapError
+        When the file is missing, empty or has no OSM suffix.
+    """
+    p = Path(path)
+    if not p.is_file():
+        msg = f"OSM file not found: {p} (give a .osm, .osm.pbf or .osm.bz2 path or a map name)"
+        raise MapError(msg)
+    if not p.name.lower().endswith(OSM_SUFFIXES):
+        msg = f"not an OSM file name: {p.name} (expected .osm, .osm.pbf or .osm.bz2)"
+        raise MapError(msg)
+    if p.stat().st_size == 0:
+        msg = f"OSM file is empty: {p}"
+        raise MapError(msg)
+    return p
+
+
+def _keep_tags(tags: Any) -> dict[str, str]:
+    return {t.k: t.v for t in tags if not t.k.startswith(_DROP_PREFIXES)}
+
+
+def _level_of(tags: Any, osm_type: str) -> str | None:
+    """The level an element belongs to, or None (CONTRIBUTING.md definitions)."""
+    boundary = tags.get("boundary")
+    if osm_type == "relation" and boundary == "administrative" and tags.get("admin_level") == "8":
+        return "city"
+    if tags.get("place") in NEIGHBOURHOOD_PLACES:
+        return "neighbourhood"
+    if "name" not in tags or boundary == "administrative":
+        return None
+    if osm_type == "relation" and tags.get("type") != "multipolygon":
+        return None
+    return "landmark"
+
+
+def _is_area_way(tags: dict[str, str]) -> bool:
+    area = tags.get("area")
+    if area == "no":
+        return False
+    return area == "yes" or not (_LINE_KEYS & tags.keys())
+
+
+def _progress(path: Path, enabled: bool) -> Any:
+    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    return Progress(
+        SpinnerColumn(),
+        TextColumn(f"reading {path.name}: {{task.completed:,}} objects"),
+        TimeElapsedColumn(),
+        disable=not (enabled and sys.stderr.isatty()),
+        transient=True,
+    )
+
+
+def _scan_relations(path: Path) -> tuple[set[int], dict[int, int]]:
+    """First pass: member ways of admin_level=8 relations, and their admin centres."""
+    ways: set[int] = set()
+    centres: dict[int, int] = {}
+    for rel in osmium.FileProcessor(str(path), osmium.osm.RELATION):
+        t = rel.tags
+        if t.get("boundary") == "administrative" and t.get("admin_level") == "8":
+            for m in rel.members:
+                if m.type == "w":
+                    ways.add(m.ref)
+                elif m.type == "n" and m.role == "admin_centre" and rel.id not in centres:
+                    centres[rel.id] = m.ref
+    return ways, centres
+
+
+@dataclass
+class _Pending:
+    """A way or relation whose point is computed once all geometries are known."""
+
+    level: str
+    osm_type: str
+    osm_id: int
+    name: str
+    tags: dict[str, str]
+    geometry: Any = None
+    members: list[int] = field(default_factory=list)
+
+
+def _processor(path: Path) -> Any:
+    # Untagged nodes are only needed for way geometry (the location table keeps
+    # them); skipping them in Python is most of the reading speed.
+    return (
+        osmium.FileProcessor(str(path))
+        .with_locations()
+        .with_areas()
+        .with_filter(osmium.filter.EmptyTagFilter().enable_for(osmium.osm.NODE))
+    )
+
+
+def read_osm(path: str | os.PathLike[str], *, progress: bool = True) -> OsmData:
+    """Read an OSM file into :class:`~navchat.maps.hmap.MapFeature` objects.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        A ``.osm``, ``.osm.pbf`` or ``.osm.bz2`` file.
+    progress : bool
+        Show a progress spinner on stderr (only when it is a terminal).
+
+    Returns
+    -------
+    OsmData
+
+    Raises
+    ------
+    MapError
+        When the file is missing, empty, not OSM, truncated, or holds no
+        location of any level.
+    """
+    p = check_osm_path(path)
+    try:
+        return _read(p, progress)
+    except MapError:
+        raise
+    except (RuntimeError, ValueError, OSError) as err:
+        first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+        msg = f"cannot read OSM file {p.name}: {first} (is it a complete .osm/.osm.pbf file?)"
+        raise MapError(msg) from None
+
+
+def read_features(path: str | os.PathLike[str], *, progress: bool = True) -> list[MapFeature]:
+    """Read an OSM file and return only its features (see :func:`read_osm`)."""
+    return read_osm(path, progress=progress).features
+
+
+def _read(p: Path, progress: bool) -> OsmData:
+    member_ways, centre_ids = _scan_relations(p)
+    wkb = osmium.geom.WKBFactory()
+    features: list[MapFeature] = []
+    pending: list[_Pending] = []
+    relations: dict[int, _Pending] = {}
+    areas: dict[int, bytes] = {}
+    way_means: dict[int, tuple[float, float]] = {}
+    stats = {"dropped_features": 0, "objects": 0}
+    fp = _processor(p)
+    with _progress(p, progress) as bar:
+        task = bar.add_task("read", total=None)
+        for obj in fp:
+            stats["objects"] += 1
+            if stats["objects"] % 20000 == 0:
+                bar.update(task, completed=stats["objects"])
+            if obj.is_node():
+                level = _level_of(obj.tags, "node")
+                if level is None or not obj.location.valid():
+                    continue
+                lon, lat = obj.location.lon, obj.location.lat
+                features.append(
+                    MapFeature(
+                        level=level,
+                        osm_type="node",
+                        osm_id=obj.id,
+                        name=obj.tags.get("name", ""),
+                        tags=_keep_tags(obj.tags),
+                        geometry=shapely.Point(lon, lat),
+                        lat=lat,
+                        lon=lon,
+                    )
+                )
+            elif obj.is_way():
+                level = _level_of(obj.tags, "way")
+                if level is None and obj.id not in member_ways:
+                    continue
+                coords = [(n.lon, n.lat) for n in obj.nodes if n.location.valid()]
+                if obj.id in member_ways and coords:
+                    c = np.asarray(coords)
+                    way_means[obj.id] = (float(c[:, 0].mean()), float(c[:, 1].mean()))
+                if level is None:
+                    continue
+                if not coords:
+                    stats["dropped_features"] += 1
+                    continue
+                tags = _keep_tags(obj.tags)
+                closed = len(obj.nodes) >= 4 and obj.nodes[0].ref == obj.nodes[-1].ref
+                if closed and len(coords) >= 4 and _is_area_way(tags):
+                    geom: Any = shapely.Polygon(coords)
+                elif len(coords) >= 2:
+                    geom = shapely.LineString(coords)
+                else:
+                    geom = shapely.Point(coords[0])
+                pending.append(_Pending(level, "way", obj.id, tags.get("name", ""), tags, geom))
+            elif obj.is_relation():
+                level = _level_of(obj.tags, "relation")
+                if level is None:
+                    continue
+                tags = _keep_tags(obj.tags)
+                members = [m.ref for m in obj.members if m.type == "w"]
+                relations[obj.id] = _Pending(
+                    level, "relation", obj.id, tags.get("name", ""), tags, None, members
+                )
+            elif obj.is_area() and not obj.from_way():
+                try:
+                    areas[obj.orig_id()] = wkb.create_multipolygon(obj)
+                except RuntimeError:
+                    continue  # an invalid ring: treated as not assembled
+    if stats["objects"] == 0:
+        msg = f"OSM file {p.name} contains no OSM objects (empty or not an OSM file)"
+        raise MapError(msg)
+    header_box = fp.header.box() if fp is not None else None
+    return _finish(
+        p, features, pending, relations, areas, way_means, centre_ids, fp, header_box, stats
+    )
+
+
+def _place(geoms: NDArray[np.object_]) -> NDArray[np.object_]:
+    """The point of each way/area: centroid, or on the geometry when it falls outside."""
+    cent = shapely.centroid(geoms)
+    out = cent.copy()
+    poly = shapely.get_type_id(geoms) >= 3
+    line = np.isin(shapely.get_type_id(geoms), (1, 2))
+    if poly.any():
+        inside = shapely.contains_xy(
+            geoms[poly], shapely.get_x(cent[poly]), shapely.get_y(cent[poly])
+        )
+        idx = np.flatnonzero(poly)[~inside]
+        out[idx] = shapely.point_on_surface(geoms[idx])
+    if line.any():
+        idx = np.flatnonzero(line)
+        out[idx] = shapely.line_interpolate_point(geoms[idx], 0.5, normalized=True)
+    return np.asarray(out, dtype=object)
+
+
+def _finish(
+    p: Path,
+    features: list[MapFeature],
+    pending: list[_Pending],
+    relations: dict[int, _Pending],
+    areas: dict[int, bytes],
+    way_means: dict[int, tuple[float, float]],
+    centre_ids: dict[int, int],
+    fp: Any,
+    header_box: Any,
+    stats: dict[str, int],
+) -> OsmData:
+    warnings: list[str] = []
+    cities: list[tuple[_Pending, tuple[float, float] | None]] = []
+    for rid, rel in relations.items():
+        if rid in areas:
+            rel.geometry = shapely.from_wkb(areas[rid])
+        if rel.level == "city":
+            centre = None
+            if rid in centre_ids and fp is not None:
+                try:
+                    loc = fp.node_location_storage.get(centre_ids[rid])
+                    centre = (loc.lon, loc.lat)
+                except KeyError:
+                    centre = None
+            cities.append((rel, centre))
+        elif rel.geometry is not None:
+            pending.append(rel)
+        else:
+            stats["dropped_features"] += 1
+    # Ways and assembled relations: repair invalid rings, then place their points.
+    if pending:
+        geoms = np.asarray([q.geometry for q in pending], dtype=object)
+        bad = ~shapely.is_valid(geoms)
+        if bad.any():
+            geoms[bad] = shapely.make_valid(geoms[bad])
+        points = _place(geoms)
+        xs, ys = shapely.get_x(points), shapely.get_y(points)
+        for q, g, x, y in zip(pending, geoms, xs, ys, strict=True):
+            if not (np.isfinite(x) and np.isfinite(y)):
+                stats["dropped_features"] += 1
+                continue
+            features.append(
+                MapFeature(q.level, q.osm_type, q.osm_id, q.name, q.tags, g, float(y), float(x))
+            )
+    bbox = _extract_bbox(features, header_box)
+    features.extend(_cities(cities, way_means, bbox, stats, warnings))
+    if not features:
+        msg = f"OSM file {p.name} has no named place, neighbourhood or city to build a map from"
+        raise MapError(msg)
+    return OsmData(features, bbox, stats, warnings)
+
+
+def _extract_bbox(features: list[MapFeature], header_box: Any) -> tuple[float, float, float, float]:
+    bounds = [shapely.total_bounds(np.asarray([f.geometry for f in features], dtype=object))]
+    if header_box is not None and header_box.valid():
+        bl, tr = header_box.bottom_left, header_box.top_right
+        bounds.append(np.asarray([bl.lon, bl.lat, tr.lon, tr.lat]))
+    b = np.vstack([x for x in bounds if np.all(np.isfinite(x))] or [np.zeros(4)])
+    return (float(b[:, 0].min()), float(b[:, 1].min()), float(b[:, 2].max()), float(b[:, 3].max()))
+
+
+def _cities(
+    cities: list[tuple[_Pending, tuple[float, float] | None]],
+    way_means: dict[int, tuple[float, float]],
+    bbox: tuple[float, float, float, float],
+    stats: dict[str, int],
+    warnings: list[str],
+) -> list[MapFeature]:
+    """City features: assembled boundaries, and Voronoi approximations of the rest."""
+    stats.update(closed=0, approximated=0, dropped=0)
+    seeds: list[tuple[_Pending, float, float, bool]] = []
+    for rel, centre in cities:
+        if rel.geometry is not None and not rel.geometry.is_empty:
+            g = rel.geometry if rel.geometry.is_valid else shapely.make_valid(rel.geometry)
+            rel.geometry = g
+            if centre is None:
+                pt = _place(np.asarray([g], dtype=object))[0]
+                centre = (pt.x, pt.y)
+            seeds.append((rel, centre[0], centre[1], False))
+            continue
+        if centre is None:
+            got = [way_means[w] for w in rel.members if w in way_means]
+            if not got:
+                stats["dropped"] += 1
+                continue
+            centre = (float(np.mean([g[0] for g in got])), float(np.mean([g[1] for g in got])))
+        seeds.append((rel, centre[0], centre[1], True))
+    if stats["dropped"]:
+        warnings.append(
+            f"{stats['dropped']} admin_level=8 boundaries had no member or centre in the "
+            "extract and were left out"
+        )
+    if not seeds:
+        return []
+    lon = np.asarray([s[1] for s in seeds])
+    lat = np.asarray([s[2] for s in seeds])
+    approx = np.asarray([s[3] for s in seeds])
+    if approx.any():
+        proj = LocalProjection(float(lat.mean()), float(lon.mean()))
+        x, y = proj.forward(lon, lat)
+        box = proj.to_metric(np.asarray([shapely.box(*bbox)], dtype=object))[0]
+        cells = proj.to_lonlat(voronoi_cells(x, y, box))
+        closed = [s[0].geometry for s in seeds if not s[3]]
+        taken = shapely.union_all(closed) if closed else None
+        for i in np.flatnonzero(approx):
+            cell = cells[i]
+            if taken is not None:
+                rest = shapely.difference(cell, taken)
+                cell = rest if not rest.is_empty else cell
+            seeds[i][0].geometry = cell
+    out = []
+    for rel, x0, y0, is_approx in seeds:
+        stats["approximated" if is_approx else "closed"] += 1
+        out.append(
+            MapFeature(
+                "city",
+                "relation",
+                rel.osm_id,
+                rel.name,
+                rel.tags,
+                rel.geometry,
+                float(y0),
+                float(x0),
+                approximated=is_approx,
+            )
+        )
+    return out
