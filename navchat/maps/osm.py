@@ -130,6 +130,7 @@ def _scan_relations(path: Path) -> tuple[set[int], dict[int, int]]:
     """First pass: member ways of admin_level=8 relations, and their admin centres."""
     ways: set[int] = set()
     centres: dict[int, int] = {}
+    rel: Any
     for rel in osmium.FileProcessor(str(path), osmium.osm.RELATION):
         t = rel.tags
         if t.get("boundary") == "administrative" and t.get("admin_level") == "8":
@@ -157,12 +158,9 @@ class _Pending:
 def _processor(path: Path) -> Any:
     # Untagged nodes are only needed for way geometry (the location table keeps
     # them); skipping them in Python is most of the reading speed.
-    return (
-        osmium.FileProcessor(str(path))
-        .with_locations()
-        .with_areas()
-        .with_filter(osmium.filter.EmptyTagFilter().enable_for(osmium.osm.NODE))
-    )
+    untagged = osmium.filter.EmptyTagFilter()
+    untagged.enable_for(osmium.osm.NODE)
+    return osmium.FileProcessor(str(path)).with_locations().with_areas().with_filter(untagged)
 
 
 def read_osm(path: str | os.PathLike[str], *, progress: bool = True) -> OsmData:
@@ -207,7 +205,7 @@ def _read(p: Path, progress: bool) -> OsmData:
     features: list[MapFeature] = []
     pending: list[_Pending] = []
     relations: dict[int, _Pending] = {}
-    areas: dict[int, bytes] = {}
+    areas: dict[int, str] = {}
     way_means: dict[int, tuple[float, float]] = {}
     stats = {"dropped_features": 0, "objects": 0}
     fp = _processor(p)
@@ -302,7 +300,7 @@ def _finish(
     features: list[MapFeature],
     pending: list[_Pending],
     relations: dict[int, _Pending],
-    areas: dict[int, bytes],
+    areas: dict[int, str],
     way_means: dict[int, tuple[float, float]],
     centre_ids: dict[int, int],
     fp: Any,
