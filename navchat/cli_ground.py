@@ -1,0 +1,71 @@
+"""``nav-chat ground``: ranked candidate features for a referring expression."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from navchat.errors import BadInputError, NavChatError
+
+if TYPE_CHECKING:
+    from navchat.api import Navigator
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``ground`` command to ``app``."""
+    app.command("ground")(ground)
+
+
+def ground(
+    expression: str = typer.Argument("", help="A referring expression, e.g. 'the state forest'."),
+    map_spec: str = typer.Option(None, "--map", help="Bundle dir, OSM file or built-in name."),
+    k: int = typer.Option(5, "--k", help="At most this many candidates."),
+    threshold: float = typer.Option(0.55, "--threshold", help="Minimum similarity in [0, 1]."),
+    as_json: bool = typer.Option(False, "--json", help="Print the JSON record."),
+    file: Path = typer.Option(None, "--file", help="One expression per line; JSON lines out."),
+) -> None:
+    """Ground a referring expression to map features across the three levels."""
+    from navchat.api import Navigator
+
+    if file is None and not expression.strip():
+        msg = "give an expression to ground, or --file FILE with one per line"
+        raise BadInputError(msg)
+    nav = Navigator.open(map_spec)
+    if file is not None:
+        _ground_file(nav, file, k, threshold)
+        return
+    grounding = nav.ground(expression, k=k, threshold=threshold)
+    if as_json:
+        typer.echo(json.dumps(grounding.to_dict(), ensure_ascii=False))
+        return
+    table = Table(title=f"{expression!r} → {grounding.level} level")
+    for col in ("score", "name", "kind", "osm", "lat, lon"):
+        table.add_column(col)
+    for c in grounding.candidates:
+        f = c.feature
+        table.add_row(f"{c.score:.3f}", f.name, c.kind, f.ref, f"{f.lat:.5f}, {f.lon:.5f}")
+    Console().print(table)
+    if grounding.ambiguous:
+        Console().print("[yellow]ambiguous:[/] several places match about equally well")
+
+
+def _ground_file(nav: Navigator, file: Path, k: int, threshold: float) -> None:
+    try:
+        lines = file.read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError) as err:
+        msg = f"cannot read {file}: {err}"
+        raise BadInputError(msg) from err
+    for line in lines:
+        text = line.strip()
+        if not text:
+            continue
+        try:
+            record = nav.ground(text, k=k, threshold=threshold).to_dict()
+        except NavChatError as err:
+            record = {"status": "error", "expression": text, "error": err.to_dict()}
+        typer.echo(json.dumps(record, ensure_ascii=False))
