@@ -1,0 +1,105 @@
+"""Binding propositions to map features by name or OSM reference (``--bind a=NAME``).
+
+A name matches when it is equal after normalisation (case folded, spaces
+stripped and collapsed, a leading "the" dropped). The highest level with a
+match wins (city, then neighbourhood, then landmark), and every feature of that
+level with the name is bound, so "a" is true in any of them.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+import weakref
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from navchat.errors import UnknownPlaceError
+from navchat.maps.hmap import LEVEL_NAMES, OSM_TYPES, Feature, HierarchicalMap
+
+__all__ = ["normalise", "resolve", "resolve_bindings"]
+
+_REF = re.compile(r"^osm:(node|way|relation)/(-?\d+)$")
+_INDEX: weakref.WeakKeyDictionary[HierarchicalMap, dict[str, list[tuple[int, int]]]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def normalise(name: str) -> str:
+    """Case-fold, trim, collapse spaces and drop a leading "the".
+
+    Examples
+    --------
+    >>> normalise("  The  Quaddick State  Forest ")
+    'quaddick state forest'
+    """
+    text = " ".join(name.casefold().split())
+    return text[4:] if text.startswith("the ") else text
+
+
+def _index(hmap: HierarchicalMap) -> dict[str, list[tuple[int, int]]]:
+    if hmap not in _INDEX:
+        index: dict[str, list[tuple[int, int]]] = {}
+        for rank, level in enumerate(LEVEL_NAMES):
+            for i, name in enumerate(hmap.levels[level].names):
+                if name:
+                    index.setdefault(normalise(name), []).append((rank, i))
+        _INDEX[hmap] = index
+    return _INDEX[hmap]
+
+
+def resolve(hmap: HierarchicalMap, text: str) -> list[Feature]:
+    """The features a name or ``osm:TYPE/ID`` reference stands for.
+
+    Raises
+    ------
+    UnknownPlaceError
+        When nothing matches; the message suggests close names.
+    """
+    m = _REF.match(text.strip())
+    if m is not None:
+        code, osm_id = OSM_TYPES.index(m.group(1)), int(m.group(2))
+        found: list[Feature] = []
+        for level in reversed(LEVEL_NAMES):
+            lv = hmap.levels[level]
+            hits = np.flatnonzero((lv.osm_type == code) & (lv.osm_id == osm_id))
+            found += [lv.feature(int(i)) for i in hits]
+        if not found:
+            msg = f"no feature {text.strip()} on this map; check the type and id (osm:relation/123)"
+            raise UnknownPlaceError(msg)
+        return found
+    key = normalise(text)
+    index = _index(hmap)
+    if not key or key not in index:
+        close = difflib.get_close_matches(key, index.keys(), n=3, cutoff=0.75)
+        hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+        msg = f"no place called {text.strip()!r} on this map{hint}"
+        raise UnknownPlaceError(msg)
+    matches = index[key]
+    top = max(rank for rank, _ in matches)
+    return [hmap.feature(LEVEL_NAMES[top], i) for rank, i in matches if rank == top]
+
+
+def resolve_bindings(
+    hmap: HierarchicalMap, bindings: Mapping[str, str | Feature | Sequence[Feature]]
+) -> dict[str, list[Feature]]:
+    """Resolve every binding; features given directly are kept as they are.
+
+    Raises
+    ------
+    UnknownPlaceError
+        When a name or reference matches nothing.
+    """
+    out: dict[str, list[Feature]] = {}
+    for prop, value in bindings.items():
+        if isinstance(value, str):
+            out[prop] = resolve(hmap, value)
+        elif isinstance(value, Feature):
+            out[prop] = [value]
+        else:
+            out[prop] = list(value)
+            if not out[prop]:
+                msg = f"proposition {prop!r} is bound to no feature; bind it to a place"
+                raise UnknownPlaceError(msg)
+    return out

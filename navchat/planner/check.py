@@ -1,0 +1,151 @@
+"""Plan checking, as DESIGN.md section 4 defines a correct plan.
+
+The robot flies straight segments (straight in lon/lat) from the start through
+every waypoint. A proposition is true wherever the robot is inside one of its
+features' areas, or within the accept radius of a feature without an area
+(taken at the feature's point). The positions along the flight are sampled
+densely (at most ``step_m`` apart, plus the middle of every stretch between
+two places where the segment crosses a feature's boundary, so that no visit
+is missed however short), labelled, collapsed where consecutive labels are
+equal, and the formula is evaluated on that trace with finite-trace LTLf
+semantics.
+
+This module deliberately shares no code with the planners: it is the judge.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+
+from navchat.maps.hmap import haversine_m
+from navchat.nl.ltl import Formula, evaluate
+
+__all__ = ["Area", "CheckResult", "check_route"]
+
+
+@dataclass(frozen=True)
+class Area:
+    """Where one feature makes its proposition true.
+
+    ``geometry`` is a shapely geometry in lon/lat; when it has no area, the
+    feature counts as the disk of the accept radius around ``(lat, lon)``.
+    """
+
+    geometry: Any
+    lat: float
+    lon: float
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """The verdict on a route."""
+
+    ok: bool
+    trace: list[frozenset[str]]
+    length_m: float
+
+
+def _polygonal(geom: Any) -> bool:
+    return geom is not None and int(shapely.get_dimensions(geom)) == 2
+
+
+def _cuts(
+    area: Area, a: NDArray[np.float64], b: NDArray[np.float64], radius_m: float
+) -> list[float]:
+    """Parameters along ``a→b`` where the segment enters or leaves the area."""
+    if _polygonal(area.geometry):
+        seg = shapely.LineString([tuple(a), tuple(b)])
+        inter = shapely.intersection(seg, shapely.boundary(area.geometry))
+        pts = shapely.get_coordinates(inter)
+        d = b - a
+        nn = float(d @ d)
+        if nn == 0.0 or pts.shape[0] == 0:
+            return []
+        return [float(t) for t in ((pts - a) @ d) / nn if 0.0 <= t <= 1.0]
+    # disk: sample at the closest approach and where the distance equals the radius
+    lat0 = np.radians(area.lat)
+    scale = np.array([np.cos(lat0), 1.0])
+    pa, pb = (a - [area.lon, area.lat]) * scale, (b - [area.lon, area.lat]) * scale
+    d = pb - pa
+    nn = float(d @ d)
+    if nn == 0.0:
+        return []
+    t_close = float(np.clip(-(pa @ d) / nn, 0.0, 1.0))
+    r_deg = radius_m / 111_195.0
+    qb, qc = 2 * float(pa @ d), float(pa @ pa) - r_deg**2
+    disc = qb * qb - 4 * nn * qc
+    out = [t_close]
+    if disc > 0:
+        out += [
+            t for t in ((-qb - disc**0.5) / (2 * nn), (-qb + disc**0.5) / (2 * nn)) if 0 <= t <= 1
+        ]
+    return out
+
+
+def _inside(
+    area: Area, lon: NDArray[np.float64], lat: NDArray[np.float64], radius_m: float
+) -> NDArray[np.bool_]:
+    if _polygonal(area.geometry):
+        return np.asarray(shapely.intersects_xy(area.geometry, lon, lat))
+    return np.asarray(haversine_m(lat, lon, area.lat, area.lon) <= radius_m)
+
+
+def check_route(
+    formula: Formula,
+    areas: Mapping[str, Sequence[Area]],
+    start: tuple[float, float],
+    waypoints: Sequence[tuple[float, float]],
+    *,
+    accept_m: float = 50.0,
+    step_m: float = 10.0,
+) -> CheckResult:
+    """Whether flying ``start → waypoints`` satisfies ``formula``.
+
+    Parameters
+    ----------
+    formula : Formula
+        Grounded formula over the keys of ``areas``.
+    areas : mapping of str to sequence of Area
+        Each proposition's features.
+    start : (lat, lon)
+    waypoints : sequence of (lat, lon)
+    accept_m : float
+        Radius around features without an area.
+    step_m : float
+        Largest distance between two samples of a segment.
+    """
+    pts = np.asarray([start, *waypoints], dtype=float).reshape(-1, 2)  # lat, lon
+    lonlat = pts[:, ::-1]
+    samples: list[NDArray[np.float64]] = [lonlat[:1]]
+    length = 0.0
+    for i in range(len(pts) - 1):
+        a, b = lonlat[i], lonlat[i + 1]
+        seg_m = float(haversine_m(pts[i, 0], pts[i, 1], pts[i + 1, 0], pts[i + 1, 1]))
+        length += seg_m
+        ts = set(np.linspace(0.0, 1.0, max(2, int(np.ceil(seg_m / step_m)) + 1)).tolist())
+        for group in areas.values():
+            for area in group:
+                ts.update(_cuts(area, a, b, accept_m))
+        grid = np.asarray(sorted(ts))
+        grid = np.unique(np.concatenate([grid, 0.5 * (grid[1:] + grid[:-1])]))
+        grid = grid[grid > 0.0]
+        samples.append(a + grid[:, None] * (b - a))
+    xy = np.concatenate(samples)
+    inside = {
+        p: np.any([_inside(area, xy[:, 0], xy[:, 1], accept_m) for area in group], axis=0)
+        if group
+        else np.zeros(xy.shape[0], bool)
+        for p, group in areas.items()
+    }
+    trace: list[frozenset[str]] = []
+    for k in range(xy.shape[0]):
+        letter = frozenset(p for p, col in inside.items() if col[k])
+        if not trace or trace[-1] != letter:
+            trace.append(letter)
+    return CheckResult(ok=evaluate(formula, trace), trace=trace, length_m=length)

@@ -1,0 +1,367 @@
+"""``plan_ltl``: a formula and bound places to a checked plan.
+
+Steps: parse and check the formula, resolve the bindings, build the DFA, label
+the map, prune what the map makes infeasible, run the chosen planner, check
+the route independently (:mod:`navchat.planner.check`) and write the record.
+"""
+
+from __future__ import annotations
+
+import re
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from navchat.errors import BadInputError, InternalError, UnreachableError
+from navchat.maps.hmap import Feature, HierarchicalMap, haversine_m
+from navchat.nl.ltl import Formula, parse, propositions, to_str
+from navchat.planner.bind import resolve, resolve_bindings
+from navchat.planner.check import Area, check_route
+from navchat.planner.dfa import DFA, to_dfa
+from navchat.planner.explain import describe_bindings, describe_formula, describe_route
+from navchat.planner.labels import (
+    EdgeLetters,
+    Region,
+    edge_letters,
+    point_mask,
+    region_of,
+    segment_sequences,
+)
+from navchat.planner.record import Plan, Waypoint
+from navchat.planner.search import product_search
+
+__all__ = ["PLANNERS", "Task", "parse_start", "plan_ltl"]
+
+PLANNERS: tuple[str, ...] = ("exact", "na-ns", "na-s", "a-s", "a-ns")
+_START_CANDIDATES = 16
+_MAP_MARGIN_DEG = 0.02  # about 2 km beyond the outermost location
+
+
+@dataclass(frozen=True, eq=False)
+class Task:
+    """Everything a planner needs, prepared once.
+
+    Attributes
+    ----------
+    hmap : HierarchicalMap
+    formula : Formula
+    dfa : DFA
+    bound : dict of str to list of Feature
+        In the order of ``dfa.props``.
+    regions : list of list of Region
+        ``regions[i]`` for ``dfa.props[i]``.
+    letters : EdgeLetters
+        Landmark labels and edge sequences.
+    live : ndarray of bool
+        DFA states that can still accept on letters this map produces.
+    start : (lat, lon)
+    start_letter : int
+    q_start : int
+        DFA state after reading the start's letter.
+    cand_node, cand_q, cand_cost : ndarray
+        Landmarks reachable from the start by a straight segment, the DFA
+        state on arrival and the segment's length.
+    """
+
+    hmap: HierarchicalMap
+    formula: Formula
+    dfa: DFA
+    bound: dict[str, list[Feature]]
+    regions: list[list[Region]]
+    letters: EdgeLetters
+    live: np.ndarray
+    start: tuple[float, float]
+    start_letter: int
+    q_start: int
+    cand_node: np.ndarray
+    cand_q: np.ndarray
+    cand_cost: np.ndarray
+    accept_m: float
+
+
+_LATLON = re.compile(r"^\s*(-?\d+(?:\.\d*)?)\s*,\s*(-?\d+(?:\.\d*)?)\s*$")
+
+
+def parse_start(
+    hmap: HierarchicalMap, start: str | tuple[float, float] | None
+) -> tuple[float, float]:
+    """A start point from ``LAT,LON``, a place name, a pair, or the map's centre.
+
+    Raises
+    ------
+    BadInputError
+        When the point is malformed or outside the map.
+    UnknownPlaceError
+        When a name matches nothing.
+    """
+    if start is None:
+        lat, lon = hmap.center
+    elif isinstance(start, str):
+        m = _LATLON.match(start)
+        if m is not None:
+            lat, lon = float(m.group(1)), float(m.group(2))
+        else:
+            feat = resolve(hmap, start)[0]
+            lat, lon = feat.lat, feat.lon
+    else:
+        lat, lon = float(start[0]), float(start[1])
+    if not (-90 <= lat <= 90 and -180 <= lon <= 180):
+        msg = f"start {lat},{lon} is not a latitude,longitude pair"
+        raise BadInputError(msg)
+    x0, y0, x1, y1 = hmap.bbox
+    d = _MAP_MARGIN_DEG
+    if len(hmap.landmarks) == 0 or not (x0 - d <= lon <= x1 + d and y0 - d <= lat <= y1 + d):
+        msg = (
+            f"start {lat:.5f},{lon:.5f} is outside the map "
+            f"(lat {y0:.3f}..{y1:.3f}, lon {x0:.3f}..{x1:.3f}); choose a start on the map"
+        )
+        raise BadInputError(msg)
+    return (lat, lon)
+
+
+def prepare(
+    hmap: HierarchicalMap,
+    formula: str | Formula,
+    bindings: Mapping[str, str | Feature | Sequence[Feature]],
+    start: str | tuple[float, float] | None = None,
+    accept_m: float = 50.0,
+) -> Task:
+    """Parse, bind, translate and label: the shared front of every planner.
+
+    Raises
+    ------
+    BadFormulaError, BadInputError, UnknownPlaceError, UnsatisfiableError, UnreachableError
+    """
+    f = parse(formula) if isinstance(formula, str) else formula
+    props = propositions(f)
+    missing = [p for p in props if p not in bindings]
+    if missing:
+        flags = " ".join(f"--bind {p}=NAME" for p in missing)
+        msg = (
+            f"proposition(s) {', '.join(missing)} of {to_str(f)!r} are not bound to places; "
+            f"add {flags}"
+        )
+        raise BadInputError(msg)
+    if accept_m <= 0:
+        msg = f"the accept radius must be positive, not {accept_m}"
+        raise BadInputError(msg)
+    dfa = to_dfa(f, check_satisfiable=True)
+    bound_all = resolve_bindings(hmap, {p: bindings[p] for p in props})
+    bound = {p: bound_all[p] for p in dfa.props}
+    regions = [
+        [region_of(hmap.levels[ft.level], ft.index, accept_m) for ft in bound[p]] for p in dfa.props
+    ]
+    lat, lon = parse_start(hmap, start)
+    letters = edge_letters(hmap.landmarks, regions)
+    start_letter = int(point_mask(regions, np.array([lat]), np.array([lon]))[0])
+    q_start = dfa.step(dfa.initial, start_letter)
+
+    lm = hmap.landmarks
+    cand, dist = lm.nearest(lat, lon, k=_START_CANDIDATES)
+    seqs = segment_sequences(
+        regions, np.full(len(cand), lat), np.full(len(cand), lon), lm.lat[cand], lm.lon[cand]
+    )
+    cand_q = []
+    seen = set(letters.letters) | {start_letter}
+    for k, seq in enumerate(seqs):
+        seq = [start_letter, *seq[1:-1], int(letters.node[cand[k]])]
+        seen.update(seq)
+        q = q_start
+        prev = start_letter
+        for m in seq[1:]:
+            if m != prev:
+                q = dfa.step(q, m)
+            prev = m
+        cand_q.append(q)
+    live_set = dfa.live_states(seen)
+    live = np.zeros(dfa.n_states, bool)
+    live[list(live_set)] = True
+    if q_start not in live_set:
+        inside = [p for i, p in enumerate(dfa.props) if start_letter >> i & 1]
+        if inside and dfa.initial in live_set:
+            where = ", ".join(f"{p} ({bound[p][0].name})" for p in inside)
+            msg = (
+                f"the start lies inside {where}, which {to_str(f)!r} forbids: no route from here "
+                "satisfies the task; start elsewhere or change the task"
+            )
+        else:
+            msg = f"no route on this map can satisfy {to_str(f)!r} with these places"
+        raise UnreachableError(msg)
+    qs = np.asarray(cand_q, np.int64)
+    ok = live[qs]
+    return Task(
+        hmap=hmap, formula=f, dfa=dfa, bound=bound, regions=regions, letters=letters, live=live,
+        start=(lat, lon), start_letter=start_letter, q_start=q_start, cand_node=cand[ok],
+        cand_q=qs[ok], cand_cost=np.asarray(dist, float)[ok], accept_m=float(accept_m),
+    )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Route:
+    """A planner's answer before checking."""
+
+    nodes: list[int]
+    stats: dict[str, int]
+
+
+def _exact(task: Task) -> Route:
+    res = product_search(
+        task.hmap.landmarks,
+        task.dfa,
+        task.letters,
+        task.live,
+        task.cand_node,
+        task.cand_q,
+        task.cand_cost,
+    )
+    if not res.nodes:
+        msg = f"no route on this map satisfies {to_str(task.formula)!r} with these places"
+        raise UnreachableError(msg)
+    return Route(res.nodes, {"states": res.touched, "expanded": res.expanded, "bellman_backups": 0})
+
+
+def run_planner(task: Task, planner: str, time_cap_s: float | None = None) -> Route:
+    """Run one planner on a prepared task (no checking)."""
+    if planner == "exact":
+        return _exact(task)
+    if planner in PLANNERS:
+        from navchat.planner.paper import plan_paper
+
+        nodes, stats = plan_paper(task, planner, time_cap_s=time_cap_s)
+        return Route(nodes, stats)
+    msg = f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}"
+    raise BadInputError(msg)
+
+
+def areas_of(
+    bound: Mapping[str, Sequence[Feature]], hmap: HierarchicalMap
+) -> dict[str, list[Area]]:
+    """The checker's view of the bound features."""
+    return {
+        p: [Area(hmap.levels[ft.level].geometry[ft.index], ft.lat, ft.lon) for ft in feats]
+        for p, feats in bound.items()
+    }
+
+
+def plan_ltl(
+    hmap: HierarchicalMap,
+    formula: str | Formula,
+    bindings: Mapping[str, str | Feature | Sequence[Feature]],
+    *,
+    start: str | tuple[float, float] | None = None,
+    planner: str = "exact",
+    accept_m: float = 50.0,
+    time_cap_s: float | None = None,
+) -> Plan:
+    """Plan a route satisfying ``formula`` with its propositions bound to places.
+
+    Parameters
+    ----------
+    hmap : HierarchicalMap
+    formula : str or Formula
+        Lifted LTLf (``F(b & F(a)) & G(!c)``).
+    bindings : mapping
+        Proposition → place name, ``osm:TYPE/ID``, or features.
+    start : str or (lat, lon), optional
+        ``LAT,LON`` text, a place name, or a pair; the map's centre by default.
+    planner : str
+        One of :data:`PLANNERS`.
+    accept_m : float
+        Radius around point features within which their proposition holds.
+    time_cap_s : float, optional
+        Give up (``UnreachableError``) when a paper configuration runs longer.
+
+    Raises
+    ------
+    BadFormulaError, BadInputError, UnknownPlaceError
+        Bad input (exit code 2).
+    UnsatisfiableError, UnreachableError
+        No plan exists (exit code 1).
+    InternalError
+        The route failed the check (a bug).
+    """
+    t0 = time.perf_counter()
+    if planner not in PLANNERS:
+        msg = f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}"
+        raise BadInputError(msg)
+    task = prepare(hmap, formula, bindings, start, accept_m)
+    if task.q_start in task.dfa.accepting:
+        route = Route([], {"states": 1, "expanded": 0, "bellman_backups": 0})
+    else:
+        route = run_planner(task, planner, time_cap_s)
+    return finish(task, route, planner, t0)
+
+
+def finish(task: Task, route: Route, planner: str, t0: float) -> Plan:
+    """Check a route and write its plan record.
+
+    Raises
+    ------
+    InternalError
+        When the route does not satisfy the formula.
+    """
+    lm = task.hmap.landmarks
+    pts = [(float(lm.lat[v]), float(lm.lon[v])) for v in route.nodes]
+    verdict = check_route(
+        task.formula, areas_of(task.bound, task.hmap), task.start, pts, accept_m=task.accept_m
+    )
+    if not verdict.ok:
+        msg = (
+            f"planner {planner} produced a route that fails the check for "
+            f"{to_str(task.formula)!r} (a bug)"
+        )
+        raise InternalError(msg)
+    waypoints = []
+    labels_of = []
+    for v in route.nodes:
+        ft = lm.feature(v)
+        labels = tuple(task.dfa.letter_set(int(task.letters.node[v])))
+        labels = tuple(p for p in task.dfa.props if p in labels)
+        labels_of.append(labels)
+        waypoints.append(
+            Waypoint(ft.lat, ft.lon, ft.name, ft.osm_type, ft.osm_id, ft.level, labels)
+        )
+    names = {p: fs[0].name for p, fs in task.bound.items()}
+    props = {
+        p: {"expression": fs[0].name, "level": fs[0].level, "features": [x.to_dict() for x in fs]}
+        for p, fs in task.bound.items()
+    }
+    lifted = to_str(task.formula)
+    km = verdict.length_m / 1000
+    route_text = (
+        describe_route(task.hmap, route.nodes, labels_of, names)
+        if route.nodes
+        else ("The start already satisfies the task; no flight is needed")
+    )
+    trace = " → ".join("{" + ",".join(sorted(s)) + "}" for s in verdict.trace)
+    explanation = (
+        f"Read {lifted} as: {describe_formula(task.formula)}. "
+        f"Places: {describe_bindings(task.bound)}. "
+        f"{route_text}; {km:.1f} km over {len(waypoints)} waypoints, planned by {planner}. "
+        f"Checked along the flight: the propositions hold in the order {trace}, "
+        f"which satisfies {lifted}."
+    )
+    elapsed = time.perf_counter() - t0
+    return Plan(
+        lifted=lifted,
+        propositions=props,
+        start=task.start,
+        waypoints=tuple(waypoints),
+        length_m=float(verdict.length_m),
+        accept_radius_m=task.accept_m,
+        planner=planner,
+        stats=dict(route.stats),
+        timing_s={"translate": 0.0, "ground": 0.0, "plan": elapsed, "total": elapsed},
+        explanation=explanation,
+        trace=tuple(tuple(sorted(s)) for s in verdict.trace),
+    )
+
+
+def route_length_m(task: Task, nodes: Sequence[int]) -> float:
+    """Great-circle length of start → nodes."""
+    lm = task.hmap.landmarks
+    lat = np.concatenate([[task.start[0]], lm.lat[np.asarray(nodes, int)]])
+    lon = np.concatenate([[task.start[1]], lm.lon[np.asarray(nodes, int)]])
+    return float(haversine_m(lat[:-1], lon[:-1], lat[1:], lon[1:]).sum())

@@ -1,0 +1,294 @@
+"""Where each proposition is true: regions, landmark labels and edge letter sequences.
+
+A proposition bound to map features is true wherever the robot is inside one
+of them (polygons) or within the accept radius of one (every other feature,
+taken at the point the map uses for it). A landmark's label is the set of
+propositions true at its point, so a landmark inside Pawtucket carries
+Pawtucket's proposition whatever level the landmark sits at.
+
+A straight edge can enter and leave regions between its two ends, and reading
+it as one letter loses the order of those changes. Each edge that meets a
+region boundary therefore gets its exact sequence of letters, computed from
+the intervals of the segment inside each region; all other edges read only
+their end's label. Segments are straight in lon/lat, the same reading the
+plan checker uses.
+"""
+
+from __future__ import annotations
+
+import itertools
+import weakref
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+
+from navchat.maps.hmap import EARTH_RADIUS_M, Level
+
+__all__ = [
+    "EdgeLetters",
+    "Region",
+    "edge_letters",
+    "point_mask",
+    "region_of",
+    "segment_sequences",
+]
+
+_DEG_M = np.pi / 180.0 * EARTH_RADIUS_M
+
+
+@dataclass(frozen=True, eq=False)
+class Region:
+    """Where one bound feature makes its proposition true.
+
+    Attributes
+    ----------
+    polygon : shapely geometry or None
+        The feature's area (lon/lat) when it has one.
+    lat, lon : float
+        The feature's point, used with ``radius_m`` when ``polygon`` is None.
+    radius_m : float
+        Accept radius for point features.
+    key : tuple
+        Identity used for caching: ``(level, index, radius_m)``.
+    """
+
+    polygon: Any
+    lat: float
+    lon: float
+    radius_m: float
+    key: tuple[str, int, float]
+
+    def contains(self, lat: NDArray[np.float64], lon: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """Whether each point is inside the region."""
+        lat, lon = np.asarray(lat, float), np.asarray(lon, float)
+        if self.polygon is not None:
+            return np.asarray(shapely.intersects_xy(self.polygon, lon, lat))
+        dx = (lon - self.lon) * np.cos(np.radians(self.lat)) * _DEG_M
+        dy = (lat - self.lat) * _DEG_M
+        return np.asarray(dx * dx + dy * dy <= self.radius_m**2)
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """``(minlon, minlat, maxlon, maxlat)``."""
+        if self.polygon is not None:
+            b = self.polygon.bounds
+            return (b[0], b[1], b[2], b[3])
+        dlat = self.radius_m / _DEG_M * 1.01
+        dlon = dlat / max(np.cos(np.radians(self.lat)), 1e-6)
+        return (self.lon - dlon, self.lat - dlat, self.lon + dlon, self.lat + dlat)
+
+    def intervals(
+        self,
+        a_lon: NDArray[np.float64],
+        a_lat: NDArray[np.float64],
+        b_lon: NDArray[np.float64],
+        b_lat: NDArray[np.float64],
+    ) -> list[list[tuple[float, float]]]:
+        """Parameter intervals ``[t0, t1]`` of each segment ``a→b`` inside the region."""
+        if self.polygon is not None:
+            return _polygon_intervals(self.polygon, a_lon, a_lat, b_lon, b_lat)
+        return _disk_intervals(self, a_lon, a_lat, b_lon, b_lat)
+
+
+def region_of(level: Level, index: int, accept_m: float) -> Region:
+    """The region of location ``index`` of ``level``."""
+    geom = level.geometry[int(index)]
+    poly = geom if geom is not None and shapely.get_dimensions(geom) == 2 else None
+    if poly is not None:
+        shapely.prepare(poly)
+    return Region(
+        polygon=poly,
+        lat=float(level.lat[index]),
+        lon=float(level.lon[index]),
+        radius_m=float(accept_m),
+        key=(level.name, int(index), float(accept_m)),
+    )
+
+
+def _polygon_intervals(
+    poly: Any,
+    a_lon: NDArray[np.float64],
+    a_lat: NDArray[np.float64],
+    b_lon: NDArray[np.float64],
+    b_lat: NDArray[np.float64],
+) -> list[list[tuple[float, float]]]:
+    coords = np.stack([np.column_stack([a_lon, a_lat]), np.column_stack([b_lon, b_lat])], axis=1)
+    lines = shapely.linestrings(coords)
+    inside = shapely.intersection(lines, poly)
+    out: list[list[tuple[float, float]]] = []
+    for k, piece in enumerate(inside):
+        spans: list[tuple[float, float]] = []
+        ax, ay = a_lon[k], a_lat[k]
+        dx, dy = b_lon[k] - ax, b_lat[k] - ay
+        norm = dx * dx + dy * dy
+        for part in shapely.get_parts(piece):
+            if shapely.get_dimensions(part) != 1 or norm == 0.0:
+                continue  # touching points carry no length
+            xy = shapely.get_coordinates(part)
+            if xy.shape[0] == 0:
+                continue
+            ts = ((xy[:, 0] - ax) * dx + (xy[:, 1] - ay) * dy) / norm
+            spans.append((float(np.clip(ts.min(), 0, 1)), float(np.clip(ts.max(), 0, 1))))
+        out.append(sorted(spans))
+    return out
+
+
+def _disk_intervals(
+    reg: Region,
+    a_lon: NDArray[np.float64],
+    a_lat: NDArray[np.float64],
+    b_lon: NDArray[np.float64],
+    b_lat: NDArray[np.float64],
+) -> list[list[tuple[float, float]]]:
+    # local tangent plane at the centre: |A + t(B - A) - C|^2 = r^2, a quadratic in t
+    c = np.cos(np.radians(reg.lat)) * _DEG_M
+    ax, ay = (a_lon - reg.lon) * c, (a_lat - reg.lat) * _DEG_M
+    dx, dy = (b_lon - a_lon) * c, (b_lat - a_lat) * _DEG_M
+    qa = dx * dx + dy * dy
+    qb = 2 * (ax * dx + ay * dy)
+    qc = ax * ax + ay * ay - reg.radius_m**2
+    out: list[list[tuple[float, float]]] = []
+    for k in range(len(ax)):
+        if qa[k] == 0.0:
+            out.append([(0.0, 1.0)] if qc[k] <= 0 else [])
+            continue
+        disc = qb[k] ** 2 - 4 * qa[k] * qc[k]
+        if disc <= 0:
+            out.append([])
+            continue
+        r = np.sqrt(disc)
+        t0, t1 = (-qb[k] - r) / (2 * qa[k]), (-qb[k] + r) / (2 * qa[k])
+        t0, t1 = max(t0, 0.0), min(t1, 1.0)
+        out.append([(float(t0), float(t1))] if t1 > t0 else [])
+    return out
+
+
+def point_mask(
+    regions: Sequence[Sequence[Region]], lat: NDArray[np.float64], lon: NDArray[np.float64]
+) -> NDArray[np.int32]:
+    """Letter bit masks of points: bit ``i`` when inside any region of ``regions[i]``."""
+    lat, lon = np.atleast_1d(np.asarray(lat, float)), np.atleast_1d(np.asarray(lon, float))
+    mask = np.zeros(lat.shape[0], np.int32)
+    for bit, group in enumerate(regions):
+        for reg in group:
+            x0, y0, x1, y1 = reg.bounds()
+            sel = np.flatnonzero((lon >= x0) & (lon <= x1) & (lat >= y0) & (lat <= y1))
+            if sel.size:
+                hit = sel[reg.contains(lat[sel], lon[sel])]
+                mask[hit] |= 1 << bit
+    return mask
+
+
+def segment_sequences(
+    regions: Sequence[Sequence[Region]],
+    a_lat: NDArray[np.float64],
+    a_lon: NDArray[np.float64],
+    b_lat: NDArray[np.float64],
+    b_lon: NDArray[np.float64],
+) -> list[list[int]]:
+    """The collapsed letter sequence along each segment ``a→b``, ends included."""
+    a_lat, a_lon = np.atleast_1d(a_lat).astype(float), np.atleast_1d(a_lon).astype(float)
+    b_lat, b_lon = np.atleast_1d(b_lat).astype(float), np.atleast_1d(b_lon).astype(float)
+    n = a_lat.shape[0]
+    spans: list[list[tuple[float, float, int]]] = [[] for _ in range(n)]
+    for bit, group in enumerate(regions):
+        for reg in group:
+            for k, ivs in enumerate(reg.intervals(a_lon, a_lat, b_lon, b_lat)):
+                spans[k].extend((t0, t1, bit) for t0, t1 in ivs)
+    start = point_mask(regions, a_lat, a_lon)
+    end = point_mask(regions, b_lat, b_lon)
+    out = []
+    for k in range(n):
+        out.append(_sequence(spans[k], int(start[k]), int(end[k])))
+    return out
+
+
+def _sequence(spans: list[tuple[float, float, int]], first: int, last: int) -> list[int]:
+    seq = [first]
+    if spans:
+        cuts = sorted({0.0, 1.0, *(t for s in spans for t in s[:2])})
+        for t0, t1 in itertools.pairwise(cuts):
+            if t1 - t0 <= 1e-12:
+                continue
+            mid = 0.5 * (t0 + t1)
+            m = 0
+            for s0, s1, bit in spans:
+                if s0 <= mid <= s1:
+                    m |= 1 << bit
+            if m != seq[-1]:
+                seq.append(m)
+    if last != seq[-1]:
+        seq.append(last)
+    return seq
+
+
+@dataclass(frozen=True, eq=False)
+class EdgeLetters:
+    """Letters of a landmark graph for one binding of propositions.
+
+    Attributes
+    ----------
+    node : ndarray of int32
+        Letter mask of every location.
+    edges : dict of int to list of int
+        For each undirected edge that meets a region boundary, its collapsed
+        letter sequence from ``edges[e, 0]`` to ``edges[e, 1]``.
+    letters : frozenset of int
+        Every letter the map can produce (node letters and those inside edges):
+        DFA transitions on other letters are infeasible here (paper Fig. 4).
+    """
+
+    node: NDArray[np.int32]
+    edges: dict[int, list[int]]
+    letters: frozenset[int]
+
+
+_CROSS_CACHE: weakref.WeakKeyDictionary[Level, dict[tuple[str, int, float], NDArray[np.int64]]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def _crossing_edges(level: Level, reg: Region) -> NDArray[np.int64]:
+    """Edges of ``level`` that meet the region's boundary (cached per region)."""
+    cache = _CROSS_CACHE.setdefault(level, {})
+    if reg.key not in cache:
+        if level.edges.shape[0] == 0:
+            cache[reg.key] = np.zeros(0, np.int64)
+        elif reg.polygon is not None:
+            boundary = shapely.boundary(reg.polygon)
+            cache[reg.key] = np.unique(level.edge_tree.query(boundary, predicate="intersects"))
+        else:
+            box = shapely.box(*reg.bounds())
+            cand = np.unique(level.edge_tree.query(box))
+            e = level.edges[cand]
+            ivs = reg.intervals(
+                level.lon[e[:, 0]], level.lat[e[:, 0]], level.lon[e[:, 1]], level.lat[e[:, 1]]
+            )
+            cache[reg.key] = (
+                cand[np.asarray([bool(x) for x in ivs], dtype=bool)] if len(cand) else cand
+            )
+    return cache[reg.key]
+
+
+def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLetters:
+    """Node letters and exact edge letter sequences for ``regions`` on ``level``."""
+    node = point_mask(regions, level.lat, level.lon)
+    cand = [_crossing_edges(level, reg) for group in regions for reg in group]
+    crossing = np.unique(np.concatenate(cand)) if cand else np.zeros(0, np.int64)
+    e = level.edges[crossing]
+    seqs = segment_sequences(
+        regions, level.lat[e[:, 0]], level.lon[e[:, 0]], level.lat[e[:, 1]], level.lon[e[:, 1]]
+    )
+    edges: dict[int, list[int]] = {}
+    letters = set(np.unique(node).tolist())
+    for k, seq in enumerate(seqs):
+        # the ends agree with the node labels, whatever a boundary point says
+        raw = [int(node[e[k, 0]]), *seq[1:-1], int(node[e[k, 1]])]
+        seq = [m for i, m in enumerate(raw) if i == 0 or m != raw[i - 1]]
+        letters.update(seq)
+        if len(seq) > 2 or (len(seq) == 2 and seq[0] != seq[1]):
+            edges[int(crossing[k])] = seq
+    return EdgeLetters(node=node, edges=edges, letters=frozenset(int(x) for x in letters))

@@ -1,0 +1,122 @@
+"""The plan value type and its JSON record (DESIGN.md section 4)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+__all__ = ["Plan", "Waypoint"]
+
+
+@dataclass(frozen=True)
+class Waypoint:
+    """One landmark the robot flies to."""
+
+    lat: float
+    lon: float
+    name: str
+    osm_type: str
+    osm_id: int
+    level: str
+    labels: tuple[str, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The waypoint object of the plan record."""
+        return {
+            "lat": self.lat,
+            "lon": self.lon,
+            "name": self.name,
+            "osm_type": self.osm_type,
+            "osm_id": self.osm_id,
+            "level": self.level,
+            "labels": list(self.labels),
+        }
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A checked plan: waypoints from the start that satisfy the formula.
+
+    Attributes
+    ----------
+    lifted : str
+        The lifted formula (canonical text).
+    propositions : dict
+        ``{prop: {"expression", "level", "features": [...]}}``.
+    start : (lat, lon)
+    waypoints : tuple of Waypoint
+    length_m : float
+        Great-circle length of start → waypoints.
+    accept_radius_m : float
+    planner : str
+    stats : dict
+        ``states``, ``expanded``, ``bellman_backups``.
+    timing_s : dict
+        ``translate``, ``ground``, ``plan``, ``total``.
+    explanation : str
+    trace : tuple of tuple of str
+        The checked trace (label sets along the flight, collapsed): the proof.
+    utterance : str or None
+    """
+
+    lifted: str
+    propositions: dict[str, dict[str, Any]]
+    start: tuple[float, float]
+    waypoints: tuple[Waypoint, ...]
+    length_m: float
+    accept_radius_m: float
+    planner: str
+    stats: dict[str, int]
+    timing_s: dict[str, float]
+    explanation: str
+    trace: tuple[tuple[str, ...], ...] = ()
+    utterance: str | None = None
+    status: str = field(default="ok")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The plan record of DESIGN.md section 4."""
+        return {
+            "status": self.status,
+            "utterance": self.utterance,
+            "lifted": self.lifted,
+            "propositions": self.propositions,
+            "start": {"lat": self.start[0], "lon": self.start[1]},
+            "waypoints": [w.to_dict() for w in self.waypoints],
+            "length_m": self.length_m,
+            "accept_radius_m": self.accept_radius_m,
+            "planner": self.planner,
+            "stats": dict(self.stats),
+            "timing_s": dict(self.timing_s),
+            "explanation": self.explanation,
+        }
+
+    def to_geojson(self) -> dict[str, Any]:
+        """The route as a GeoJSON FeatureCollection (lon/lat order)."""
+        line = [[self.start[1], self.start[0]], *([w.lon, w.lat] for w in self.waypoints)]
+        feats: list[dict[str, Any]] = [
+            {
+                "type": "Feature",
+                "geometry": {"type": "LineString", "coordinates": line},
+                "properties": {
+                    "lifted": self.lifted,
+                    "length_m": self.length_m,
+                    "planner": self.planner,
+                },
+            },
+            {
+                "type": "Feature",
+                "geometry": {"type": "Point", "coordinates": line[0]},
+                "properties": {"role": "start"},
+            },
+        ]
+        for i, w in enumerate(self.waypoints):
+            props = w.to_dict()
+            del props["lat"], props["lon"]
+            feats.append(
+                {
+                    "type": "Feature",
+                    "geometry": {"type": "Point", "coordinates": [w.lon, w.lat]},
+                    "properties": {"role": "waypoint", "order": i + 1, **props},
+                }
+            )
+        return {"type": "FeatureCollection", "features": feats}

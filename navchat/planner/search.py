@@ -1,0 +1,326 @@
+"""Exact planning: A* over the product of a DFA and the landmark graph.
+
+The product is implicit: a state is ``(landmark, DFA state)``, an action is a
+graph edge, and the DFA reads the edge's letters (its end's label, or its exact
+letter sequence when it meets a region boundary). States from which the DFA
+can no longer accept on letters this map produces are never entered, which
+prunes the transitions the map makes infeasible (paper Fig. 4).
+
+The heuristic is the great-circle distance to the nearest landmark from which
+some edge moves the DFA on to another live state (0 in accepting states):
+every accepting path from a non-accepting state must first reach such a
+landmark, so it is admissible, and being a distance to a set it is
+consistent. The set is summarised by grid clusters (centre, radius) so that
+one evaluation costs a few dozen great-circle distances.
+"""
+
+from __future__ import annotations
+
+import heapq
+import weakref
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from navchat.maps.hmap import EARTH_RADIUS_M, Level
+from navchat.planner.dfa import DFA
+from navchat.planner.labels import EdgeLetters
+
+__all__ = ["Graph", "SearchResult", "graph_of", "product_search", "progress_clusters"]
+
+
+@dataclass(frozen=True, eq=False)
+class Graph:
+    """Directed CSR view of a level's graph with edge ids (cached per level)."""
+
+    indptr: NDArray[np.int64]
+    indices: NDArray[np.int64]
+    weight: NDArray[np.float64]
+    eid: NDArray[np.int64]
+    forward: NDArray[np.bool_]
+    src: NDArray[np.int64]
+    lat: NDArray[np.float64]  # radians
+    lon: NDArray[np.float64]
+
+
+_GRAPHS: weakref.WeakKeyDictionary[Level, Graph] = weakref.WeakKeyDictionary()
+
+
+def graph_of(level: Level) -> Graph:
+    """The directed CSR graph of ``level`` (built once per level)."""
+    if level not in _GRAPHS:
+        n, m = len(level), int(level.edges.shape[0])
+        src = np.concatenate([level.edges[:, 0], level.edges[:, 1]]).astype(np.int64)
+        dst = np.concatenate([level.edges[:, 1], level.edges[:, 0]]).astype(np.int64)
+        eid = np.concatenate([np.arange(m), np.arange(m)]).astype(np.int64)
+        fwd = np.concatenate([np.ones(m, bool), np.zeros(m, bool)])
+        w = np.concatenate([level.edge_length_m, level.edge_length_m]).astype(np.float64)
+        order = np.lexsort((dst, src))
+        indptr = np.zeros(n + 1, np.int64)
+        np.add.at(indptr, src[order] + 1, 1)
+        _GRAPHS[level] = Graph(
+            indptr=np.cumsum(indptr),
+            indices=dst[order],
+            weight=w[order],
+            eid=eid[order],
+            forward=fwd[order],
+            src=src[order],
+            lat=np.radians(np.asarray(level.lat, float)),
+            lon=np.radians(np.asarray(level.lon, float)),
+        )
+    return _GRAPHS[level]
+
+
+def entry_sequences(
+    g: Graph, el: EdgeLetters
+) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int32]]:
+    """Per directed entry: pointer and length into a flat array of letters (-1: none).
+
+    The letters exclude the first (the tail's label, already read).
+    """
+    ptr = np.full(g.indices.shape[0], -1, np.int64)
+    length = np.zeros(g.indices.shape[0], np.int64)
+    flat: list[int] = []
+    if el.edges:
+        ids = np.fromiter(el.edges.keys(), np.int64)
+        entries = np.flatnonzero(np.isin(g.eid, ids))
+        for e in entries:
+            seq = el.edges[int(g.eid[e])]
+            if not g.forward[e]:
+                seq = seq[::-1]
+            ptr[e], length[e] = len(flat), len(seq) - 1
+            flat.extend(seq[1:])
+    return ptr, length, np.asarray(flat, np.int32)
+
+
+def step_entries(
+    g: Graph,
+    el: EdgeLetters,
+    dfa_table: NDArray[np.int16],
+    q: int,
+    seqs: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int32]],
+) -> NDArray[np.int64]:
+    """The DFA state after each directed entry, leaving from state ``q``."""
+    lv, lw = el.node[g.src], el.node[g.indices]
+    out = np.where(lv == lw, q, dfa_table[q, lw]).astype(np.int64)
+    ptr, length, flat = seqs
+    for e in np.flatnonzero(ptr >= 0):
+        s = q
+        for k in range(int(length[e])):
+            s = int(dfa_table[s, flat[ptr[e] + k]])
+        out[e] = s
+    return out
+
+
+def progress_clusters(
+    g: Graph,
+    el: EdgeLetters,
+    dfa: DFA,
+    live: NDArray[np.bool_],
+    seqs: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int32]],
+) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Per DFA state, clusters (centre lat/lon in radians, radius m) of the progress landmarks."""
+    ptr = [0]
+    lat: list[float] = []
+    lon: list[float] = []
+    rad: list[float] = []
+    for q in range(dfa.n_states):
+        if q in dfa.accepting or not live[q]:
+            ptr.append(len(lat))
+            continue
+        nxt = step_entries(g, el, dfa.table, q, seqs)
+        tails = np.unique(g.src[(nxt != q) & live[nxt]])
+        if tails.size:
+            c_lat, c_lon, c_rad = _clusters(g.lat[tails], g.lon[tails])
+            lat.extend(c_lat)
+            lon.extend(c_lon)
+            rad.extend(c_rad)
+        ptr.append(len(lat))
+    return (
+        np.asarray(ptr, np.int64),
+        np.asarray(lat, np.float64),
+        np.asarray(lon, np.float64),
+        np.asarray(rad, np.float64),
+    )
+
+
+def _clusters(
+    lat: NDArray[np.float64], lon: NDArray[np.float64]
+) -> tuple[list[float], list[float], list[float]]:
+    cell = np.radians(0.02)
+    while True:
+        key = np.stack([np.floor(lat / cell), np.floor(lon / cell)], axis=1)
+        _, inv = np.unique(key, axis=0, return_inverse=True)
+        inv = inv.ravel()
+        if inv.max() < 96:
+            break
+        cell *= 2
+    out_lat, out_lon, out_rad = [], [], []
+    for c in range(int(inv.max()) + 1):
+        sel = inv == c
+        clat, clon = float(lat[sel].mean()), float(lon[sel].mean())
+        r = float(_hav(clat, clon, lat[sel], lon[sel]).max())
+        out_lat.append(clat)
+        out_lon.append(clon)
+        out_rad.append(r * (1 + 1e-9) + 1e-6)
+    return out_lat, out_lon, out_rad
+
+
+def _hav(
+    lat1: float, lon1: float, lat2: NDArray[np.float64], lon2: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    a = (
+        np.sin((lat2 - lat1) / 2) ** 2
+        + np.cos(lat1) * np.cos(lat2) * np.sin((lon2 - lon1) / 2) ** 2
+    )
+    return np.asarray(2 * EARTH_RADIUS_M * np.arcsin(np.sqrt(np.clip(a, 0.0, 1.0))))
+
+
+@numba.njit(cache=True)
+def _h(w, q, accepting, cl_ptr, cl_lat, cl_lon, cl_rad, lat, lon):
+    if accepting[q] or cl_ptr[q] == cl_ptr[q + 1]:
+        return 0.0
+    best = np.inf
+    for c in range(cl_ptr[q], cl_ptr[q + 1]):
+        a = (
+            np.sin((cl_lat[c] - lat[w]) / 2) ** 2
+            + np.cos(lat[w]) * np.cos(cl_lat[c]) * np.sin((cl_lon[c] - lon[w]) / 2) ** 2
+        )
+        d = 2 * 6371008.8 * np.arcsin(np.sqrt(min(max(a, 0.0), 1.0))) - cl_rad[c]
+        if d < best:
+            best = d
+    return max(best, 0.0)
+
+
+@numba.njit(cache=True)
+def _astar(
+    indptr, indices, weight, letter, seq_ptr, seq_len, seq_flat, delta, live, accepting,
+    cl_ptr, cl_lat, cl_lon, cl_rad, lat, lon, src_node, src_q, src_cost,
+):  # fmt: skip
+    n = indptr.shape[0] - 1
+    nq = delta.shape[0]
+    g = np.full(n * nq, np.inf)
+    pred = np.full(n * nq, -1, np.int64)
+    closed = np.zeros(n * nq, np.bool_)
+    heap = [(0.0, np.int64(0))]
+    heap.pop()
+    for i in range(src_node.shape[0]):
+        s = src_node[i] * nq + src_q[i]
+        if src_cost[i] < g[s]:
+            g[s] = src_cost[i]
+            pred[s] = -2 - i
+            hh = _h(src_node[i], src_q[i], accepting, cl_ptr, cl_lat, cl_lon, cl_rad, lat, lon)
+            heapq.heappush(heap, (g[s] + hh, np.int64(s)))
+    expanded = 0
+    while len(heap) > 0:
+        _, s = heapq.heappop(heap)
+        if closed[s]:
+            continue
+        closed[s] = True
+        expanded += 1
+        v = s // nq
+        q = s % nq
+        if accepting[q]:
+            return s, g, pred, expanded
+        for e in range(indptr[v], indptr[v + 1]):
+            w = indices[e]
+            if seq_ptr[e] < 0:
+                lw = letter[w]
+                q2 = q if lw == letter[v] else delta[q, lw]
+            else:
+                q2 = q
+                for k in range(seq_len[e]):
+                    q2 = delta[q2, seq_flat[seq_ptr[e] + k]]
+            if not live[q2]:
+                continue
+            t = w * nq + q2
+            if closed[t]:
+                continue
+            ng = g[s] + weight[e]
+            if ng < g[t]:
+                g[t] = ng
+                pred[t] = s
+                hh = _h(w, q2, accepting, cl_ptr, cl_lat, cl_lon, cl_rad, lat, lon)
+                heapq.heappush(heap, (ng + hh, np.int64(t)))
+    return np.int64(-1), g, pred, expanded
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """Outcome of a product search.
+
+    Attributes
+    ----------
+    nodes : list of int
+        Landmark path (empty when no accepting state is reachable).
+    states : list of int
+        DFA state after each landmark.
+    source : int
+        Index of the start candidate the path leaves from.
+    cost_m : float
+        Graph cost including the start candidate's cost.
+    expanded : int
+        Product states expanded.
+    touched : int
+        Product states given a finite cost.
+    """
+
+    nodes: list[int]
+    states: list[int]
+    source: int
+    cost_m: float
+    expanded: int
+    touched: int
+
+
+def product_search(
+    level: Level,
+    dfa: DFA,
+    el: EdgeLetters,
+    live: NDArray[np.bool_],
+    src_node: NDArray[np.int64],
+    src_q: NDArray[np.int64],
+    src_cost: NDArray[np.float64],
+) -> SearchResult:
+    """Shortest path in the product from any start candidate to an accepting state.
+
+    Parameters
+    ----------
+    level : Level
+        The graph searched (the landmark level).
+    dfa : DFA
+        The automaton; letters are masks over ``dfa.props``.
+    el : EdgeLetters
+        Node letters and edge letter sequences over the same propositions.
+    live : ndarray of bool
+        DFA states that may be entered.
+    src_node, src_q, src_cost : ndarray
+        Start candidates: landmark, DFA state on arrival, cost to get there.
+    """
+    g = graph_of(level)
+    seqs = entry_sequences(g, el)
+    clusters = progress_clusters(g, el, dfa, live, seqs)
+    acc = np.zeros(dfa.n_states, np.bool_)
+    acc[list(dfa.accepting)] = True
+    goal, cost, pred, expanded = _astar(
+        g.indptr, g.indices, g.weight, el.node.astype(np.int64), seqs[0], seqs[1],
+        seqs[2].astype(np.int64), dfa.table.astype(np.int64), live.astype(np.bool_), acc,
+        *clusters, g.lat, g.lon, src_node.astype(np.int64), src_q.astype(np.int64),
+        src_cost.astype(np.float64),
+    )  # fmt: skip
+    touched = int(np.isfinite(cost).sum())
+    if goal < 0:
+        return SearchResult([], [], -1, float("inf"), int(expanded), touched)
+    nq = dfa.n_states
+    nodes, states = [], []
+    s = int(goal)
+    while s >= 0:
+        nodes.append(s // nq)
+        states.append(s % nq)
+        s = int(pred[s])
+    source = -2 - s
+    return SearchResult(
+        nodes[::-1], states[::-1], source, float(cost[goal]), int(expanded), touched
+    )
