@@ -2,24 +2,29 @@
 
 Layout (format version :data:`navchat.maps.FORMAT_VERSION`)::
 
-    manifest.json                  format_version, counts, source, centre,
-                                   radius, report, warnings, sha256 + size of
-                                   every other file
-    <level>.<array>.npy            numeric arrays (no pickle; the edge arrays
-                                   are memory-mapped on load)
-    <level>.parents.<level>.npy    H
-    <level>.geometry.wkb           WKB of every geometry, concatenated
-    <level>.geometry_offsets.npy   where each one starts
-    <level>.names.json, <level>.tags.json
+    manifest.json             format_version, per-level counts, source, centre,
+                              radius, report, warnings, sha256 + size of every
+                              other file
+    <array>.npy               one numeric array per kind (osm_type, osm_id, lat,
+                              lon, approximated, edges, edge_length_m), the
+                              levels concatenated in LEVEL_NAMES order; edges
+                              hold level-local indices
+    parents.npy               H, the (level, parent) arrays concatenated
+    geometry.wkb              WKB of every geometry, concatenated
+    geometry_offsets.npy      where each one starts
+    text.json                 names and tags per level
 
-Nothing in a bundle can execute code on load: arrays go through
-``numpy.load(allow_pickle=False)``, geometries through shapely's WKB reader,
-the rest through ``json``. Loading never re-reads the OSM file.
+Few files keep loading fast even for tiny maps (a bundle loads 20x or more
+faster than it builds). Arrays larger than :data:`MMAP_BYTES` are
+memory-mapped read-only. Nothing in a bundle can execute code on load:
+arrays go through ``numpy.load(allow_pickle=False)``, geometries through
+shapely's WKB reader, the rest through ``json``. Loading never re-reads OSM.
 """
 
 from __future__ import annotations
 
 import hashlib
+import io
 import itertools
 import json
 import os
@@ -35,11 +40,11 @@ from shapely.errors import GEOSException
 from navchat.errors import MapError
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap, Level
 
-__all__ = ["MANIFEST", "is_bundle", "load_bundle", "save_bundle", "sha256_file"]
+__all__ = ["MANIFEST", "MMAP_BYTES", "is_bundle", "load_bundle", "save_bundle", "sha256_file"]
 
 MANIFEST = "manifest.json"
 _ARRAYS = ("osm_type", "osm_id", "lat", "lon", "approximated", "edges", "edge_length_m")
-_MMAP = frozenset({"edges", "edge_length_m"})
+MMAP_BYTES = 16 << 20
 
 
 def sha256_file(path: str | os.PathLike[str], chunk: int = 1 << 20) -> str:
@@ -62,19 +67,23 @@ def _format_version() -> int:
     return FORMAT_VERSION
 
 
-def _write_level(d: Path, lv: Level) -> None:
-    for name in _ARRAYS:
-        np.save(d / f"{lv.name}.{name}.npy", np.ascontiguousarray(getattr(lv, name)))
-    for parent, arr in lv.parents.items():
-        np.save(d / f"{lv.name}.parents.{parent}.npy", np.asarray(arr, np.int32))
-    wkb = shapely.to_wkb(lv.geometry) if len(lv) else np.zeros(0, dtype=object)
+def _write_levels(d: Path, levels: dict[str, Level]) -> None:
+    lvs = [levels[name] for name in LEVEL_NAMES]
+    for a in _ARRAYS:
+        arr = np.concatenate([np.asarray(getattr(lv, a)) for lv in lvs])
+        np.save(d / f"{a}.npy", np.ascontiguousarray(arr))
+    # H, every (level, parent) pair in manifest order, in one array.
+    parents = [np.asarray(lv.parents[p], np.int32) for lv in lvs for p in sorted(lv.parents)]
+    np.save(d / "parents.npy", np.concatenate(parents) if parents else np.zeros(0, np.int32))
+    geoms = np.concatenate([lv.geometry for lv in lvs])
+    wkb = shapely.to_wkb(geoms) if geoms.size else np.zeros(0, dtype=object)
     lengths = np.fromiter((len(b) for b in wkb), np.int64, count=len(wkb))
-    np.save(d / f"{lv.name}.geometry_offsets.npy", np.concatenate([[0], np.cumsum(lengths)]))
-    with open(d / f"{lv.name}.geometry.wkb", "wb") as fh:
+    np.save(d / "geometry_offsets.npy", np.concatenate([[0], np.cumsum(lengths)]))
+    with open(d / "geometry.wkb", "wb") as fh:
         fh.write(b"".join(wkb))
-    for what, value in (("names", lv.names), ("tags", lv.tags)):
-        with open(d / f"{lv.name}.{what}.json", "w", encoding="utf-8") as fh:
-            json.dump(value, fh, ensure_ascii=False, separators=(",", ":"))
+    text = {lv.name: {"names": lv.names, "tags": lv.tags} for lv in lvs}
+    with open(d / "text.json", "w", encoding="utf-8") as fh:
+        json.dump(text, fh, ensure_ascii=False, separators=(",", ":"))
 
 
 def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
@@ -100,8 +109,7 @@ def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
         msg = f"cannot write the bundle to {out}: {err.strerror or err}"
         raise MapError(msg) from None
     try:
-        for lv in hmap.levels.values():
-            _write_level(tmp, lv)
+        _write_levels(tmp, hmap.levels)
         files = {
             p.name: {"sha256": sha256_file(p), "bytes": p.stat().st_size}
             for p in sorted(tmp.iterdir())
@@ -109,7 +117,8 @@ def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
         manifest = {
             "format": "nav-chat map bundle",
             "format_version": _format_version(),
-            "counts": {name: len(lv) for name, lv in hmap.levels.items()},
+            "counts": {name: len(hmap.levels[name]) for name in LEVEL_NAMES},
+            "edges": {name: int(hmap.levels[name].edges.shape[0]) for name in LEVEL_NAMES},
             "parents": {name: sorted(lv.parents) for name, lv in hmap.levels.items()},
             "center": list(hmap.center),
             "radius_km": hmap.radius_km,
@@ -166,53 +175,90 @@ def _read_manifest(d: Path) -> dict[str, Any]:
     return manifest
 
 
-def _verify(d: Path, files: dict[str, Any]) -> None:
-    for name, meta in files.items():
-        p = d / name
-        if "/" in name or "\\" in name or name.startswith("."):
-            msg = f"map bundle {d} lists a file outside the bundle: {name!r}; rebuild it"
+class _Reader:
+    """Reads each bundle file once, checking its size and sha256 on the way."""
+
+    def __init__(self, d: Path, files: dict[str, Any], verify: bool) -> None:
+        self.d, self.files, self.verify = d, files, verify
+
+    def _path(self, name: str) -> Path:
+        meta = self.files.get(name)
+        p = self.d / name
+        if meta is None or not p.is_file() or p.stat().st_size != int(meta["bytes"]):
+            msg = f"map bundle {self.d} is damaged: {name} is missing or the wrong size; rebuild it"
             raise MapError(msg)
-        if not p.is_file() or p.stat().st_size != int(meta["bytes"]):
-            msg = f"map bundle {d} is damaged: {name} is missing or has the wrong size; rebuild it"
-            raise MapError(msg)
-        if sha256_file(p) != meta["sha256"]:
-            msg = f"map bundle {d} is damaged: checksum mismatch in {name}; rebuild it"
+        return p
+
+    def _check(self, name: str, digest: str) -> None:
+        if self.verify and digest != self.files[name]["sha256"]:
+            msg = f"map bundle {self.d} is damaged: checksum mismatch in {name}; rebuild it"
             raise MapError(msg)
 
+    def read(self, name: str) -> bytes:
+        data = self._path(name).read_bytes()
+        self._check(name, hashlib.sha256(data).hexdigest() if self.verify else "")
+        return data
 
-def _load_level(d: Path, name: str, parents: list[str]) -> Level:
-    arrays = {
-        a: np.load(d / f"{name}.{a}.npy", allow_pickle=False, mmap_mode="r" if a in _MMAP else None)
-        for a in _ARRAYS
-    }
-    offsets = np.load(d / f"{name}.geometry_offsets.npy", allow_pickle=False)
-    blob = (d / f"{name}.geometry.wkb").read_bytes()
-    n = int(arrays["lat"].shape[0])
-    if offsets.shape != (n + 1,) or int(offsets[-1]) != len(blob):
-        msg = f"map bundle {d} is damaged: {name} geometry index does not match; rebuild it"
+    def array(self, name: str) -> np.ndarray[Any, Any]:
+        p = self._path(name)
+        if p.stat().st_size > MMAP_BYTES:
+            self._check(name, sha256_file(p) if self.verify else "")
+            return np.load(p, allow_pickle=False, mmap_mode="r")
+        return np.load(io.BytesIO(self.read(name)), allow_pickle=False)
+
+    def check_all(self) -> None:
+        for name in self.files:
+            if "/" in name or "\\" in name or name.startswith("."):
+                msg = f"map bundle {self.d} lists a file outside the bundle: {name!r}; rebuild it"
+                raise MapError(msg)
+            self._path(name)
+
+
+def _load_levels(r: _Reader, manifest: dict[str, Any]) -> dict[str, Level]:
+    d = r.d
+    counts = [int(manifest["counts"][name]) for name in LEVEL_NAMES]
+    n_edges = [int(manifest["edges"][name]) for name in LEVEL_NAMES]
+    arrays = {a: r.array(f"{a}.npy") for a in _ARRAYS}
+    offsets = r.array("geometry_offsets.npy")
+    blob = r.read("geometry.wkb")
+    total = sum(counts)
+    if offsets.shape != (total + 1,) or int(offsets[-1]) != len(blob):
+        msg = f"map bundle {d} is damaged: the geometry index does not match; rebuild it"
         raise MapError(msg)
-    chunks = np.empty(n, dtype=object)
+    chunks = np.empty(total, dtype=object)
     chunks[:] = [blob[a:b] for a, b in itertools.pairwise(offsets.tolist())]
-    geometry = np.asarray(shapely.from_wkb(chunks), dtype=object) if n else chunks
-    with open(d / f"{name}.names.json", encoding="utf-8") as fh:
-        names = json.load(fh)
-    with open(d / f"{name}.tags.json", encoding="utf-8") as fh:
-        tags = json.load(fh)
-    if (
-        len(names) != n
-        or len(tags) != n
-        or any(a.shape[0] != n for k, a in arrays.items() if k not in _MMAP)
-    ):
-        msg = f"map bundle {d} is damaged: {name} arrays differ in length; rebuild it"
-        raise MapError(msg)
-    return Level(
-        name=name,
-        names=names,
-        tags=tags,
-        geometry=geometry,
-        parents={p: np.load(d / f"{name}.parents.{p}.npy", allow_pickle=False) for p in parents},
-        **arrays,
-    )
+    geometry = np.asarray(shapely.from_wkb(chunks), dtype=object) if total else chunks
+    text = json.loads(r.read("text.json"))
+    parents_all = r.array("parents.npy")
+    for a, arr in arrays.items():
+        want = sum(n_edges) if a.startswith("edge") else total
+        if arr.shape[0] != want:
+            msg = f"map bundle {d} is damaged: {a}.npy has the wrong length; rebuild it"
+            raise MapError(msg)
+    levels: dict[str, Level] = {}
+    start = estart = pstart = 0
+    for name, n, e in zip(LEVEL_NAMES, counts, n_edges, strict=True):
+        node = slice(start, start + n)
+        edge = slice(estart, estart + e)
+        names, tags = text[name]["names"], text[name]["tags"]
+        parents = {}
+        for parent in manifest["parents"][name]:
+            parents[parent] = parents_all[pstart : pstart + n]
+            pstart += n
+        if len(names) != n or len(tags) != n:
+            raise ValueError(f"text.json has the wrong number of {name} entries")
+        levels[name] = Level(
+            name=name,
+            names=names,
+            tags=tags,
+            geometry=geometry[node],
+            parents=parents,
+            **{a: arrays[a][edge if a.startswith("edge") else node] for a in _ARRAYS},
+        )
+        start, estart = start + n, estart + e
+    if pstart != parents_all.shape[0]:
+        raise ValueError("parents.npy has the wrong length")
+    return levels
 
 
 def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> HierarchicalMap:
@@ -233,13 +279,10 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
     """
     d = Path(path)
     manifest = _read_manifest(d)
-    if verify:
-        _verify(d, manifest["files"])
+    reader = _Reader(d, manifest["files"], verify)
+    reader.check_all()
     try:
-        levels = {
-            name: _load_level(d, name, list(manifest.get("parents", {}).get(name, [])))
-            for name in LEVEL_NAMES
-        }
+        levels = _load_levels(reader, manifest)
     except MapError:
         raise
     except (OSError, ValueError, KeyError, TypeError, GEOSException) as err:
