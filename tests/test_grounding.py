@@ -1,27 +1,15 @@
 """Grounding referring expressions on a real map (Liechtenstein, OSM 2015)."""
 
-from pathlib import Path
-
 import pytest
 
 from navchat.errors import BadInputError, UnknownPlaceError
 from navchat.grounding.resolver import Resolver
-from navchat.maps.build import build_map
-from navchat.maps.osm import read_features
-
-_NAME = "liechtenstein-2015-07-27.osm.pbf"
-_CANDIDATES = [
-    Path(__file__).parents[1] / "navchat" / "data" / "osm" / _NAME,
-    Path(__file__).parents[2] / "shared" / "data" / "osm" / _NAME,
-]
+from navchat.maps.hmap import HierarchicalMap
 
 
 @pytest.fixture(scope="module")
-def resolver() -> Resolver:
-    path = next((p for p in _CANDIDATES if p.exists()), None)
-    if path is None:
-        pytest.skip("the Liechtenstein extract is not available")
-    return Resolver(build_map(read_features(path, progress=False)))
+def resolver(liechtenstein: HierarchicalMap) -> Resolver:
+    return Resolver(liechtenstein)
 
 
 def test_exact_town_name_grounds_to_the_city(resolver: Resolver) -> None:
