@@ -202,7 +202,7 @@ def build_map(
     features : sequence of MapFeature
         What :func:`navchat.maps.osm.read_osm` (or a test) produced.
     center : (lat, lon), optional
-        The map's centre; defaults to the middle of the features' bounding box.
+        The map's centre; defaults to the median of the features' points.
     radius_km : float, optional
         Keep only locations within this distance of ``center`` (see module
         docstring for cities).
@@ -234,9 +234,10 @@ def build_map(
         # A canonical order (type, id) so the map does not depend on reader order.
         by_level[name].sort(key=lambda f: (OSM_TYPES.index(f.osm_type), f.osm_id))
     if center is None:
+        # The median, not the bbox middle: a few far-off centroids would drag it away.
         lat = np.asarray([f.lat for f in features]) if features else np.zeros(1)
         lon = np.asarray([f.lon for f in features]) if features else np.zeros(1)
-        center = (float((lat.min() + lat.max()) / 2), float((lon.min() + lon.max()) / 2))
+        center = (float(np.median(lat)), float(np.median(lon)))
     center = (float(center[0]), float(center[1]))
     proj = LocalProjection(*center)
     by_level["neighbourhood"] = _neighbourhood_cells(
