@@ -15,6 +15,7 @@ __all__ = [
     "UnknownPlaceError",
     "UnreachableError",
     "UnsatisfiableError",
+    "exit_code_of",
 ]
 
 
@@ -83,3 +84,28 @@ class InternalError(NavChatError):
 
     code = "internal_error"
     exit_code = 3
+
+
+_BY_CODE: dict[str, type[NavChatError]] = {
+    cls.code: cls
+    for cls in (
+        BadInputError,
+        BadFormulaError,
+        UnknownPlaceError,
+        MapError,
+        UnsatisfiableError,
+        UnreachableError,
+        InternalError,
+    )
+}
+
+
+def exit_code_of(code: str) -> int:
+    """The CLI exit code for an error record's ``code``.
+
+    Examples
+    --------
+    >>> exit_code_of("unreachable"), exit_code_of("unknown_place"), exit_code_of("???")
+    (1, 2, 3)
+    """
+    return _BY_CODE.get(code, InternalError).exit_code
