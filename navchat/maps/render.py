@@ -167,8 +167,14 @@ def render_map(hmap: HierarchicalMap, out: str | os.PathLike[str], *, dpi: int =
 
     # 4. The merged hierarchy: three planes and the H links between them.
     z = {"landmark": 0.0, "neighbourhood": 1.0, "city": 2.0}
+    rng = np.random.default_rng(0)
+    # Over the whole map a random sample of landmarks shows H better than the centre view.
+    mask3d = mask.copy()
+    if len(lm) > _MAX_LANDMARKS_VIEW:
+        mask3d[:] = False
+        mask3d[rng.choice(len(lm), _MAX_LANDMARKS_VIEW, replace=False)] = True
     for lv in (lm, nb, ct):
-        sel = mask if lv is lm else np.ones(len(lv), bool)
+        sel = mask3d if lv is lm else np.ones(len(lv), bool)
         if sel.any():
             ax3d.scatter(
                 lv.lon[sel],
@@ -183,12 +189,11 @@ def render_map(hmap: HierarchicalMap, out: str | os.PathLike[str], *, dpi: int =
         if len(seg2):
             seg3 = np.concatenate([seg2, np.full((*seg2.shape[:2], 1), z[lv.name])], axis=2)
             ax3d.add_collection3d(Line3DCollection(list(seg3), colors="0.7", linewidths=0.3))
-    rng = np.random.default_rng(0)
     for child, parent in ((lm, "neighbourhood"), (lm, "city"), (nb, "city")):
         par = child.parents.get(parent)
         if par is None:
             continue
-        idx = np.flatnonzero((par >= 0) & (mask if child is lm else True))
+        idx = np.flatnonzero((par >= 0) & (mask3d if child is lm else True))
         if idx.size > _MAX_LINKS:
             idx = np.sort(rng.choice(idx, _MAX_LINKS, replace=False))
         up = hmap.levels[parent]
