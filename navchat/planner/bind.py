@@ -49,6 +49,10 @@ def _index(hmap: HierarchicalMap) -> dict[str, list[tuple[int, int]]]:
     return _INDEX[hmap]
 
 
+def _display(hmap: HierarchicalMap, hit: tuple[int, int]) -> str:
+    return hmap.levels[LEVEL_NAMES[hit[0]]].names[hit[1]]
+
+
 def resolve(hmap: HierarchicalMap, text: str) -> list[Feature]:
     """The features a name or ``osm:TYPE/ID`` reference stands for.
 
@@ -73,7 +77,8 @@ def resolve(hmap: HierarchicalMap, text: str) -> list[Feature]:
     index = _index(hmap)
     if not key or key not in index:
         close = difflib.get_close_matches(key, index.keys(), n=3, cutoff=0.75)
-        hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+        shown = [_display(hmap, index[c][0]) for c in close]
+        hint = f"; did you mean {', '.join(repr(c) for c in shown)}?" if close else ""
         msg = f"no place called {text.strip()!r} on this map{hint}"
         raise UnknownPlaceError(msg)
     matches = index[key]

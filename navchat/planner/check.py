@@ -128,12 +128,14 @@ def check_route(
         a, b = lonlat[i], lonlat[i + 1]
         seg_m = float(haversine_m(pts[i, 0], pts[i, 1], pts[i + 1, 0], pts[i + 1, 1]))
         length += seg_m
-        ts = set(np.linspace(0.0, 1.0, max(2, int(np.ceil(seg_m / step_m)) + 1)).tolist())
-        for group in areas.values():
-            for area in group:
-                ts.update(_cuts(area, a, b, accept_m))
-        grid = np.asarray(sorted(ts))
-        grid = np.unique(np.concatenate([grid, 0.5 * (grid[1:] + grid[:-1])]))
+        uniform = np.linspace(0.0, 1.0, max(2, int(np.ceil(seg_m / step_m)) + 1))
+        cuts = {
+            t for group in areas.values() for area in group for t in _cuts(area, a, b, accept_m)
+        }
+        # Sample between boundary crossings, not on them: a point exactly on a shared
+        # boundary belongs to both sides and is not a place the robot stays.
+        every = np.unique(np.concatenate([uniform, np.fromiter(cuts, float, len(cuts))]))
+        grid = np.unique(np.concatenate([uniform, 0.5 * (every[1:] + every[:-1])]))
         grid = grid[grid > 0.0]
         samples.append(a + grid[:, None] * (b - a))
     xy = np.concatenate(samples)

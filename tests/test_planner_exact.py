@@ -1,0 +1,196 @@
+"""The exact planner: verified plans, shortest among brute-force routes, records."""
+
+from __future__ import annotations
+
+import itertools
+import json
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from planner_toy import toy_map, unit
+
+from navchat.cli import main
+from navchat.errors import UnreachableError
+from navchat.maps.hmap import haversine_m
+from navchat.nl.ltl import parse, propositions
+from navchat.planner.check import Area, check_route
+from navchat.planner.core import plan_ltl
+
+TEMPLATES = [
+    "F(a)",
+    "F(a) & G(!b)",
+    "F(b & F(a))",
+    "!b U a",
+    "F(b & F(a)) & G(!c)",
+    "(!c U b) & F(b & F(a))",
+    "(!c U b) & F(b & F(a)) & G(!d)",
+]
+TOWNS = ["Westville", "Middleton", "Eastham", "Northby", "Lookout"]
+CITIES = (
+    ("Westville", (0.0, 0.0, 0.45, 1.0)),
+    ("Middleton", (0.45, 0.3, 0.6, 0.7)),
+    ("Eastham", (0.6, 0.0, 1.0, 1.0)),
+    ("Northby", (0.2, 0.75, 0.8, 0.95)),
+)
+POINTS = (("Lookout", 0.5, 0.15),)
+
+
+def _areas(hmap, plan):  # type: ignore[no-untyped-def]
+    out = {}
+    for p, info in plan.propositions.items():
+        out[p] = []
+        for f in info["features"]:
+            lv = hmap.levels[f["level"]]
+            i = int(np.flatnonzero(lv.osm_id == f["osm_id"])[0])
+            out[p].append(Area(lv.geometry[i], f["lat"], f["lon"]))
+    return out
+
+
+def test_avoids_a_town_on_the_straight_line() -> None:
+    m = toy_map(80, seed=1, cities=CITIES)
+    start = unit(0.2, 0.5)
+    free = plan_ltl(m, "F(a)", {"a": "Eastham"}, start=start)
+    avoid = plan_ltl(m, "F(a) & G(!b)", {"a": "Eastham", "b": "Middleton"}, start=start)
+    assert "b" in {s for t in free.trace for s in t} or free.length_m <= avoid.length_m
+    assert all("b" not in t for t in avoid.trace)
+    assert avoid.length_m >= free.length_m
+    areas = _areas(m, avoid)
+    pts = [(w.lat, w.lon) for w in avoid.waypoints]
+    assert check_route(parse("G(!b)"), {"b": areas["b"]}, start, pts, step_m=5).ok
+
+
+def test_record_and_geojson(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["plan-ltl", "F(b & F(a)) & G(!c)", "--map", "liechtenstein",
+                 "--bind", "a=Vaduz", "--bind", "b=Schaan", "--bind", "c=Triesen",
+                 "--start", "47.2384,9.5581", "--json"]) == 0  # fmt: skip
+    rec = json.loads(capsys.readouterr().out)
+    assert list(rec) == [
+        "status", "utterance", "lifted", "propositions", "start", "waypoints", "length_m",
+        "accept_radius_m", "planner", "stats", "timing_s", "explanation",
+    ]  # fmt: skip
+    assert rec["status"] == "ok" and rec["lifted"] == "F(b & F(a)) & G(!c)"
+    assert rec["propositions"]["a"]["features"][0]["name"] == "Vaduz"
+    assert rec["waypoints"][-1]["labels"] == ["a"]
+    assert set(rec["waypoints"][0]) == {
+        "lat",
+        "lon",
+        "name",
+        "osm_type",
+        "osm_id",
+        "level",
+        "labels",
+    }
+    assert "Schaan (city; b)" in rec["explanation"] and "Vaduz (city; a)" in rec["explanation"]
+    pts = [(rec["start"]["lat"], rec["start"]["lon"])] + [
+        (w["lat"], w["lon"]) for w in rec["waypoints"]
+    ]
+    length = sum(float(haversine_m(*a, *b)) for a, b in itertools.pairwise(pts))
+    assert abs(length - rec["length_m"]) < 1.0
+
+
+def test_osm_reference_binding_and_start_already_done() -> None:
+    m = toy_map(40, seed=3, cities=CITIES)
+    by_ref = plan_ltl(m, "F(a)", {"a": "osm:relation/9002"}, start=unit(0.1, 0.5))
+    by_name = plan_ltl(m, "F(a)", {"a": "eastham"}, start=unit(0.1, 0.5))
+    assert by_ref.waypoints == by_name.waypoints
+    here = plan_ltl(m, "F(a)", {"a": "Eastham"}, start=unit(0.8, 0.5))
+    assert here.waypoints == () and here.length_m == 0.0
+
+
+def _brute_force(hmap, formula, areas, start, accept_m):  # type: ignore[no-untyped-def]
+    """Shortest start → simple landmark path that the checker accepts."""
+    lm = hmap.landmarks
+    n = len(lm)
+    adj: list[list[int]] = [[] for _ in range(n)]
+    for i, j in lm.edges:
+        adj[int(i)].append(int(j))
+        adj[int(j)].append(int(i))
+    f = parse(formula)
+    best = np.inf
+    pts = [(float(lm.lat[i]), float(lm.lon[i])) for i in range(n)]
+
+    def dfs(path: list[int], length: float) -> None:
+        nonlocal best
+        if length >= best:
+            return
+        if check_route(f, areas, start, [pts[v] for v in path], accept_m=accept_m, step_m=200).ok:
+            best = length
+            return
+        for w in adj[path[-1]]:
+            if w not in path:
+                dfs([*path, w], length + float(haversine_m(*pts[path[-1]], *pts[w])))
+
+    for v in range(n):
+        dfs([v], float(haversine_m(*start, *pts[v])))
+    return best
+
+
+FOUND: list[bool] = []
+
+_fast = settings(
+    max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True
+)
+
+
+@_fast
+@given(
+    seed=st.integers(0, 10_000),
+    template=st.sampled_from(TEMPLATES),
+    towns=st.permutations(TOWNS),
+    sx=st.floats(0.02, 0.98),
+    sy=st.floats(0.02, 0.98),
+)
+def test_exact_never_longer_than_brute_force(
+    seed: int, template: str, towns: list[str], sx: float, sy: float
+) -> None:
+    m = toy_map(7, seed=seed, cities=CITIES, points=POINTS)
+    binds = dict(zip("abcd", towns, strict=False))
+    start = unit(sx, sy)
+    try:
+        plan = plan_ltl(m, template, binds, start=start, accept_m=400)
+    except UnreachableError:
+        plan = None
+    used = propositions(parse(template))
+    areas: dict[str, list[Area]] = {p: [] for p in used}
+    for p in used:
+        for level in ("city", "landmark"):
+            lv = m.levels[level]
+            for i in np.flatnonzero(np.asarray(lv.names) == binds[p]):
+                areas[p].append(Area(lv.geometry[i], float(lv.lat[i]), float(lv.lon[i])))
+    best = _brute_force(m, template, areas, start, 400)
+    FOUND.append(best < np.inf)
+    if plan is None:
+        assert best == np.inf
+    else:
+        assert plan.length_m <= best + 1e-6
+
+
+@settings(max_examples=25, deadline=None, derandomize=True)
+@given(
+    seed=st.integers(0, 10_000),
+    template=st.sampled_from(TEMPLATES),
+    towns=st.permutations(TOWNS),
+    sx=st.floats(0.02, 0.98),
+    sy=st.floats(0.02, 0.98),
+)
+def test_every_plan_passes_a_finer_check(
+    seed: int, template: str, towns: list[str], sx: float, sy: float
+) -> None:
+    m = toy_map(60, seed=seed, cities=CITIES, points=POINTS)
+    binds = dict(zip("abcd", towns, strict=False))
+    start = unit(sx, sy)
+    try:
+        plan = plan_ltl(m, template, binds, start=start, accept_m=300)
+    except UnreachableError:
+        return
+    pts = [(w.lat, w.lon) for w in plan.waypoints]
+    res = check_route(parse(template), _areas(m, plan), start, pts, accept_m=300, step_m=2)
+    assert res.ok
+
+
+def test_brute_force_found_plans() -> None:
+    # the comparison above must not pass vacuously (every case unreachable)
+    if FOUND:
+        assert sum(FOUND) >= len(FOUND) // 3
