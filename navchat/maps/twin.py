@@ -39,8 +39,10 @@ from navchat.errors import BadInputError, MapError
 from navchat.maps.twin_names import CATEGORIES, Category, Place, neighbourhood_name, street_name
 from navchat.maps.twin_places import TWIN_CENTER, Town, TwinWorld, twin_world
 
-__all__ = ["TWIN_CENTER", "TWIN_RADII", "TwinPlan", "plan_twin", "write_twin_pbf"]
+__all__ = ["TWIN_CENTER", "TWIN_RADII", "TWIN_VERSION", "TwinPlan", "plan_twin", "write_twin_pbf"]
 
+#: Bumped whenever the generated file changes, so cached twins are rebuilt.
+TWIN_VERSION = 1
 #: The built-in twins and their radii in km.
 TWIN_RADII: dict[str, float] = {"providence-30km": 30.0, "providence-80km": 80.0}
 
