@@ -120,14 +120,16 @@ def progress_clusters(
     dfa: DFA,
     live: NDArray[np.bool_],
     seqs: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int32]],
+    accepting: frozenset[int] | None = None,
 ) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Per DFA state, clusters (centre lat/lon in radians, radius m) of the progress landmarks."""
+    goal = dfa.accepting if accepting is None else accepting
     ptr = [0]
     lat: list[float] = []
     lon: list[float] = []
     rad: list[float] = []
     for q in range(dfa.n_states):
-        if q in dfa.accepting or not live[q]:
+        if q in goal or not live[q]:
             ptr.append(len(lat))
             continue
         nxt = step_entries(g, el, dfa.table, q, seqs)
@@ -197,7 +199,7 @@ def _h(w, q, accepting, cl_ptr, cl_lat, cl_lon, cl_rad, lat, lon):
 @numba.njit(cache=True)
 def _astar(
     indptr, indices, weight, letter, seq_ptr, seq_len, seq_flat, delta, live, accepting,
-    cl_ptr, cl_lat, cl_lon, cl_rad, lat, lon, src_node, src_q, src_cost,
+    cl_ptr, cl_lat, cl_lon, cl_rad, lat, lon, src_node, src_q, src_cost, node_ok,
 ):  # fmt: skip
     n = indptr.shape[0] - 1
     nq = delta.shape[0]
@@ -226,6 +228,8 @@ def _astar(
             return s, g, pred, expanded
         for e in range(indptr[v], indptr[v + 1]):
             w = indices[e]
+            if not node_ok[w]:
+                continue
             if seq_ptr[e] < 0:
                 lw = letter[w]
                 q2 = q if lw == letter[v] else delta[q, lw]
@@ -283,6 +287,9 @@ def product_search(
     src_node: NDArray[np.int64],
     src_q: NDArray[np.int64],
     src_cost: NDArray[np.float64],
+    *,
+    accepting: frozenset[int] | None = None,
+    node_ok: NDArray[np.bool_] | None = None,
 ) -> SearchResult:
     """Shortest path in the product from any start candidate to an accepting state.
 
@@ -298,17 +305,23 @@ def product_search(
         DFA states that may be entered.
     src_node, src_q, src_cost : ndarray
         Start candidates: landmark, DFA state on arrival, cost to get there.
+    accepting : frozenset of int, optional
+        Goal states instead of the DFA's accepting states (one subtask).
+    node_ok : ndarray of bool, optional
+        Landmarks that may be entered (a projection); all when omitted.
     """
     g = graph_of(level)
     seqs = entry_sequences(g, el)
-    clusters = progress_clusters(g, el, dfa, live, seqs)
+    clusters = progress_clusters(g, el, dfa, live, seqs, accepting)
     acc = np.zeros(dfa.n_states, np.bool_)
-    acc[list(dfa.accepting)] = True
+    acc[list(dfa.accepting if accepting is None else accepting)] = True
+    if node_ok is None:
+        node_ok = np.ones(len(level), np.bool_)
     goal, cost, pred, expanded = _astar(
         g.indptr, g.indices, g.weight, el.node.astype(np.int64), seqs[0], seqs[1],
         seqs[2].astype(np.int64), dfa.table.astype(np.int64), live.astype(np.bool_), acc,
         *clusters, g.lat, g.lon, src_node.astype(np.int64), src_q.astype(np.int64),
-        src_cost.astype(np.float64),
+        src_cost.astype(np.float64), node_ok.astype(np.bool_),
     )  # fmt: skip
     touched = int(np.isfinite(cost).sum())
     if goal < 0:

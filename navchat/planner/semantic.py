@@ -1,0 +1,155 @@
+"""Semantic filtering (paper section III-D, Algorithm 1) and the A* it uses.
+
+For a subtask, every salient location ``υ`` of every proposition ``α`` of its
+stay and goal conditions gets a shortest path from the current location
+``v0`` (``ω_to``) and, when other salient locations exist, one that avoids
+them (``ω_avoid``). The filtered graph ``ζ`` is the union of those paths'
+vertices and edges; the AL-MDP of the subtask is solved on it alone.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+from collections.abc import Sequence
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["astar", "filtered_entries"]
+
+
+@numba.njit(cache=True)
+def _astar(indptr, indices, weight, entry_ok, node_ok, source, target, lat, lon, c_lat, c_lon, rad):
+    # A* to the nearest target. Heuristic: great-circle distance to the centre of the
+    # targets minus the radius that holds them all (admissible and consistent).
+    n = indptr.shape[0] - 1
+    dist = np.full(n, np.inf)
+    pred = np.full(n, -1, np.int64)
+    closed = np.zeros(n, np.bool_)
+    dist[source] = 0.0
+    heap = [(0.0, np.int64(source))]
+    expanded = 0
+    while len(heap) > 0:
+        _, v = heapq.heappop(heap)
+        if closed[v]:
+            continue
+        closed[v] = True
+        expanded += 1
+        if target[v]:
+            return v, pred, expanded
+        for e in range(indptr[v], indptr[v + 1]):
+            w = indices[e]
+            if not entry_ok[e] or not node_ok[w] or closed[w]:
+                continue
+            nd = dist[v] + weight[e]
+            if nd < dist[w]:
+                dist[w] = nd
+                pred[w] = v
+                a = (
+                    np.sin((c_lat - lat[w]) / 2) ** 2
+                    + np.cos(lat[w]) * np.cos(c_lat) * np.sin((c_lon - lon[w]) / 2) ** 2
+                )
+                h = 2 * 6371008.8 * np.arcsin(np.sqrt(min(max(a, 0.0), 1.0))) - rad
+                heapq.heappush(heap, (nd + max(h, 0.0), np.int64(w)))
+    return np.int64(-1), pred, expanded
+
+
+def astar(
+    indptr: NDArray[np.int64],
+    indices: NDArray[np.int64],
+    weight: NDArray[np.float64],
+    lat: NDArray[np.float64],
+    lon: NDArray[np.float64],
+    source: int,
+    target: NDArray[np.bool_],
+    *,
+    entry_ok: NDArray[np.bool_] | None = None,
+    node_ok: NDArray[np.bool_] | None = None,
+) -> tuple[list[int], int]:
+    """Shortest path from ``source`` to the nearest ``target`` location.
+
+    ``lat``/``lon`` are in radians. Returns the path (empty when none) and the
+    number of expansions.
+    """
+    n = indptr.shape[0] - 1
+    entry_ok = np.ones(indices.shape[0], np.bool_) if entry_ok is None else entry_ok
+    node_ok = np.ones(n, np.bool_) if node_ok is None else node_ok
+    tgt = np.flatnonzero(target)
+    if tgt.size == 0:
+        return [], 0
+    c_lat, c_lon = float(lat[tgt].mean()), float(lon[tgt].mean())
+    a = (
+        np.sin((lat[tgt] - c_lat) / 2) ** 2
+        + np.cos(c_lat) * np.cos(lat[tgt]) * np.sin((lon[tgt] - c_lon) / 2) ** 2
+    )
+    radius = float((2 * 6371008.8 * np.arcsin(np.sqrt(np.clip(a, 0, 1)))).max()) * (1 + 1e-9) + 1e-6
+    goal, pred, expanded = _astar(
+        indptr, indices, weight, entry_ok, node_ok, np.int64(source), target, lat, lon,
+        c_lat, c_lon, radius,
+    )  # fmt: skip
+    if goal < 0:
+        return [], int(expanded)
+    path = [int(goal)]
+    while pred[path[-1]] >= 0:
+        path.append(int(pred[path[-1]]))
+    return path[::-1], int(expanded)
+
+
+def filtered_entries(
+    indptr: NDArray[np.int64],
+    indices: NDArray[np.int64],
+    weight: NDArray[np.float64],
+    lat: NDArray[np.float64],
+    lon: NDArray[np.float64],
+    source: int,
+    salient: Sequence[tuple[int, NDArray[np.bool_]]],
+    entry_ok: NDArray[np.bool_],
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_], int]:
+    """Algorithm 1: the filtered graph ζ as entry and node masks.
+
+    Parameters
+    ----------
+    salient : sequence of (proposition bit, location mask)
+        One item per salient feature ``υ`` with the locations it covers.
+    entry_ok : ndarray of bool
+        Entries that may be used at all (edges not crossing ... are all fine:
+        the AL-MDP's rewards judge them; this only excludes nothing by default).
+
+    Returns
+    -------
+    entries, nodes : ndarray of bool
+        The edges (both directions) and vertices of ζ.
+    expanded : int
+        A* expansions spent.
+    """
+    n = indptr.shape[0] - 1
+    nodes = np.zeros(n, np.bool_)
+    nodes[source] = True
+    pairs: set[tuple[int, int]] = set()
+    expanded = 0
+    for bit, mask in salient:
+        others = np.zeros(n, np.bool_)
+        for b2, m2 in salient:
+            if b2 != bit:
+                others |= m2
+        paths = []
+        p, x = astar(indptr, indices, weight, lat, lon, source, mask, entry_ok=entry_ok)
+        paths.append(p)
+        expanded += x
+        if others.any():
+            ok = ~others | mask
+            p, x = astar(
+                indptr, indices, weight, lat, lon, source, mask, entry_ok=entry_ok, node_ok=ok
+            )
+            paths.append(p)
+            expanded += x
+        for path in paths:
+            nodes[path] = True
+            pairs.update(itertools.pairwise(path))
+    src = np.repeat(np.arange(n), np.diff(indptr))
+    keys = src * n + indices
+    want = np.fromiter((min(a, b) * n + max(a, b) for a, b in pairs), np.int64, len(pairs))
+    want = np.concatenate([want, (want % n) * n + want // n])
+    return np.isin(keys, want), nodes, expanded
