@@ -105,6 +105,7 @@ def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent))
+        tmp.chmod(0o755)  # mkdtemp makes it private; a bundle is an ordinary directory
     except OSError as err:
         msg = f"cannot write the bundle to {out}: {err.strerror or err}"
         raise MapError(msg) from None
