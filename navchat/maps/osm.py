@@ -90,7 +90,8 @@ def check_osm_path(path: str | os.PathLike[str]) -> Path:
 
 
 def _keep_tags(tags: Any) -> dict[str, str]:
-    return {t.k: t.v for t in tags if not t.k.startswith(_DROP_PREFIXES)}
+    # name:en is kept: English commands often use the English name of a foreign place.
+    return {t.k: t.v for t in tags if t.k == "name:en" or not t.k.startswith(_DROP_PREFIXES)}
 
 
 def _level_of(tags: Any, osm_type: str) -> str | None:

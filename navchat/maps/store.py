@@ -196,7 +196,7 @@ def _twin(name: str, progress: bool) -> HierarchicalMap:
     version = getattr(twin, "TWIN_VERSION", 1)
     d = cache_dir() / "twins" / f"{name}-v{version}"
     pbf = d / f"{name}.osm.pbf"
-    bundle = d / "bundle"
+    bundle = d / f"bundle-b{BUILD_VERSION}"
     cached = _load_cached(bundle)
     if cached is not None and Path(cached.source.get("path", "")) == pbf.resolve():
         return cached
@@ -288,7 +288,7 @@ def build_bundle(
     if not path.exists() and key in TWIN_MAPS and center is None and radius_km is None:
         hmap = _twin(key, progress)
         elapsed = time.perf_counter() - t0
-        twin_bundle = Path(hmap.source["path"]).parent / "bundle"
+        twin_bundle = Path(hmap.source["path"]).parent / f"bundle-b{BUILD_VERSION}"
         if out_dir is None:
             return twin_bundle, hmap, elapsed
         save_bundle(hmap, out_dir)
