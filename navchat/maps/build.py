@@ -115,7 +115,8 @@ def contained_in(
 def _level(name: str, feats: Sequence[MapFeature]) -> Level:
     n = len(feats)
     geometry = np.empty(n, dtype=object)
-    geometry[:] = [f.geometry for f in feats]
+    # A feature made without a geometry (tests, other readers) stands at its point.
+    geometry[:] = [shapely.Point(f.lon, f.lat) if f.geometry is None else f.geometry for f in feats]
     return Level(
         name=name,
         osm_type=np.asarray([OSM_TYPES.index(f.osm_type) for f in feats], np.uint8),
@@ -135,7 +136,7 @@ def _neighbourhood_cells(
     nb: list[MapFeature], cities: list[MapFeature], proj: LocalProjection
 ) -> list[MapFeature]:
     """Give point neighbourhoods a polygon: Voronoi cell ∩ max-radius disc ∩ their city."""
-    is_point = [shapely.get_type_id(f.geometry) in (0, 4) for f in nb]
+    is_point = [f.geometry is None or shapely.get_type_id(f.geometry) in (0, 4) for f in nb]
     if not any(is_point):
         return nb
     lon = np.asarray([f.lon for f in nb])

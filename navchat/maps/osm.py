@@ -42,7 +42,7 @@ OSM_SUFFIXES: tuple[str, ...] = (".osm.pbf", ".pbf", ".osm", ".osm.bz2", ".osm.g
 NEIGHBOURHOOD_PLACES = frozenset({"neighbourhood", "suburb", "quarter"})
 # Keys that carry no meaning for grounding and only bloat the bundle.
 _DROP_PREFIXES = ("name:", "tiger:", "source", "note", "fixme", "FIXME", "created_by", "gnis:")
-# Tags that make a closed way an area even when other tags would say line.
+# Keys that make a closed way a line (a roundabout, a fence) unless it says area=yes.
 _LINE_KEYS = frozenset({"highway", "barrier", "railway", "waterway", "power", "route"})
 
 
