@@ -166,3 +166,19 @@ def test_80km_twin_through_the_real_map_pipeline() -> None:
     cities = {n.lower() for n in hmap.level("city").names}
     assert {n for n in PVD_GOALS if n != "ninigret park"} | {"boston"} <= cities
     assert "Ninigret Park" in hmap.landmarks.names
+
+
+def test_towns_stop_at_the_coast() -> None:
+    import numpy as np
+    import shapely
+
+    from navchat.maps.twin_places import twin_world
+
+    world = twin_world()
+    cells = shapely.union_all([t.cell for t in world.towns])
+    # Narragansett Bay off Warwick Neck, Buzzards Bay, Boston Harbor: sea; Aquidneck Island: land.
+    sea = [(41.66, -71.36), (41.58, -70.80), (42.33, -70.97)]
+    land = [(41.55, -71.28), (41.82, -71.41), (42.36, -71.06)]
+    for (lat, lon), want in [(p, False) for p in sea] + [(p, True) for p in land]:
+        x, y = world.proj.forward(np.array([lon]), np.array([lat]))
+        assert bool(shapely.contains_xy(cells, x[0], y[0])) is want, (lat, lon)

@@ -42,14 +42,15 @@ from navchat.maps.twin_places import TWIN_CENTER, Town, TwinWorld, twin_world
 __all__ = ["TWIN_CENTER", "TWIN_RADII", "TWIN_VERSION", "TwinPlan", "plan_twin", "write_twin_pbf"]
 
 #: Bumped whenever the generated file changes, so cached twins are rebuilt.
-TWIN_VERSION = 1
+TWIN_VERSION = 2
 #: The built-in twins and their radii in km.
 TWIN_RADII: dict[str, float] = {"providence-30km": 30.0, "providence-80km": 80.0}
 
 # Calibrated so that maps built from the twin match the paper's counts
 # (80 km: 250,502 landmarks, 408 neighbourhoods; 30 km: 44,615 / 151).
-_LANDMARKS_PER_RESIDENT = 0.00417
-_LANDMARKS_PER_KM2 = 13.15
+_LANDMARKS_SCALE = 7.81
+_LANDMARKS_POPULATION_EXPONENT = 0.3
+_MA_LANDMARK_WEIGHT = 2.34
 _NEIGHBOURHOODS_PER_RESIDENT = 4.0e-5
 _RI_NEIGHBOURHOOD_WEIGHT = 3.85
 _MAX_RADIUS_KM = 150.0
@@ -94,10 +95,13 @@ class _Builder:
     def __init__(self, plan: TwinPlan, world: TwinWorld) -> None:
         self.plan = plan
         self.proj = world.proj
+        lon, lat = self.proj.inverse(np.array([0.0, 1.0]), np.array([0.0, 1.0]))
+        self._lon0, self._lat0 = float(lon[0]), float(lat[0])
+        self._dlon, self._dlat = float(lon[1] - lon[0]), float(lat[1] - lat[0])
 
     def node(self, x: float, y: float, tags: dict[str, str] | None = None) -> int:
-        lon, lat = self.proj.inverse(np.array([x]), np.array([y]))
-        self.plan.nodes.append((float(lon[0]), float(lat[0]), tags))
+        lon, lat = self._lon0 + x * self._dlon, self._lat0 + y * self._dlat
+        self.plan.nodes.append((lon, lat, tags))
         return len(self.plan.nodes) - 1
 
     def way(self, coords: np.ndarray, tags: dict[str, str] | None, closed: bool) -> int:
@@ -148,6 +152,7 @@ def _points_in(
 ) -> np.ndarray:
     """``n`` points inside ``cell``: most around ``centres`` rows (x, y, sigma), some anywhere."""
     out: list[np.ndarray] = []
+    shapely.prepare(cell)
     minx, miny, maxx, maxy = cell.bounds
     have = 0
     for _ in range(50):
@@ -193,7 +198,13 @@ def _town_landmarks(
     b: _Builder, t: Town, quarters: list[tuple[str, float, float, int]], r_m: float
 ) -> int:
     rng, nrng = _rng(b.plan.seed, f"landmarks:{t.name}")
-    value = _LANDMARKS_PER_RESIDENT * t.population + _LANDMARKS_PER_KM2 * t.cell.area / 1e6
+    # Landmarks grow with the town's land area and, more slowly, its population
+    # (mapped detail follows people, but rural towns are mapped too).
+    area_km2 = t.cell.area / 1e6
+    beta = _LANDMARKS_POPULATION_EXPONENT
+    # Massachusetts is mapped in more detail (statewide MassGIS imports).
+    weight = _MA_LANDMARK_WEIGHT if t.state == "MA" else 1.0
+    value = weight * _LANDMARKS_SCALE * area_km2 ** (1 - beta) * (t.population / 100.0) ** beta
     n = _stochastic_round(value, rng)
     place = Place(t.name, t.state, t.population, quarters=[q[0] for q in quarters])
     place.streets = [street_name(rng, t.population) for _ in range(max(8, n // 6))]
@@ -263,8 +274,14 @@ def plan_twin(radius_km: float, *, seed: int = 0, progress: bool = False) -> Twi
     for t in towns:
         place = "city" if t.population >= 25_000 else "town" if t.population >= 2_500 else "village"
         centre = b.node(t.x, t.y, {"name": t.name, "place": place, "population": str(t.population)})
-        ring = np.asarray(t.cell.exterior.coords)[:-1]
-        outer = b.way(ring, None, closed=True)
+        members: list[tuple[str, int, str]] = []
+        for poly in shapely.get_parts(t.cell):
+            ring = np.asarray(poly.exterior.coords)[:-1]
+            members.append(("w", b.way(ring, None, closed=True), "outer"))
+            for hole in poly.interiors:
+                members.append(
+                    ("w", b.way(np.asarray(hole.coords)[:-1], None, closed=True), "inner")
+                )
         tags = {
             "type": "boundary",
             "boundary": "administrative",
@@ -273,7 +290,7 @@ def plan_twin(radius_km: float, *, seed: int = 0, progress: bool = False) -> Twi
             "border_type": "city" if place == "city" else "town",
             "is_in:state": t.state,
         }
-        plan.relations.append(([("w", outer, "outer"), ("n", centre, "admin_centre")], tags))
+        plan.relations.append(([*members, ("n", centre, "admin_centre")], tags))
         plan.cities.append((t.name, t.lat, t.lon))
     plan.counts["city"] = len(towns)
     plan.counts["landmark"] = len(towns)  # the admin centres are named place nodes

@@ -192,20 +192,33 @@ def _school(rng: random.Random, p: Place) -> dict[str, str]:
     return {"amenity": "school", "name": name}
 
 
+class _Fields(dict[str, str]):
+    """The pattern fields, drawn only when a pattern uses them (``str.format_map``)."""
+
+    def __init__(self, rng: random.Random, p: Place) -> None:
+        super().__init__()
+        self.rng, self.p = rng, p
+
+    def __missing__(self, key: str) -> str:
+        rng, p = self.rng, self.p
+        draw: dict[str, Callable[[], str]] = {
+            "s": lambda: rng.choice(SURNAMES),
+            "g": lambda: rng.choice(GIVEN),
+            "t": lambda: p.local(rng),
+            "tree": lambda: rng.choice(TREES),
+            "w": lambda: rng.choice(WORDS),
+            "st": lambda: p.street(rng),
+            "n": lambda: str(rng.randint(1, 99)),
+            "adj": lambda: rng.choice(ADJ),
+            "car": lambda: rng.choice(CAR_BRANDS),
+        }
+        # Not cached: "{s} & {s}" names two different people.
+        return draw[key]()
+
+
 def _simple(key: str, value: str, patterns: tuple[str, ...]) -> Callable[..., dict[str, str]]:
     def make(rng: random.Random, p: Place) -> dict[str, str]:
-        name = rng.choice(patterns).format(
-            s=rng.choice(SURNAMES),
-            g=rng.choice(GIVEN),
-            t=p.local(rng),
-            tree=rng.choice(TREES),
-            w=rng.choice(WORDS),
-            st=p.street(rng),
-            n=rng.randint(1, 99),
-            adj=rng.choice(ADJ),
-            car=rng.choice(CAR_BRANDS),
-        )
-        return {key: value, "name": name}
+        return {key: value, "name": rng.choice(patterns).format_map(_Fields(rng, p))}
 
     return make
 

@@ -32,6 +32,7 @@ import shapely
 
 from navchat.errors import InternalError
 from navchat.maps.geo import LocalProjection, voronoi_cells
+from navchat.maps.twin_coast import sea_polygon
 
 __all__ = [
     "TOWN_MAX_RADIUS_M",
@@ -47,6 +48,10 @@ __all__ = [
 TWIN_CENTER: tuple[float, float] = (41.82616165, -71.40328014)
 #: No town reaches further than this from its centre (New England towns are 50-150 km²).
 TOWN_MAX_RADIUS_M = 9_000.0
+#: Land kept around every real place centre where the coast trace is coarse.
+_KEEP_LAND_M = 600.0
+#: Pieces of a town cell cut off by the sea smaller than this are dropped.
+_MIN_PIECE_M2 = 300_000.0
 #: A small place this close to a much larger town centre is part of that town.
 _PART_RADIUS_M = 1_500.0
 
@@ -103,7 +108,7 @@ class Town:
     lon: float
     x: float
     y: float
-    cell: shapely.Polygon
+    cell: shapely.Polygon | shapely.MultiPolygon
 
 
 @dataclass(frozen=True)
@@ -263,13 +268,23 @@ def twin_world() -> TwinWorld:
     ti = [i for i in range(len(rows)) if is_town[i] and alive[i]]
     box = shapely.box(-400_000.0, -400_000.0, 400_000.0, 400_000.0)
     cells = voronoi_cells(x[ti], y[ti], box)
+    alive_i = [i for i in range(len(rows)) if alive[i]]
+    sea = sea_polygon(proj, np.column_stack([x[alive_i], y[alive_i]]), _KEEP_LAND_M)
     towns = []
     for k, (i, cell) in enumerate(zip(ti, cells, strict=True)):
         reach = shapely.Point(x[i], y[i]).buffer(TOWN_MAX_RADIUS_M, quad_segs=8)
-        poly = shapely.intersection(cell, reach)
-        if not isinstance(poly, shapely.Polygon) or poly.is_empty:
-            msg = f"twin: the cell of {rows[i]['name']} is not one polygon"
+        land = shapely.difference(shapely.intersection(cell, reach), sea)
+        centre = shapely.Point(x[i], y[i])
+        # Keep the piece holding the centre and any real island or peninsula piece.
+        pieces = [
+            g
+            for g in shapely.get_parts(land)
+            if isinstance(g, shapely.Polygon) and (g.area >= _MIN_PIECE_M2 or g.covers(centre))
+        ]
+        if not any(g.covers(centre) for g in pieces):
+            msg = f"twin: the cell of {rows[i]['name']} lost its centre"
             raise InternalError(msg)
+        poly = pieces[0] if len(pieces) == 1 else shapely.MultiPolygon(pieces)
         towns.append(
             Town(
                 k,
