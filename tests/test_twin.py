@@ -182,3 +182,22 @@ def test_towns_stop_at_the_coast() -> None:
     for (lat, lon), want in [(p, False) for p in sea] + [(p, True) for p in land]:
         x, y = world.proj.forward(np.array([lon]), np.array([lat]))
         assert bool(shapely.contains_xy(cells, x[0], y[0])) is want, (lat, lon)
+
+
+def test_same_bytes_across_processes(tmp_path: Path) -> None:
+    """String hashing is salted per process; the file must not depend on it."""
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from pathlib import Path; from navchat.maps.twin import write_twin_pbf; "
+        "write_twin_pbf(Path(sys.argv[1]), radius_km=6, progress=False)"
+    )
+    shas = set()
+    for salt in ("1", "2"):
+        out = tmp_path / f"p{salt}.osm.pbf"
+        env = dict(os.environ, PYTHONHASHSEED=salt)
+        subprocess.run([sys.executable, "-c", code, str(out)], check=True, env=env)
+        shas.add(_sha(out))
+    assert len(shas) == 1

@@ -6,15 +6,20 @@ data (DESIGN.md section 6):
 
 - cities: the real towns (:mod:`navchat.maps.twin_places`) as closed
   ``boundary=administrative, admin_level=8`` relations over their Voronoi
-  cells, each with an ``admin_centre`` place node at the real town centre;
-  every town whose cell meets the disc is kept, as the paper kept towns
-  whose centre lies past the radius;
+  cells cut at the coast (:mod:`navchat.maps.twin_coast`), each with an
+  ``admin_centre`` place node at the real town centre; every town whose cell
+  meets the disc is kept, as the paper kept towns whose centre lies past the
+  radius;
 - neighbourhoods: real villages inside larger towns, plus generated ones
   where the paper's counts need them (the paper's Rhode Island is densely
   mapped, hence :data:`_RI_NEIGHBOURHOOD_WEIGHT`);
 - landmarks: the 20 real protected areas, Ninigret Park, and synthetic
-  named nodes, streets and areas whose density follows town population, with
-  names and tags from :mod:`navchat.maps.twin_names`.
+  named nodes (92%), streets, streams, areas and multipolygons (8%) with
+  names and tags from :mod:`navchat.maps.twin_names`. A town gets
+  ``scale * land_km2**0.7 * (population/100)**0.3`` of them (times
+  :data:`_MA_LANDMARK_WEIGHT` in Massachusetts), clustered around its centre
+  and its neighbourhoods: the paper's counts imply about 16 named objects per
+  km² of land both inside 30 km and in the 30-80 km ring, which holds Boston.
 
 Same ``seed``, same bytes: every random draw comes from a generator seeded by
 ``(seed, town name)``, element ids are assigned in a fixed order, and the
@@ -42,7 +47,7 @@ from navchat.maps.twin_places import TWIN_CENTER, Town, TwinWorld, twin_world
 __all__ = ["TWIN_CENTER", "TWIN_RADII", "TWIN_VERSION", "TwinPlan", "plan_twin", "write_twin_pbf"]
 
 #: Bumped whenever the generated file changes, so cached twins are rebuilt.
-TWIN_VERSION = 2
+TWIN_VERSION = 3
 #: The built-in twins and their radii in km.
 TWIN_RADII: dict[str, float] = {"providence-30km": 30.0, "providence-80km": 80.0}
 

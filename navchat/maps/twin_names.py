@@ -82,7 +82,8 @@ def street_name(rng: random.Random, population: int) -> str:
         base = rng.choice(PRESIDENTS)
     elif r < 0.93 and population > 40_000:
         n = rng.randint(1, 20)
-        base = f"{n}{'th' if 10 <= n <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(n % 10, 'th')}"
+        nth = f"{n}{'th' if 10 <= n <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(n % 10, 'th')}"
+        return f"{nth} {rng.choice(('Street', 'Street', 'Avenue'))}"
     else:
         base = f"{rng.choice(GIVEN)}"
     prefix = rng.choice(("North ", "South ", "East ", "West ", "Old ")) if r > 0.96 else ""
