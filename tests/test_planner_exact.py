@@ -194,3 +194,18 @@ def test_brute_force_found_plans() -> None:
     # the comparison above must not pass vacuously (every case unreachable)
     if FOUND:
         assert sum(FOUND) >= len(FOUND) // 3
+
+
+def test_geojson_follows_the_waypoints() -> None:
+    m = toy_map(60, seed=4, cities=CITIES)
+    plan = plan_ltl(m, "F(b & F(a))", {"a": "Eastham", "b": "Middleton"}, start=unit(0.1, 0.1))
+    gj = plan.to_geojson()
+    assert gj["type"] == "FeatureCollection"
+    line = gj["features"][0]["geometry"]
+    assert line["type"] == "LineString"
+    assert line["coordinates"][0] == [plan.start[1], plan.start[0]]
+    assert line["coordinates"][1:] == [[w.lon, w.lat] for w in plan.waypoints]
+    points = [f for f in gj["features"] if f["properties"].get("role") == "waypoint"]
+    assert [p["properties"]["order"] for p in points] == list(range(1, len(plan.waypoints) + 1))
+    assert points[-1]["properties"]["labels"] == ["a"]
+    json.dumps(gj)  # serialisable

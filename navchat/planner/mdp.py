@@ -12,6 +12,14 @@ taking edge ``e`` from ``s`` to ``s'`` is the paper's:
   edge from city A to city B through an avoided city C is a violation even
   though A and B are neighbours in the graph.
 
+One change, for long ranges: a violation is made prohibitive (``-inf``)
+instead of ``-100``. With a finite penalty, a violation a few steps away
+outvalues a goal more than 200 actions away (``100 - 200 < -100``), which is
+routine at the landmark level of an 80 km map, and the greedy policy would
+break the formula. With ``-inf`` no policy takes a violating action while a
+satisfying one exists, which is what the paper asks of the solution (the
+action-minimising path that satisfies the DFA).
+
 The MDP is deterministic and episodic, so value iteration runs undiscounted
 from a pessimistic start (every value ``-inf`` until a terminal reward reaches
 it) and stops at the first sweep that changes nothing; the greedy policy is
@@ -32,7 +40,7 @@ __all__ = ["ALMDP", "TimeCapError", "rewards", "rollout", "value_iteration"]
 
 GOAL_REWARD = 100.0
 STEP_REWARD = -1.0
-VIOLATION_REWARD = -100.0
+VIOLATION_REWARD = -np.inf  # the paper's -100, made prohibitive (see above)
 
 
 class TimeCapError(UnreachableError):
@@ -131,7 +139,7 @@ def rollout(mdp: ALMDP, values: NDArray[np.float64], start: int) -> list[int] | 
     seen = {s}
     while True:
         lo, hi = int(mdp.indptr[s]), int(mdp.indptr[s + 1])
-        if lo == hi or not np.isfinite(values[s]) or values[s] <= 0:
+        if lo == hi or not np.isfinite(values[s]):
             return None
         q = np.where(
             mdp.terminal[lo:hi], mdp.reward[lo:hi], mdp.reward[lo:hi] + values[mdp.indices[lo:hi]]
