@@ -1,9 +1,11 @@
 """A lexical index over every named location of a map, for candidate recall.
 
 Embedding 250,000 names on every start would take minutes, so the resolver
-first recalls a few hundred candidates lexically (shared name words, weighted
-by rarity, and the kind of place) and embeds only those. Exact normalised
-names are looked up directly.
+first recalls a few hundred candidate *keys* lexically (shared name words,
+weighted by rarity, and the kind of place) and embeds only those. A key is a
+distinct (name, kind) pair: the twin has hundreds of "Dunkin'" cafés, and
+they should cost one embedding and one recall slot, not hundreds. Exact
+normalised names are looked up directly.
 """
 
 from __future__ import annotations
@@ -43,14 +45,22 @@ def tokenize(text: str) -> list[str]:
 class GroundingIndex:
     """Names, kinds and an inverted word index over all three levels of a map.
 
-    Entries are numbered across levels; ``level_of[e]`` and ``index_of[e]``
-    give the level name and the location index within it.
+    Attributes
+    ----------
+    keys : list of (name, kind)
+        The distinct named kinds of place on the map.
+    entries : list of list of (level, index)
+        For each key, the locations carrying it.
+    by_exact_name : dict
+        Normalised name → keys with that name.
+    by_word : dict
+        Name word → keys whose name has it.
+    by_kind : dict
+        Kind → keys of that kind.
     """
 
-    level_of: list[str]
-    index_of: NDArray[np.int64]
-    names: list[str]
-    kinds: list[str]
+    keys: list[tuple[str, str]]
+    entries: list[list[tuple[str, int]]]
     by_exact_name: dict[str, list[int]]
     by_word: dict[str, NDArray[np.int64]]
     by_kind: dict[str, NDArray[np.int64]]
@@ -58,67 +68,64 @@ class GroundingIndex:
     @classmethod
     def build(cls, hmap: HierarchicalMap) -> GroundingIndex:
         """Index every named location of ``hmap``."""
-        level_of: list[str] = []
-        index_of: list[int] = []
-        names: list[str] = []
-        kinds: list[str] = []
-        exact: dict[str, list[int]] = defaultdict(list)
-        words: dict[str, list[int]] = defaultdict(list)
-        kind_entries: dict[str, list[int]] = defaultdict(list)
+        key_of: dict[tuple[str, str], int] = {}
+        entries: list[list[tuple[str, int]]] = []
         for level in LEVEL_NAMES:
             lv = hmap.level(level)
             for i, name in enumerate(lv.names):
                 if not name:
                     continue
-                e = len(names)
-                level_of.append(level)
-                index_of.append(i)
-                names.append(name)
-                kind = feature_kind(lv.tags[i], level)
-                kinds.append(kind)
-                exact[normalize_name(name)].append(e)
-                kind_entries[kind].append(e)
-                for w in set(tokenize(name)):
-                    words[w].append(e)
+                key = (name, feature_kind(lv.tags[i], level))
+                k = key_of.setdefault(key, len(key_of))
+                if k == len(entries):
+                    entries.append([])
+                entries[k].append((level, i))
+        keys = list(key_of)
+        exact: dict[str, list[int]] = defaultdict(list)
+        words: dict[str, list[int]] = defaultdict(list)
+        kinds: dict[str, list[int]] = defaultdict(list)
+        for k, (name, kind) in enumerate(keys):
+            exact[normalize_name(name)].append(k)
+            kinds[kind].append(k)
+            for w in set(tokenize(name)):
+                words[w].append(k)
         return cls(
-            level_of=level_of,
-            index_of=np.asarray(index_of, np.int64),
-            names=names,
-            kinds=kinds,
+            keys=keys,
+            entries=entries,
             by_exact_name=dict(exact),
             by_word={w: np.asarray(v, np.int64) for w, v in words.items()},
-            by_kind={k: np.asarray(v, np.int64) for k, v in kind_entries.items()},
+            by_kind={kd: np.asarray(v, np.int64) for kd, v in kinds.items()},
         )
 
     def __len__(self) -> int:
-        return len(self.names)
+        return len(self.keys)
 
     def exact(self, expression: str) -> list[int]:
-        """Entries whose normalised name equals the expression's."""
+        """Keys whose normalised name equals the expression's."""
         return list(self.by_exact_name.get(normalize_name(expression), []))
 
-    def recall(self, expression: str, limit: int = 300) -> NDArray[np.int64]:
-        """Up to ``limit`` entries sharing the most (rarity-weighted) words.
+    def recall(self, expression: str, limit: int = 300) -> list[int]:
+        """Up to ``limit`` keys sharing the most (rarity-weighted) words.
 
-        Entries whose kind is named by the expression ("the school") take
-        part too, so a kind of place is recalled even without a name match.
+        Keys whose kind is named by the expression ("the school") take part
+        too, so a kind of place is recalled even without a name match.
         """
         score: dict[int, float] = defaultdict(float)
-        n = max(len(self.names), 1)
+        n = max(len(self.keys), 1)
         words = tokenize(expression)
         for w in words:
             hits = self.by_word.get(w)
             if hits is None:
                 continue
             idf = math.log(1 + n / len(hits))
-            for e in hits[: 50 * limit].tolist():
-                score[e] += idf
+            for k in hits[: 50 * limit].tolist():
+                score[k] += idf
         phrase = " ".join(words)
         for kind, hits in self.by_kind.items():
             if kind in {"city", "neighbourhood", "place"}:
                 continue
             if kind == phrase or (len(words) == 1 and words[0] in kind.split()):
-                for e in hits[: 4 * limit].tolist():
-                    score[e] += 0.5
+                for k in hits[: 4 * limit].tolist():
+                    score[k] += 0.5
         ranked = sorted(score.items(), key=lambda kv: (-kv[1], kv[0]))[:limit]
-        return np.asarray([e for e, _ in ranked], np.int64)
+        return [k for k, _ in ranked]

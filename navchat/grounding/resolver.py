@@ -30,6 +30,8 @@ DEFAULT_K = 5
 DEFAULT_THRESHOLD = 0.55
 # How much a match on the kind of place counts against a match on the name.
 _KIND_WEIGHT = 0.9
+# Candidates this close to the best make the expression ambiguous.
+_AMBIGUITY_MARGIN = 0.08
 # Higher levels win ties: "Providence" the city before a shop of that name.
 _LEVEL_RANK = {"city": 0, "neighbourhood": 1, "landmark": 2}
 
@@ -41,10 +43,19 @@ class Candidate:
     feature: Feature
     score: float
     kind: str
+    context: str = ""
 
     def to_dict(self) -> dict[str, Any]:
-        """The feature object of the JSON records, with ``score`` and ``kind``."""
-        return {**self.feature.to_dict(), "score": round(self.score, 4), "kind": self.kind}
+        """The feature object of the JSON records, with ``score``, ``kind`` and ``in``."""
+        out = {**self.feature.to_dict(), "score": round(self.score, 4), "kind": self.kind}
+        if self.context:
+            out["in"] = self.context
+        return out
+
+    def describe(self) -> str:
+        """``Hope Street (street, in Providence)``: enough to tell namesakes apart."""
+        where = f", in {self.context}" if self.context else ""
+        return f"{self.feature.name} ({self.kind}{where})"
 
 
 @dataclass(frozen=True)
@@ -132,36 +143,48 @@ class Resolver:
             raise BadInputError(msg)
         idx = self.index
         exact = idx.exact(text)
-        if exact:
-            scored = {e: 1.0 for e in exact}
-        else:
-            scored = self._similar(text, idx)
-        kept = [(e, s) for e, s in scored.items() if s >= threshold]
-        if not kept:
+        scored = dict.fromkeys(exact, 1.0) if exact else self._similar(text, idx)
+        located = [
+            (score, _LEVEL_RANK[level], key, level, i)
+            for key, score in scored.items()
+            if score >= threshold
+            for level, i in idx.entries[key]
+        ]
+        if not located:
             raise UnknownPlaceError(self._unknown_message(text, threshold))
-        kept.sort(key=lambda es: (-es[1], _LEVEL_RANK[idx.level_of[es[0]]], es[0]))
-        level = idx.level_of[kept[0][0]]
-        top = [(e, s) for e, s in kept if idx.level_of[e] == level][:k]
+        located.sort(key=lambda c: (-c[0], c[1], c[2], c[4]))
+        level = located[0][3]
+        top = [c for c in located if c[3] == level][:k]
         candidates = tuple(
-            Candidate(self.hmap.feature(level, int(idx.index_of[e])), float(s), idx.kinds[e])
-            for e, s in top
+            Candidate(self.hmap.feature(level, i), score, idx.keys[key][1], self._context(level, i))
+            for score, _, key, _, i in top
         )
-        ambiguous = len(top) > 1 and top[1][1] >= top[0][1] - 0.05
+        ambiguous = len(top) > 1 and top[1][0] >= top[0][0] - _AMBIGUITY_MARGIN
         return Grounding(text, level, candidates, ambiguous)
 
-    def _similar(self, text: str, idx: GroundingIndex) -> dict[int, float]:
-        """Cosine similarity of the expression with each recalled entry.
+    def _context(self, level: str, index: int) -> str:
+        """The city (or neighbourhood) a location lies in, to tell namesakes apart."""
+        lv = self.hmap.level(level)
+        for up in ("city", "neighbourhood"):
+            j = int(lv.parents[up][index]) if up in lv.parents else -1
+            name = self.hmap.level(up).names[j] if j >= 0 else ""
+            if name and name != lv.names[index]:
+                return name
+        return ""
 
-        An entry is compared three ways, keeping the best: by its name
+    def _similar(self, text: str, idx: GroundingIndex) -> dict[int, float]:
+        """Cosine similarity of the expression with each recalled key.
+
+        A key is compared three ways, keeping the best: by its name
         ("Douglas State Forest"), by its kind ("school", weighted down), and
         by both together ("Schloss Vaduz, castle"), which is what an
         expression like "vaduz castle" means.
         """
-        entries = idx.recall(text).tolist()
-        if not entries:
+        keys = idx.recall(text)
+        if not keys:
             return {}
-        names = [idx.names[e] for e in entries]
-        kinds = [idx.kinds[e] for e in entries]
+        names = [idx.keys[k][0] for k in keys]
+        kinds = [idx.keys[k][1] for k in keys]
         both = [f"{n}, {kd}" for n, kd in zip(names, kinds, strict=True)]
         unique_kinds = sorted(set(kinds))
         vecs = self.encoder.encode([text, *names, *both, *unique_kinds])
@@ -171,7 +194,7 @@ class Resolver:
         kind_vec = dict(zip(unique_kinds, vecs[1 + 2 * n :], strict=True))
         kind_sim = np.asarray([kind_vec[kd] @ query for kd in kinds]) * _KIND_WEIGHT
         best = np.maximum(np.maximum(name_sim, both_sim), kind_sim)
-        return {e: float(s) for e, s in zip(entries, best, strict=True)}
+        return {k: float(s) for k, s in zip(keys, best, strict=True)}
 
     def _unknown_message(self, text: str, threshold: float) -> str:
         close = difflib.get_close_matches(
