@@ -13,11 +13,15 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 from navchat.maps.hmap import Feature, HierarchicalMap
 from navchat.nl.ltl import Formula
 from navchat.planner.core import plan_ltl
 from navchat.planner.record import Plan
+
+if TYPE_CHECKING:  # the translation model (torch) loads only when used
+    from navchat.nl.translate import Translation
 
 __all__ = ["Navigator"]
 
@@ -53,6 +57,21 @@ class Navigator:
     def map(self) -> HierarchicalMap:
         """The hierarchical map planned on."""
         return self._map
+
+    def translate(self, utterance: str) -> Translation:
+        """Read a command as lifted LTLf and its referring expressions (no map needed).
+
+        The translation model is loaded on first use and shared.
+
+        Raises
+        ------
+        BadInputError
+            When the utterance is empty, too long, not English, has control
+            characters or names no place.
+        """
+        from navchat.nl.translate import default_translator
+
+        return default_translator().translate(utterance)
 
     def plan_ltl(
         self,

@@ -1,0 +1,156 @@
+"""Held-out evaluation of a :class:`~navchat.nl.translate.Translator`.
+
+Accuracy is semantic: the predicted and the gold formula are grounded (each
+letter replaced by the words of its referring expression) and compared for
+equivalence (DFA-based, :func:`navchat.planner.dfa.equivalent`), so letter
+names and conjunct order never matter, while a wrong or missing place does.
+Span F1 counts exact character spans.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from navchat.errors import NavChatError
+from navchat.nl.datagen import Example, generate
+from navchat.nl.datasets import cleanup, lang2ltl, paper_tasks
+from navchat.nl.features import mention_numbers
+from navchat.nl.ltl import Formula, parse, substitute
+from navchat.nl.translate import Translation, Translator
+
+__all__ = ["EvalRow", "eval_sets", "evaluate", "same_meaning"]
+
+
+@dataclass(frozen=True)
+class EvalRow:
+    """Metrics of one dataset split."""
+
+    dataset: str
+    split: str
+    n: int
+    accuracy: float
+    span_f1: float
+    mean_ms: float
+    p95_ms: float
+    errors: tuple[tuple[str, str, str], ...]  # (utterance, gold, predicted), a few
+
+
+def _key(text: str) -> str:
+    return " ".join(text.lower().split())
+
+
+def _sorted(f: Formula) -> str:
+    from navchat.nl.ltl import And, Or, to_str
+
+    def norm(g: Formula) -> Formula:
+        if isinstance(g, And | Or):
+            return type(g)(tuple(sorted((norm(a) for a in g.args), key=to_str)))
+        return g
+
+    return to_str(norm(f))
+
+
+def same_meaning(f: Formula, g: Formula) -> bool:
+    """Equivalent formulas (DFA check; sorted canonical strings when MONA is missing)."""
+    if _sorted(f) == _sorted(g):
+        return True
+    try:
+        from navchat.planner.dfa import equivalent
+    except ImportError:
+        return False
+    try:
+        return bool(equivalent(f, g))
+    except NavChatError:
+        return False
+
+
+def _grounded(ex: Example) -> tuple[Formula, dict[str, str]]:
+    numbers = mention_numbers(ex.utterance, ex.spans)
+    ids: dict[str, str] = {}
+    mapping: dict[str, str] = {}
+    for (s, e), n in zip(ex.spans, numbers, strict=True):
+        key = _key(ex.utterance[s:e])
+        ids.setdefault(key, f"q{len(ids)}")
+        mapping[f"p{n}"] = ids[key]
+    return substitute(parse(ex.target), mapping), ids
+
+
+def _score(ex: Example, t: Translation | None) -> tuple[bool, int, int, int, str]:
+    gold_spans = set(ex.spans)
+    if t is None:
+        return False, 0, 0, len(gold_spans), "(error)"
+    pred_spans = {(s, e) for _, s, e in t.spans}
+    tp = len(gold_spans & pred_spans)
+    gold_f, ids = _grounded(ex)
+    mapping = {}
+    for letter, text in t.propositions.items():
+        key = _key(text)
+        ids.setdefault(key, f"q{len(ids)}")
+        mapping[letter] = ids[key]
+    pred_f = substitute(parse(t.lifted), mapping)
+    return same_meaning(gold_f, pred_f), tp, len(pred_spans), len(gold_spans), t.lifted
+
+
+def eval_sets(seed: int = 0, size: int = 1000) -> dict[tuple[str, str], list[Example]]:
+    """The held-out sets: generated splits, converted datasets, the paper's tasks."""
+    return {
+        ("generated", "val_gen"): generate("val_gen", size, seed),
+        ("generated", "val_family"): generate("val_family", size, seed),
+        ("generated", "val_pattern"): generate("val_pattern", max(50, size // 4), seed),
+        ("lang2ltl", "val"): lang2ltl("val", seed),
+        ("cleanup", "val"): cleanup("val", seed),
+        ("paper", "readme"): paper_tasks(),
+    }
+
+
+def evaluate(
+    tr: Translator,
+    sets: dict[tuple[str, str], list[Example]],
+    progress: Callable[[int], None] | None = None,
+) -> list[EvalRow]:
+    """Score ``tr`` on every set (``progress`` is called once per utterance)."""
+    rows: list[EvalRow] = []
+    for (name, split), examples in sets.items():
+        ok = tp = npred = ngold = 0
+        times: list[float] = []
+        errors: list[tuple[str, str, str]] = []
+        for ex in examples:
+            t0 = time.perf_counter()
+            try:
+                t: Translation | None = tr.translate(ex.utterance)
+            except NavChatError:
+                t = None
+            times.append((time.perf_counter() - t0) * 1000)
+            good, a, b, c, shown = _score(ex, t)
+            ok += good
+            tp, npred, ngold = tp + a, npred + b, ngold + c
+            if not good and len(errors) < 8:
+                errors.append((ex.utterance, ex.target, shown))
+            if progress is not None:
+                progress(1)
+        prec = tp / npred if npred else 0.0
+        rec = tp / ngold if ngold else 0.0
+        f1 = 2 * prec * rec / (prec + rec) if prec + rec else 0.0
+        rows.append(
+            EvalRow(
+                name,
+                split,
+                len(examples),
+                ok / max(1, len(examples)),
+                f1,
+                statistics.fmean(times) if times else 0.0,
+                _p95(times),
+                tuple(errors),
+            )
+        )
+    return rows
+
+
+def _p95(values: Sequence[float]) -> float:
+    if not values:
+        return 0.0
+    s = sorted(values)
+    return s[min(len(s) - 1, round(0.95 * (len(s) - 1)))]

@@ -1,0 +1,404 @@
+"""Utterance → lifted LTLf and the referring expressions in it.
+
+>>> tr = Translator.load()                                    # doctest: +SKIP
+>>> t = tr.translate("go to Boston through the state forest")  # doctest: +SKIP
+>>> t.lifted, dict(t.propositions)                             # doctest: +SKIP
+('F(b & F(a))', {'a': 'Boston', 'b': 'the state forest'})
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import time
+import unicodedata
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from functools import cache
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+import torch
+from safetensors.torch import load_file
+
+from navchat.errors import BadInputError, InternalError
+from navchat.nl.features import MAX_PIECES, mention_ids, mention_numbers, spans_from_tags
+from navchat.nl.lifting import EOS, VOCAB, Grammar, from_tokens, relabel
+from navchat.nl.ltl import parse, substitute, to_str
+from navchat.nl.model import ModelConfig, NLModel, load_minilm
+
+__all__ = [
+    "MAX_CHARS",
+    "Translation",
+    "Translator",
+    "check_utterance",
+    "default_model_path",
+    "default_translator",
+]
+
+MAX_CHARS = 1000
+_TOK = {t: i for i, t in enumerate(VOCAB)}
+_DEICTIC = {
+    "there", "here", "it", "that", "this", "them", "home", "somewhere", "anywhere", "everywhere",
+    "that place", "this place", "the place", "there and back", "over there", "it at all times",
+}  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Translation:
+    """A lifted reading of one utterance.
+
+    Attributes
+    ----------
+    utterance : str
+        The text as given.
+    lifted : str
+        Canonical lifted formula (``a`` the goal, then ``b``, ``c``, ``d``).
+    propositions : Mapping[str, str]
+        Letter → referring expression, as written in the utterance.
+    spans : tuple of (letter, start, end)
+        Every place mention's character span (a place named twice has two).
+    """
+
+    utterance: str
+    lifted: str
+    propositions: Mapping[str, str]
+    spans: tuple[tuple[str, int, int], ...] = field(default=())
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``translate`` record of DESIGN.md section 4."""
+        return {
+            "status": "ok",
+            "utterance": self.utterance,
+            "lifted": self.lifted,
+            "propositions": dict(self.propositions),
+        }
+
+
+def default_model_path() -> Path:
+    """Where the shipped model lives: ``$NAVCHAT_NL_MODEL`` or the repository's ``models/nl``."""
+    env = os.environ.get("NAVCHAT_NL_MODEL")
+    if env:
+        return Path(env)
+    return Path(__file__).resolve().parents[2] / "models" / "nl"
+
+
+def check_utterance(text: object) -> str:
+    """Reject input no reading can come from; returns the text with tabs as spaces.
+
+    Raises
+    ------
+    BadInputError
+        For an empty utterance, one without words, one longer than
+        ``MAX_CHARS``, one with control characters, or one not in Latin script.
+    """
+    if not isinstance(text, str):
+        msg = f"the utterance must be text, not {type(text).__name__}"
+        raise BadInputError(msg)
+    text = text.replace("\t", " ").strip()
+    if not text:
+        msg = "the utterance is empty: type a command such as 'go to Boston'"
+        raise BadInputError(msg)
+    if len(text) > MAX_CHARS:
+        msg = f"the utterance is {len(text)} characters long: keep a command under {MAX_CHARS}"
+        raise BadInputError(msg)
+    for ch in text:
+        if unicodedata.category(ch) in ("Cc", "Cf", "Cs", "Co", "Cn"):
+            msg = (
+                f"the utterance contains the control character U+{ord(ch):04X}: "
+                "remove it and type plain text"
+            )
+            raise BadInputError(msg)
+    letters = [ch for ch in text if ch.isalpha()]
+    if not letters:
+        msg = "the utterance has no words: type a command such as 'go to Boston'"
+        raise BadInputError(msg)
+    latin = sum(1 for ch in letters if ch.isascii() or "LATIN" in unicodedata.name(ch, ""))
+    if latin / len(letters) < 0.7:
+        msg = "the utterance is not in English: nav-chat understands English commands only"
+        raise BadInputError(msg)
+    return text
+
+
+@cache
+def _english_words() -> frozenset[str]:
+    from navchat.nl.datagen import phrases
+
+    data = phrases()
+    text = json.dumps(data["macros"]) + json.dumps(data["patterns"]) + json.dumps(data)
+    words = set(re.findall(r"[a-z']+", text.lower()))
+    words |= set(
+        [
+            "a",
+            "an",
+            "the",
+            "to",
+            "of",
+            "in",
+            "on",
+            "at",
+            "and",
+            "or",
+            "but",
+            "not",
+            "no",
+            "never",
+            "always",
+            "go",
+            "get",
+            "me",
+            "my",
+            "you",
+            "your",
+            "i",
+            "we",
+            "us",
+            "is",
+            "are",
+            "be",
+            "been",
+            "was",
+            "it",
+            "its",
+            "this",
+            "that",
+            "there",
+            "here",
+            "from",
+            "for",
+            "with",
+            "by",
+            "via",
+            "through",
+            "into",
+            "onto",
+            "over",
+            "under",
+            "near",
+            "far",
+            "then",
+            "first",
+            "last",
+            "after",
+            "before",
+            "until",
+            "till",
+            "while",
+            "when",
+            "if",
+            "once",
+            "every",
+            "each",
+            "all",
+            "any",
+            "some",
+            "please",
+            "thanks",
+            "thank",
+            "ok",
+            "okay",
+            "also",
+            "just",
+            "only",
+            "now",
+            "later",
+            "soon",
+            "again",
+            "do",
+            "does",
+            "did",
+            "don't",
+            "dont",
+            "can",
+            "could",
+            "would",
+            "should",
+            "must",
+            "will",
+            "shall",
+            "let's",
+            "lets",
+            "want",
+            "need",
+            "like",
+            "make",
+            "sure",
+            "keep",
+            "stay",
+            "avoid",
+            "visit",
+            "reach",
+            "head",
+            "take",
+            "bring",
+            "find",
+            "way",
+            "way",
+            "trip",
+            "route",
+            "path",
+        ]
+    )
+    return frozenset(words)
+
+
+def _check_english(text: str, spans: list[tuple[int, int]]) -> None:
+    rest, pos = "", 0
+    for s, e in spans:
+        rest += " " + text[pos:s]
+        pos = e
+    rest += " " + text[pos:]
+    words = re.findall(r"[^\W\d_]+(?:'[^\W\d_]+)?", rest.lower())
+    if len(words) < 2:
+        return
+    known = sum(1 for w in words if w in _english_words())
+    if known / len(words) < 0.5:
+        msg = "the utterance does not read as English: nav-chat understands English commands only"
+        raise BadInputError(msg)
+
+
+class Translator:
+    """The trained translation model; load once, translate many."""
+
+    def __init__(self, model: NLModel, config: dict[str, Any], path: Path) -> None:
+        self.model = model.eval()
+        self.config = config
+        self.path = path
+        self.tokenizer, self.encoder = load_minilm()
+        self.load_seconds = 0.0
+
+    @classmethod
+    def load(cls, path: str | Path | None = None) -> Translator:
+        """Load weights and config from ``path`` (default: :func:`default_model_path`).
+
+        Raises
+        ------
+        BadInputError
+            When an explicit ``path`` holds no valid model.
+        InternalError
+            When the shipped model is missing or damaged.
+        """
+        t0 = time.perf_counter()
+        folder = Path(path) if path is not None else default_model_path()
+        err = BadInputError if path is not None else InternalError
+        cfg_file, weights = folder / "config.json", folder / "model.safetensors"
+        if not cfg_file.is_file() or not weights.is_file():
+            msg = f"no translation model in {folder}: expected config.json and model.safetensors"
+            raise err(msg)
+        try:
+            config = json.loads(cfg_file.read_text("utf-8"))
+            if config.get("format") != "navchat-nl/1" or config.get("vocab") != list(VOCAB):
+                msg = f"{cfg_file} is not a nav-chat translation model of this version"
+                raise err(msg)
+            if weights.stat().st_size > 200_000_000:
+                msg = f"{weights} is implausibly large for a translation model"
+                raise err(msg)
+            model = NLModel(ModelConfig(**config["model"]))
+            model.load_state_dict(load_file(str(weights)))
+        except (ValueError, KeyError, TypeError, RuntimeError, OSError) as ex:
+            msg = f"cannot load the translation model in {folder}: {ex}"
+            raise err(msg) from ex
+        tr = cls(model, config, folder)
+        tr.load_seconds = time.perf_counter() - t0
+        return tr
+
+    def translate(self, utterance: str) -> Translation:
+        """Read one command.
+
+        Raises
+        ------
+        BadInputError
+            When the utterance is unusable (see :func:`check_utterance`), names
+            no place, or is not English.
+        """
+        # One utterance is a small job: extra threads only contend (measured
+        # 40 ms on one thread against 2 s on two on a busy 2-core machine).
+        threads = torch.get_num_threads()
+        torch.set_num_threads(1)
+        try:
+            with torch.inference_mode():
+                return self._translate(utterance)
+        finally:
+            torch.set_num_threads(threads)
+
+    def _translate(self, utterance: str) -> Translation:
+        """Read one command.
+
+        Raises
+        ------
+        BadInputError
+            When the utterance is unusable (see :func:`check_utterance`), names
+            no place, or is not English.
+        """
+        text = check_utterance(utterance)
+        enc = self.tokenizer(
+            [text],
+            return_offsets_mapping=True,
+            truncation=True,
+            max_length=MAX_PIECES,
+            return_tensors="pt",
+        )
+        ids = enc["input_ids"]
+        pad = torch.zeros_like(ids, dtype=torch.bool)
+        feats = None
+        if self.model.scratch is None:
+            feats = self.encoder(input_ids=ids, attention_mask=enc["attention_mask"])
+            feats = feats.last_hidden_state
+        h = self.model.encode(feats, ids, pad)
+        tags = self.model.tag_logits(h)[0].argmax(-1).tolist()
+        offsets = [tuple(o) for o in enc["offset_mapping"][0].tolist()]
+        spans = [
+            (s, e)
+            for s, e in spans_from_tags(text, offsets, tags)
+            if " ".join(text[s:e].lower().split()) not in _DEICTIC
+        ]
+        if not spans:
+            msg = "no place is named in the utterance: say where, e.g. 'go to Boston'"
+            raise BadInputError(msg)
+        _check_english(text, spans)
+        numbers = mention_numbers(text, spans)
+        n = max(numbers)
+        if n > 6:
+            msg = f"the utterance names {n} places: nav-chat reads at most 6 per command"
+            raise BadInputError(msg)
+        ment, keep = mention_ids(offsets, spans, numbers)
+        mem, mem_pad = self.model.memory(
+            h, torch.from_numpy(ment)[None], torch.from_numpy(keep)[None]
+        )
+        tokens = self._decode(mem, mem_pad, n)
+        lifted, mapping = relabel(from_tokens(tokens))
+        texts: dict[str, str] = {}
+        for (s, e), k in zip(spans, numbers, strict=True):
+            texts.setdefault(f"p{k}", text[s:e])
+        props = {mapping[p]: t for p, t in texts.items() if p in mapping}
+        letters = tuple((mapping[f"p{k}"], s, e) for (s, e), k in zip(spans, numbers, strict=True))
+        out = to_str(lifted)
+        parse(out)  # the grammar guarantees this; keep the guarantee checked
+        return Translation(utterance, out, MappingProxyType(dict(sorted(props.items()))), letters)
+
+    def _decode(self, mem: torch.Tensor, mem_pad: torch.Tensor, n: int) -> list[str]:
+        grammar = Grammar(n, max_len=self.model.cfg.max_len)
+        prev = [_TOK["<s>"]]
+        out: list[str] = []
+        while not grammar.done():
+            logits = self.model.decode_logits(mem, mem_pad, torch.tensor([prev]))[0, -1]
+            allowed = [t for t in grammar.allowed() if t != EOS]
+            best = max(allowed, key=lambda t: float(logits[_TOK[t]]))
+            grammar.push(best)
+            out.append(best)
+            prev.append(_TOK[best])
+        return out
+
+
+@cache
+def default_translator() -> Translator:
+    """The shipped model, loaded once per process."""
+    return Translator.load()
+
+
+def ground_lifted(t: Translation) -> str:
+    """The formula with each letter replaced by its expression's identifier (for comparing)."""
+    names = {k: re.sub(r"\W+", "_", v.lower()).strip("_") or k for k, v in t.propositions.items()}
+    return to_str(substitute(parse(t.lifted), names))
