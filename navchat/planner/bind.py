@@ -21,7 +21,7 @@ from navchat.maps.hmap import LEVEL_NAMES, OSM_TYPES, Feature, HierarchicalMap
 __all__ = ["normalise", "resolve", "resolve_bindings"]
 
 _REF = re.compile(r"^osm:(node|way|relation)/(-?\d+)$")
-_INDEX: weakref.WeakKeyDictionary[HierarchicalMap, dict[str, list[tuple[int, int]]]] = (
+_INDEX: weakref.WeakKeyDictionary[HierarchicalMap, dict[int, dict[str, list[int]]]] = (
     weakref.WeakKeyDictionary()
 )
 
@@ -38,15 +38,17 @@ def normalise(name: str) -> str:
     return text[4:] if text.startswith("the ") else text
 
 
-def _index(hmap: HierarchicalMap) -> dict[str, list[tuple[int, int]]]:
-    if hmap not in _INDEX:
-        index: dict[str, list[tuple[int, int]]] = {}
-        for rank, level in enumerate(LEVEL_NAMES):
-            for i, name in enumerate(hmap.levels[level].names):
-                if name:
-                    index.setdefault(normalise(name), []).append((rank, i))
-        _INDEX[hmap] = index
-    return _INDEX[hmap]
+def _index(hmap: HierarchicalMap, rank: int) -> dict[str, list[int]]:
+    """Normalised name → indices at one level (built on first use, per level)."""
+    per_map = _INDEX.setdefault(hmap, {})
+    if rank not in per_map:
+        index: dict[str, list[int]] = {}
+        for i, name in enumerate(hmap.levels[LEVEL_NAMES[rank]].names):
+            if name:
+                key = " ".join(name.casefold().split())
+                index.setdefault(key[4:] if key.startswith("the ") else key, []).append(i)
+        per_map[rank] = index
+    return per_map[rank]
 
 
 def _display(hmap: HierarchicalMap, hit: tuple[int, int]) -> str:
@@ -74,16 +76,16 @@ def resolve(hmap: HierarchicalMap, text: str) -> list[Feature]:
             raise UnknownPlaceError(msg)
         return found
     key = normalise(text)
-    index = _index(hmap)
-    if not key or key not in index:
-        close = difflib.get_close_matches(key, index.keys(), n=3, cutoff=0.75)
-        shown = [_display(hmap, index[c][0]) for c in close]
-        hint = f"; did you mean {', '.join(repr(c) for c in shown)}?" if close else ""
-        msg = f"no place called {text.strip()!r} on this map{hint}"
-        raise UnknownPlaceError(msg)
-    matches = index[key]
-    top = max(rank for rank, _ in matches)
-    return [hmap.feature(LEVEL_NAMES[top], i) for rank, i in matches if rank == top]
+    for rank in reversed(range(len(LEVEL_NAMES))):  # highest level first
+        named = _index(hmap, rank).get(key) if key else None
+        if named:
+            return [hmap.feature(LEVEL_NAMES[rank], i) for i in named]
+    every = {k: (r, v[0]) for r in range(len(LEVEL_NAMES)) for k, v in _index(hmap, r).items()}
+    close = difflib.get_close_matches(key, every.keys(), n=3, cutoff=0.75)
+    shown = [_display(hmap, every[c]) for c in close]
+    hint = f"; did you mean {', '.join(repr(c) for c in shown)}?" if close else ""
+    msg = f"no place called {text.strip()!r} on this map{hint}"
+    raise UnknownPlaceError(msg)
 
 
 def resolve_bindings(

@@ -314,16 +314,13 @@ def finish(task: Task, route: Route, planner: str, t0: float) -> Plan:
         )
         raise InternalError(msg)
     waypoints = []
-    labels_of = []
     for v in route.nodes:
         ft = lm.feature(v)
         labels = tuple(task.dfa.letter_set(int(task.letters.node[v])))
         labels = tuple(p for p in task.dfa.props if p in labels)
-        labels_of.append(labels)
         waypoints.append(
             Waypoint(ft.lat, ft.lon, ft.name, ft.osm_type, ft.osm_id, ft.level, labels)
         )
-    names = {p: fs[0].name for p, fs in task.bound.items()}
     props = {
         p: {"expression": fs[0].name, "level": fs[0].level, "features": [x.to_dict() for x in fs]}
         for p, fs in task.bound.items()
@@ -331,7 +328,7 @@ def finish(task: Task, route: Route, planner: str, t0: float) -> Plan:
     lifted = to_str(task.formula)
     km = verdict.length_m / 1000
     route_text = (
-        describe_route(task.hmap, route.nodes, labels_of, names)
+        describe_route(task.hmap, task.start, route.nodes, task.bound)
         if route.nodes
         else ("The start already satisfies the task; no flight is needed")
     )

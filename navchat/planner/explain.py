@@ -6,7 +6,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from navchat.maps.hmap import Feature, HierarchicalMap
+from navchat.maps.build import contained_in
+from navchat.maps.hmap import Feature, HierarchicalMap, haversine_m
 from navchat.nl.ltl import (
     Always,
     And,
@@ -93,28 +94,48 @@ def describe_bindings(bound: Mapping[str, Sequence[Feature]]) -> str:
 
 def describe_route(
     hmap: HierarchicalMap,
+    start: tuple[float, float],
     nodes: Sequence[int],
-    labels: Sequence[Sequence[str]],
-    names: Mapping[str, str],
+    bound: Mapping[str, Sequence[Feature]],
+    step_m: float = 100.0,
 ) -> str:
-    """The route through the hierarchy: the cities (or neighbourhoods) passed, in order."""
+    """The route through the hierarchy: the cities (else neighbourhoods) flown over, in order.
+
+    The flight (straight segments start → waypoints) is sampled every
+    ``step_m`` metres and each sample is placed in the smallest location of
+    the level containing it, so towns crossed between two waypoints are named
+    too; bound places are tagged with their propositions.
+    """
     lm = hmap.landmarks
+    lat = np.concatenate([[start[0]], lm.lat[np.asarray(nodes, dtype=np.int64)]])
+    lon = np.concatenate([[start[1]], lm.lon[np.asarray(nodes, dtype=np.int64)]])
+    pts_lat, pts_lon = [lat[:1]], [lon[:1]]
+    for i in range(len(lat) - 1):
+        d = float(haversine_m(lat[i], lon[i], lat[i + 1], lon[i + 1]))
+        t = np.linspace(0, 1, max(2, int(d / step_m) + 1))[1:]
+        pts_lat.append(lat[i] + t * (lat[i + 1] - lat[i]))
+        pts_lon.append(lon[i] + t * (lon[i + 1] - lon[i]))
+    plat, plon = np.concatenate(pts_lat), np.concatenate(pts_lon)
+    tags: dict[tuple[str, int], list[str]] = {}
+    for prop, feats in bound.items():
+        for ft in feats:
+            tags.setdefault((ft.level, ft.index), []).append(prop)
     for level in ("city", "neighbourhood"):
-        parents = lm.parents.get(level)
-        if parents is None or len(hmap.levels[level]) == 0 or not len(nodes):
+        lv = hmap.levels[level]
+        if len(lv) == 0:
             continue
-        seq = parents[np.asarray(nodes, dtype=np.int64)]
-        if (seq >= 0).sum() == 0:
-            continue
+        where = contained_in(plon, plat, lv.geometry)
         steps: list[str] = []
         last = -2
-        for k, p in enumerate(seq):
+        for p in where:
             if p == last or p < 0:
                 continue
             last = int(p)
-            props = [q for q in labels[k] if q in names]
+            props = tags.get((level, last), [])
             tag = f" ({level}; {', '.join(props)})" if props else f" ({level})"
-            steps.append(hmap.levels[level].names[last] + tag)
+            steps.append(lv.names[last] + tag)
+        if not steps:
+            continue
         if len(steps) > 12:
             steps = [*steps[:5], f"... {len(steps) - 10} more ...", *steps[-5:]]
         if len(steps) == 1:

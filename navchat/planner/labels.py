@@ -249,27 +249,51 @@ class EdgeLetters:
 _CROSS_CACHE: weakref.WeakKeyDictionary[Level, dict[tuple[str, int, float], NDArray[np.int64]]] = (
     weakref.WeakKeyDictionary()
 )
+_BOXES: weakref.WeakKeyDictionary[Level, NDArray[np.float64]] = weakref.WeakKeyDictionary()
+
+
+def _edge_boxes(level: Level) -> NDArray[np.float64]:
+    """``(minlon, minlat, maxlon, maxlat)`` of every edge, as an (E, 4) array."""
+    if level not in _BOXES:
+        e = level.edges
+        lon = np.stack([level.lon[e[:, 0]], level.lon[e[:, 1]]])
+        lat = np.stack([level.lat[e[:, 0]], level.lat[e[:, 1]]])
+        _BOXES[level] = np.stack([lon.min(0), lat.min(0), lon.max(0), lat.max(0)], axis=1)
+    return _BOXES[level]
 
 
 def _crossing_edges(level: Level, reg: Region) -> NDArray[np.int64]:
-    """Edges of ``level`` that meet the region's boundary (cached per region)."""
+    """Edges of ``level`` that meet the region's boundary (cached per region).
+
+    Edges are first filtered by bounding box (vectorised, no geometry), then
+    only the candidates become segments for shapely's exact test: cheaper than
+    an R-tree over every edge of a 250k-landmark map, which must first build
+    all 750k segments.
+    """
     cache = _CROSS_CACHE.setdefault(level, {})
     if reg.key not in cache:
         if level.edges.shape[0] == 0:
             cache[reg.key] = np.zeros(0, np.int64)
-        elif reg.polygon is not None:
+            return cache[reg.key]
+        x0, y0, x1, y1 = reg.bounds()
+        bb = _edge_boxes(level)
+        cand = np.flatnonzero(
+            (bb[:, 0] <= x1) & (bb[:, 2] >= x0) & (bb[:, 1] <= y1) & (bb[:, 3] >= y0)
+        )
+        e = level.edges[cand]
+        a_lon, a_lat = level.lon[e[:, 0]], level.lat[e[:, 0]]
+        b_lon, b_lat = level.lon[e[:, 1]], level.lat[e[:, 1]]
+        if reg.polygon is not None:
+            lines = shapely.linestrings(
+                np.stack([np.column_stack([a_lon, a_lat]), np.column_stack([b_lon, b_lat])], axis=1)
+            )
             boundary = shapely.boundary(reg.polygon)
-            cache[reg.key] = np.unique(level.edge_tree.query(boundary, predicate="intersects"))
+            shapely.prepare(boundary)
+            hit = np.asarray(shapely.intersects(lines, boundary), dtype=bool)
         else:
-            box = shapely.box(*reg.bounds())
-            cand = np.unique(level.edge_tree.query(box))
-            e = level.edges[cand]
-            ivs = reg.intervals(
-                level.lon[e[:, 0]], level.lat[e[:, 0]], level.lon[e[:, 1]], level.lat[e[:, 1]]
-            )
-            cache[reg.key] = (
-                cand[np.asarray([bool(x) for x in ivs], dtype=bool)] if len(cand) else cand
-            )
+            ivs = reg.intervals(a_lon, a_lat, b_lon, b_lat)
+            hit = np.asarray([bool(x) for x in ivs], dtype=bool)
+        cache[reg.key] = cand[hit] if len(cand) else cand
     return cache[reg.key]
 
 
