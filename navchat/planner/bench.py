@@ -26,6 +26,7 @@ from navchat.errors import BadInputError, NavChatError, UnknownPlaceError
 from navchat.maps.hmap import HierarchicalMap
 from navchat.planner.bind import resolve
 from navchat.planner.core import PLANNERS, plan_ltl
+from navchat.planner.mdp import TimeCapError
 
 __all__ = ["PaperTask", "load_tasks", "run_paper_bench", "run_tasks"]
 
@@ -94,7 +95,8 @@ def run_tasks(
                     res: dict[str, Any] = {"ok": True, "length_m": plan.length_m, **plan.stats}
                 except NavChatError as err:
                     rec = {"status": "error", "lifted": task.formula, "error": err.to_dict()}
-                    res = {"ok": False, "error": err.code, "message": err.message}
+                    code = "time_cap" if isinstance(err, TimeCapError) else err.code
+                    res = {"ok": False, "error": code, "message": err.message}
                 res.update(task=task, planner=planner, time_s=time.perf_counter() - t0)
                 results.append(res)
                 if records is not None:
