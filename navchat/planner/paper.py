@@ -19,7 +19,7 @@ from __future__ import annotations
 import itertools
 import time
 from collections import deque
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import shapely
@@ -33,12 +33,15 @@ from navchat.planner.mdp import ALMDP, TimeCapError, rewards, rollout, value_ite
 from navchat.planner.search import Graph, entry_sequences, graph_of, product_search
 from navchat.planner.semantic import filtered_entries
 
+if TYPE_CHECKING:
+    from navchat.planner.core import Task
+
 __all__ = ["TimeCapError", "dfa_chains", "plan_paper"]
 
 _MAX_CHAINS = 6
 
 
-def dfa_chains(task: Any) -> list[list[int]]:
+def dfa_chains(task: Task) -> list[list[int]]:
     """Chains of DFA states from the start state to acceptance, fewest subtasks first."""
     dfa = task.dfa
     letters = sorted(set(task.letters.letters) | {task.start_letter})
@@ -61,7 +64,7 @@ def dfa_chains(task: Any) -> list[list[int]]:
     return chains
 
 
-def _relevant_bits(task: Any, qk: int, qk1: int) -> list[int]:
+def _relevant_bits(task: Task, qk: int, qk1: int) -> list[int]:
     """Propositions whose truth changes the class (stay, goal, other) of some letter."""
     row = task.dfa.table[qk]
     cls = np.where(row == qk, 0, np.where(row == qk1, 1, 2))
@@ -70,14 +73,14 @@ def _relevant_bits(task: Any, qk: int, qk1: int) -> list[int]:
 
 
 def _classes(
-    table: NDArray[np.int16], qk: int, qk1: int, seq_last: NDArray[np.int64]
+    table: NDArray[np.int16], qk: int, qk1: int, seq_last: NDArray[np.integer[Any]]
 ) -> NDArray[np.int8]:
     nxt = table[qk, seq_last]
     return np.where(nxt == qk, 0, np.where(nxt == qk1, 1, 2)).astype(np.int8)
 
 
 def _landmark_entries(
-    task: Any, g: Graph, qk: int, qk1: int
+    task: Task, g: Graph, qk: int, qk1: int
 ) -> tuple[NDArray[np.int8], NDArray[np.bool_]]:
     """Class of ``L(s')`` and the crossed-states rule for every landmark edge entry."""
     el, table = task.letters, task.dfa.table
@@ -92,7 +95,7 @@ def _landmark_entries(
     return cls, ok
 
 
-def _level_labels(task: Any, level: Level, bits: list[int]) -> NDArray[np.int64]:
+def _level_labels(task: Task, level: Level, bits: list[int]) -> NDArray[np.int64]:
     """Labels at ``level``: a location carries a proposition bound at its level or above."""
     out = np.zeros(len(level), np.int64)
     for b in bits:
@@ -105,7 +108,7 @@ def _level_labels(task: Any, level: Level, bits: list[int]) -> NDArray[np.int64]
 
 
 def _abstract_entries(
-    task: Any, level: Level, g: Graph, qk: int, qk1: int, bits: list[int], label: NDArray[np.int64]
+    task: Task, level: Level, g: Graph, qk: int, qk1: int, bits: list[int], label: NDArray[np.int64]
 ) -> tuple[NDArray[np.int8], NDArray[np.bool_]]:
     table = task.dfa.table
     cls = _classes(table, qk, qk1, label[g.indices])
@@ -142,7 +145,7 @@ def _mdp(
     return ALMDP(indptr, g.indices[keep], reward[keep], terminal[keep], n_active)
 
 
-def _salient(task: Any, bits: list[int], level: Level) -> list[tuple[int, NDArray[np.bool_]]]:
+def _salient(task: Task, bits: list[int], level: Level) -> list[tuple[int, NDArray[np.bool_]]]:
     """Υ: for each relevant proposition, the locations of ``level`` each feature covers."""
     out = []
     for b in bits:
@@ -166,7 +169,7 @@ def _level_labels_one(level: Level, ft: Any) -> NDArray[np.bool_]:
 
 
 def _solve(
-    task: Any,
+    task: Task,
     level: Level,
     s0: int,
     qk: int,
@@ -199,7 +202,7 @@ def _solve(
 
 
 def _project(
-    task: Any, level: Level, path: list[int], v: int, qk: int, qk1: int, stats: dict[str, int]
+    task: Task, level: Level, path: list[int], v: int, qk: int, qk1: int, stats: dict[str, int]
 ) -> list[int] | None:
     """A* on the landmark edges meeting the abstract path's locations (Fig. 3)."""
     lm = task.hmap.landmarks
@@ -221,7 +224,7 @@ def _project(
 
 
 def plan_paper(
-    task: Any, planner: str, time_cap_s: float | None = None
+    task: Task, planner: str, time_cap_s: float | None = None
 ) -> tuple[list[int], dict[str, int]]:
     """Plan ``task`` with one of the paper's configurations.
 
