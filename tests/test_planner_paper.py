@@ -139,3 +139,20 @@ def test_bench_on_the_30km_twin(capsys: pytest.CaptureFixture[str]) -> None:
     for row in summary["templates"].values():
         assert row["exact"]["solved"] == 6 and row["a-s"]["solved"] == 6
     assert summary["exact_longer_than_a_paper_planner"] == 0
+
+
+@pytest.mark.slow
+def test_exact_on_all_112_tasks_of_the_80km_twin() -> None:
+    import statistics
+
+    from navchat.maps.store import open_map
+    from navchat.planner.bench import run_tasks
+
+    m = open_map("providence-80km", progress=False)
+    tasks = load_tasks()
+    plan_ltl(m, tasks[0].formula, tasks[0].bindings)  # warm-up: indexes, compiled search
+    results = run_tasks(m, tasks, ["exact"])
+    assert all(r["ok"] for r in results)
+    times = [r["time_s"] for r in results]
+    assert statistics.median(times) < 1.0
+    assert max(times) < 5.0
