@@ -167,18 +167,37 @@ def test_exact_never_longer_than_brute_force(
         assert plan.length_m <= best + 1e-6
 
 
+def _boxes() -> st.SearchStrategy[tuple[tuple[str, tuple[float, float, float, float]], ...]]:
+    """Four towns as random (possibly overlapping) rectangles of the unit square."""
+    corner = st.tuples(
+        st.floats(0.0, 0.7), st.floats(0.0, 0.7), st.floats(0.1, 0.6), st.floats(0.1, 0.6)
+    )
+    return st.tuples(corner, corner, corner, corner).map(
+        lambda cs: tuple(
+            (name, (x, y, min(x + w, 1.0), min(y + h, 1.0)))
+            for name, (x, y, w, h) in zip(TOWNS[:4], cs, strict=True)
+        )
+    )
+
+
 @settings(max_examples=25, deadline=None, derandomize=True)
 @given(
     seed=st.integers(0, 10_000),
+    cities=_boxes(),
     template=st.sampled_from(TEMPLATES),
     towns=st.permutations(TOWNS),
     sx=st.floats(0.02, 0.98),
     sy=st.floats(0.02, 0.98),
 )
 def test_every_plan_passes_a_finer_check(
-    seed: int, template: str, towns: list[str], sx: float, sy: float
+    seed: int,
+    cities: tuple[tuple[str, tuple[float, float, float, float]], ...],
+    template: str,
+    towns: list[str],
+    sx: float,
+    sy: float,
 ) -> None:
-    m = toy_map(60, seed=seed, cities=CITIES, points=POINTS)
+    m = toy_map(60, seed=seed, cities=cities, points=POINTS)
     binds = dict(zip("abcd", towns, strict=False))
     start = unit(sx, sy)
     try:

@@ -79,6 +79,7 @@ class Task:
     cand_q: np.ndarray
     cand_cost: np.ndarray
     accept_m: float
+    map_letters: frozenset[int] = frozenset()
 
 
 _LATLON = re.compile(r"^\s*(-?\d+(?:\.\d*)?)\s*,\s*(-?\d+(?:\.\d*)?)\s*$")
@@ -195,6 +196,7 @@ def prepare(
         hmap=hmap, formula=f, dfa=dfa, bound=bound, regions=regions, letters=letters, live=live,
         start=(lat, lon), start_letter=start_letter, q_start=q_start, cand_node=cand[ok],
         cand_q=qs[ok], cand_cost=np.asarray(dist, float)[ok], accept_m=float(accept_m),
+        map_letters=frozenset(seen),
     )  # fmt: skip
 
 
@@ -334,7 +336,7 @@ def finish(task: Task, route: Route, planner: str, t0: float) -> Plan:
     )
     trace = " → ".join("{" + ",".join(sorted(s)) + "}" for s in verdict.trace)
     explanation = (
-        f"Read {lifted} as: {describe_formula(task.formula)}. "
+        f"Read {lifted} as: {describe_formula(task.formula)}. {_pruning(task)}"
         f"Places: {describe_bindings(task.bound)}. "
         f"{route_text}; {km:.1f} km over {len(waypoints)} waypoints, planned by {planner}. "
         f"Checked along the flight: the propositions hold in the order {trace}, "
@@ -354,6 +356,23 @@ def finish(task: Task, route: Route, planner: str, t0: float) -> Plan:
         explanation=explanation,
         trace=tuple(tuple(sorted(s)) for s in verdict.trace),
     )
+
+
+def _pruning(task: Task) -> str:
+    """One sentence on the automaton and the transitions the map rules out (Fig. 4)."""
+    dfa = task.dfa
+    moves = [(q, a) for q in range(dfa.n_states) for a in range(dfa.n_letters)
+             if int(dfa.table[q, a]) != q and task.live[q]]  # fmt: skip
+    cut = [(q, a) for q, a in moves if a not in task.map_letters]
+    text = f"Its automaton has {dfa.n_states} states"
+    if cut:
+        _, a = min(cut, key=lambda m: (bin(m[1]).count("1"), m[1]))
+        example = " & ".join(sorted(dfa.letter_set(a))) or "nothing true"
+        text += (
+            f"; {len(cut)} of its {len(moves)} state-changing transitions need places this map "
+            f"never has at once (such as {example}) and were pruned"
+        )
+    return text + ". "
 
 
 def route_length_m(task: Task, nodes: Sequence[int]) -> float:
