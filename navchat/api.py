@@ -12,15 +12,20 @@ Examples
 from __future__ import annotations
 
 import os
+import time
 from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING
+from dataclasses import replace
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
+from navchat.errors import InternalError, NavChatError
 from navchat.maps.hmap import Feature, HierarchicalMap
 from navchat.nl.ltl import Formula
 from navchat.planner.core import plan_ltl
 from navchat.planner.record import Plan
 
 if TYPE_CHECKING:  # the translation model (torch) loads only when used
+    from navchat.grounding.resolver import Grounding
     from navchat.nl.translate import Translation
 
 __all__ = ["Navigator"]
@@ -35,8 +40,9 @@ class Navigator:
         The map to plan on (see :meth:`open`).
     """
 
-    def __init__(self, hmap: HierarchicalMap) -> None:
+    def __init__(self, hmap: HierarchicalMap, name: str | None = None) -> None:
         self._map = hmap
+        self._name = name
 
     @classmethod
     def open(
@@ -49,9 +55,10 @@ class Navigator:
         MapError
             When the map cannot be found, read or built.
         """
-        from navchat.maps.store import open_map
+        from navchat.maps.store import DEFAULT_MAP, open_map
 
-        return cls(open_map(map_spec, progress=progress))
+        name = os.fspath(map_spec) if map_spec is not None else DEFAULT_MAP
+        return cls(open_map(map_spec, progress=progress), name=name)
 
     @property
     def map(self) -> HierarchicalMap:
@@ -118,3 +125,173 @@ class Navigator:
             accept_m=accept_m,
             time_cap_s=time_cap_s,
         )
+
+    def ground(self, expression: str, k: int = 5, threshold: float = 0.55) -> Grounding:
+        """Ground a referring expression to ranked features across the three levels.
+
+        Raises
+        ------
+        BadInputError
+            For an empty expression or a bad ``k`` / ``threshold``.
+        UnknownPlaceError
+            When nothing on the map is similar enough.
+        """
+        from navchat.grounding.resolver import ground_expression
+
+        return ground_expression(self._map, expression, k=k, threshold=threshold)
+
+    def plan_grounded(
+        self,
+        translation: Translation,
+        groundings: Mapping[str, Grounding],
+        *,
+        start: str | tuple[float, float] | None = None,
+        planner: str = "exact",
+        accept_m: float = 50.0,
+    ) -> Plan:
+        """Plan a translated command whose propositions are already grounded.
+
+        Each proposition is true in any of its grounded features, so an
+        ambiguous expression ("the state forest") lets the planner choose the
+        feature that gives the shortest route, as in the paper's section IV-C.
+
+        Raises
+        ------
+        BadInputError
+            When a proposition of the formula has no grounding.
+        UnsatisfiableError, UnreachableError
+            No plan exists.
+        """
+        t0 = time.perf_counter()
+        bindings = {letter: g.features for letter, g in groundings.items()}
+        plan = self.plan_ltl(
+            translation.lifted, bindings, start=start, planner=planner, accept_m=accept_m
+        )
+        props = {
+            letter: {
+                "expression": g.expression,
+                "level": g.level,
+                "ambiguous": g.ambiguous,
+                "features": [c.to_dict() for c in g.candidates],
+            }
+            for letter, g in groundings.items()
+        }
+        reading = _describe_reading(translation, groundings)
+        timing = {**plan.timing_s, "plan": round(time.perf_counter() - t0, 4)}
+        return replace(
+            plan,
+            utterance=translation.utterance,
+            propositions=props,
+            explanation=f"{reading} {plan.explanation}",
+            timing_s=timing,
+        )
+
+    def plan(
+        self,
+        utterance: str,
+        *,
+        start: str | tuple[float, float] | None = None,
+        k: int = 5,
+        threshold: float = 0.55,
+        planner: str = "exact",
+        accept_m: float = 50.0,
+    ) -> Plan:
+        """Plan a plain-English command: translate, ground, plan, check.
+
+        Raises
+        ------
+        BadInputError, UnknownPlaceError
+            When the command or its places cannot be understood.
+        UnsatisfiableError, UnreachableError
+            When no route obeys it.
+        """
+        record: dict[str, Any] = {}
+        return self._plan(utterance, record, start, k, threshold, planner, accept_m)
+
+    def plan_record(
+        self,
+        utterance: str,
+        *,
+        start: str | tuple[float, float] | None = None,
+        k: int = 5,
+        threshold: float = 0.55,
+        planner: str = "exact",
+        accept_m: float = 50.0,
+    ) -> dict[str, Any]:
+        """Like :meth:`plan`, but always return a JSON record, errors included.
+
+        A failed record keeps whatever was understood before the failure (the
+        lifted formula, the groundings), so a batch run loses nothing.
+        """
+        partial: dict[str, Any] = {"utterance": utterance}
+        try:
+            plan = self._plan(utterance, partial, start, k, threshold, planner, accept_m)
+        except NavChatError as err:
+            return {**partial, "status": "error", "map": self._name, "error": err.to_dict()}
+        except Exception as err:  # a bug must not end a batch run
+            bug = InternalError(f"{type(err).__name__}: {err}")
+            return {**partial, "status": "error", "map": self._name, "error": bug.to_dict()}
+        return {**plan.to_dict(), "map": self._name}
+
+    def _plan(
+        self,
+        utterance: str,
+        partial: dict[str, Any],
+        start: str | tuple[float, float] | None,
+        k: int,
+        threshold: float,
+        planner: str,
+        accept_m: float,
+    ) -> Plan:
+        t0 = time.perf_counter()
+        translation = self.translate(utterance)
+        t1 = time.perf_counter()
+        partial.update(lifted=translation.lifted, propositions={})
+        groundings: dict[str, Grounding] = {}
+        for letter, expression in translation.propositions.items():
+            partial["propositions"][letter] = {"expression": expression}
+            groundings[letter] = self.ground(expression, k=k, threshold=threshold)
+            partial["propositions"][letter] = groundings[letter].to_dict()
+        t2 = time.perf_counter()
+        plan = self.plan_grounded(
+            translation, groundings, start=start, planner=planner, accept_m=accept_m
+        )
+        t3 = time.perf_counter()
+        timing = {
+            "translate": round(t1 - t0, 4),
+            "ground": round(t2 - t1, 4),
+            "plan": round(t3 - t2, 4),
+            "total": round(t3 - t0, 4),
+        }
+        return replace(plan, timing_s=timing)
+
+    def render(self, plan: Plan | Mapping[str, Any], path: str | os.PathLike[str]) -> Path:
+        """Draw a plan (or its record) on this map into a ``.png`` or ``.html`` file.
+
+        Raises
+        ------
+        BadInputError
+            For another file type, or a record that is not a successful plan.
+        """
+        from navchat.plan_render import render_plan
+
+        record = plan.to_dict() if isinstance(plan, Plan) else plan
+        return render_plan(record, self._map, Path(path))
+
+
+def _describe_reading(translation: Translation, groundings: Mapping[str, Grounding]) -> str:
+    parts = []
+    for letter, g in groundings.items():
+        best = g.candidates[0]
+        if len(g.candidates) > 1:
+            names = ", ".join(c.describe() for c in g.candidates)
+            parts.append(
+                f"{letter} = {g.expression!r}: any of {len(g.candidates)} places ({names})"
+            )
+        else:
+            parts.append(
+                f"{letter} = {g.expression!r}: {best.describe()}, similarity {best.score:.2f}"
+            )
+    return (
+        f"I read {translation.utterance!r} as {translation.lifted}, where " + "; ".join(parts) + "."
+    )

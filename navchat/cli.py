@@ -13,7 +13,7 @@ import sys
 import click
 import typer
 
-from navchat import cli_map, cli_nl, cli_plan
+from navchat import cli_faces, cli_ground, cli_map, cli_nl, cli_plan
 from navchat.errors import NavChatError
 
 __all__ = ["app", "main"]
@@ -25,13 +25,15 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-for module in (cli_map, cli_plan, cli_nl):
+for module in (cli_faces, cli_plan, cli_ground, cli_nl, cli_map):
     module.register(app)
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI and return (and exit with) its exit code."""
     args = sys.argv[1:] if argv is None else argv
+    if not args:  # DESIGN.md: no arguments opens the chat on the default map
+        args = ["chat"]
     try:
         result = app(args=args, prog_name="nav-chat", standalone_mode=False)
         code = result if isinstance(result, int) else 0

@@ -50,7 +50,9 @@ class SentenceEncoder:
         os.environ.setdefault("HF_HUB_OFFLINE", "1")
         os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
         from sentence_transformers import SentenceTransformer
+        from transformers.utils import logging as hf_logging
 
+        hf_logging.disable_progress_bar()  # a "Loading weights" bar on every start is noise
         self.model: Any = SentenceTransformer(path or minilm_path(), device="cpu")
         self._cache: dict[str, NDArray[np.float32]] = {}
 

@@ -1,0 +1,209 @@
+"""The terminal dialogue's logic, kept apart from the terminal so it can be tested.
+
+A :class:`ChatSession` takes one line at a time and answers with text. A line
+is either a command to the robot ("go to Boston and go through the state
+forest on the way") or one of the session's own words:
+
+``help``, ``quit``, ``why`` (the last plan's explanation and proof),
+``pick b 2`` (ground proposition b to its 2nd candidate and plan again),
+``start LAT,LON`` or ``start NAME`` (where the robot is), ``undo`` (back to
+the plan before), ``planner NAME``, ``export FORMAT FILE``.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from navchat.errors import BadInputError, NavChatError
+from navchat.exports import export_plan
+
+if TYPE_CHECKING:
+    from navchat.api import Navigator
+    from navchat.grounding.resolver import Grounding
+    from navchat.nl.translate import Translation
+    from navchat.planner.record import Plan
+
+__all__ = ["ChatSession", "Turn"]
+
+HELP = """Tell the robot where to go, in plain English, e.g.
+  go to Boston and go through the state forest on the way
+  fly to Lincoln but never enter Pawtucket
+Then:
+  why              how the command was read, and the proof that the plan obeys it
+  pick b 2         ground proposition b to its 2nd candidate and plan again
+  start 41.8,-71.4 set where the robot is (or: start Providence)
+  planner a-s      use another planner (exact, na-ns, na-s, a-s, a-ns)
+  export gpx FILE  write the last plan (geojson, gpx, kml, qgc)
+  undo             go back to the plan before
+  quit             leave"""
+
+
+@dataclass
+class Turn:
+    """What the robot understood and planned for one command."""
+
+    utterance: str
+    translation: Translation
+    groundings: dict[str, Grounding]
+    plan: Plan
+    picture: Path | None = None
+
+
+@dataclass
+class ChatSession:
+    """One operator's dialogue with the planner over one map.
+
+    Parameters
+    ----------
+    nav : Navigator
+        The facade that translates, grounds and plans.
+    start : str or (lat, lon), optional
+        The robot's position; the map's default start when None.
+    picture_dir : Path, optional
+        Where each plan's picture is written; no pictures when None.
+    """
+
+    nav: Navigator
+    start: str | tuple[float, float] | None = None
+    picture_dir: Path | None = None
+    planner: str = "exact"
+    k: int = 5
+    threshold: float = 0.55
+    history: list[Turn] = field(default_factory=list)
+    done: bool = False
+
+    def handle(self, line: str) -> str:
+        """Answer one line of input (never raises for the user's mistakes)."""
+        text = line.strip()
+        if not text:
+            return ""
+        word, _, rest = text.partition(" ")
+        command = getattr(self, f"_cmd_{word.lower()}", None)
+        try:
+            if command is not None and (
+                rest or word.lower() in {"help", "quit", "exit", "why", "undo"}
+            ):
+                return str(command(rest.strip()))
+            return self._plan(text)
+        except NavChatError as err:
+            return f"Sorry: {err.message}"
+
+    def _cmd_help(self, _: str) -> str:
+        return HELP
+
+    def _cmd_quit(self, _: str) -> str:
+        self.done = True
+        return "Bye."
+
+    _cmd_exit = _cmd_quit
+
+    def _cmd_why(self, _: str) -> str:
+        turn = self._last()
+        proof = " → ".join("{" + ", ".join(s) + "}" if s else "{}" for s in turn.plan.trace)
+        return f"{turn.plan.explanation}\nProof (labels along the flight): {proof or 'n/a'}"
+
+    def _cmd_undo(self, _: str) -> str:
+        if len(self.history) < 2:
+            self.history.clear()
+            return "Nothing before this; the plan is cleared."
+        self.history.pop()
+        return "Back to the plan before:\n" + self._describe(self.history[-1])
+
+    def _cmd_start(self, rest: str) -> str:
+        m = re.fullmatch(r"(-?\d+(?:\.\d+)?)\s*,\s*(-?\d+(?:\.\d+)?)", rest)
+        self.start = (float(m.group(1)), float(m.group(2))) if m else rest
+        return f"Start set to {rest}."
+
+    def _cmd_planner(self, rest: str) -> str:
+        from navchat.planner.core import PLANNERS
+
+        if rest not in PLANNERS:
+            msg = f"unknown planner {rest!r}; choose one of {', '.join(PLANNERS)}"
+            raise BadInputError(msg)
+        self.planner = rest
+        return f"Planner set to {rest}."
+
+    def _cmd_export(self, rest: str) -> str:
+        fmt, _, target = rest.partition(" ")
+        if not target:
+            msg = "say 'export FORMAT FILE', e.g. 'export gpx route.gpx'"
+            raise BadInputError(msg)
+        text = export_plan(self._last().plan.to_dict(), fmt)
+        Path(target).write_text(text, encoding="utf-8")
+        return f"Wrote {target}."
+
+    def _cmd_pick(self, rest: str) -> str:
+        m = re.fullmatch(r"([a-z])\s+(\d+)", rest)
+        if m is None:
+            msg = "say 'pick LETTER NUMBER', e.g. 'pick b 2'"
+            raise BadInputError(msg)
+        turn = self._last()
+        letter, number = m.group(1), int(m.group(2))
+        grounding = turn.groundings.get(letter)
+        if grounding is None:
+            known = ", ".join(turn.groundings)
+            msg = f"there is no proposition {letter!r}; the last command has {known}"
+            raise BadInputError(msg)
+        if not 1 <= number <= len(grounding.candidates):
+            msg = f"{letter} has candidates 1 to {len(grounding.candidates)}"
+            raise BadInputError(msg)
+        chosen = replace(grounding, candidates=(grounding.candidates[number - 1],), ambiguous=False)
+        groundings = {**turn.groundings, letter: chosen}
+        return self._replan(turn.utterance, turn.translation, groundings)
+
+    def _last(self) -> Turn:
+        if not self.history:
+            msg = "there is no plan yet: give a command first"
+            raise BadInputError(msg)
+        return self.history[-1]
+
+    def _plan(self, utterance: str) -> str:
+        translation = self.nav.translate(utterance)
+        groundings = {
+            letter: self.nav.ground(expr, k=self.k, threshold=self.threshold)
+            for letter, expr in translation.propositions.items()
+        }
+        return self._replan(utterance, translation, groundings)
+
+    def _replan(
+        self, utterance: str, translation: Translation, groundings: dict[str, Grounding]
+    ) -> str:
+        plan = self.nav.plan_grounded(
+            translation, groundings, start=self.start, planner=self.planner
+        )
+        picture = None
+        if self.picture_dir is not None:
+            self.picture_dir.mkdir(parents=True, exist_ok=True)
+            picture = self.picture_dir / f"plan-{len(self.history) + 1}.png"
+            self.nav.render(plan, picture)
+        turn = Turn(utterance, translation, groundings, plan, picture)
+        self.history.append(turn)
+        return self._describe(turn)
+
+    def _describe(self, turn: Turn) -> str:
+        lines = [f"I read this as {turn.translation.lifted}, where"]
+        for letter, g in turn.groundings.items():
+            best = g.candidates[0]
+            others = f" (and {len(g.candidates) - 1} more)" if len(g.candidates) > 1 else ""
+            lines.append(
+                f"  {letter} = {g.expression!r} → {best.feature.name} ({g.level}, {best.kind}, "
+                f"score {best.score:.2f}){others}"
+            )
+            if g.ambiguous:
+                options = "; ".join(
+                    f"{i}. {c.feature.name} ({c.score:.2f})" for i, c in enumerate(g.candidates, 1)
+                )
+                lines.append(f"    several places fit: {options}. Say 'pick {letter} N' to choose.")
+        plan = turn.plan
+        stops = " → ".join(w.name or "(unnamed)" for w in plan.waypoints[:8])
+        more = f" … ({len(plan.waypoints)} waypoints)" if len(plan.waypoints) > 8 else ""
+        lines.append(
+            f"Plan ({plan.planner}): {plan.length_m / 1000:.1f} km, checked: {stops}{more}"
+        )
+        if turn.picture is not None:
+            lines.append(f"Picture: {turn.picture}")
+        lines.append("Ask 'why' for the reasoning.")
+        return "\n".join(lines)
