@@ -1,0 +1,71 @@
+"""The CLI faces that need no language model: render, export, and their bad input."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from navchat.api import Navigator
+from navchat.cli import main
+
+
+@pytest.fixture(scope="module")
+def plan_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    nav = Navigator.open("liechtenstein")
+    plan = nav.plan_ltl("F(b & F(a))", {"a": "Vaduz", "b": "Schaan"}, start=(47.06, 9.52))
+    path = tmp_path_factory.mktemp("plans") / "plan.json"
+    path.write_text(json.dumps({**plan.to_dict(), "map": "liechtenstein"}), encoding="utf-8")
+    return path
+
+
+def test_export_every_format(
+    plan_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    for fmt, name in [
+        ("geojson", "p.geojson"),
+        ("gpx", "p.gpx"),
+        ("kml", "p.kml"),
+        ("qgc", "p.plan"),
+    ]:
+        assert main(["export", str(plan_file), "--format", fmt, "-o", str(tmp_path / name)]) == 0
+    qgc = json.loads((tmp_path / "p.plan").read_text())
+    n_waypoints = len(json.loads(plan_file.read_text())["waypoints"])
+    assert len(qgc["mission"]["items"]) == 1 + n_waypoints
+    assert "wrote" in capsys.readouterr().out
+
+
+def test_render_uses_the_map_named_in_the_record(plan_file: Path, tmp_path: Path) -> None:
+    out = tmp_path / "plan.png"
+    assert main(["render", str(plan_file), "-o", str(out)]) == 0
+    assert out.read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["export", "{missing}", "--format", "gpx", "-o", "{out}"], "no such file"),
+        (["export", "{garbage}", "--format", "gpx", "-o", "{out}"], "not a JSON plan record"),
+        (["export", "{plan}", "--format", "shp", "-o", "{out}"], "unknown export format"),
+        (["render", "{plan}", "-o", "{svg}"], ".png or .html"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(
+    args: list[str],
+    needle: str,
+    plan_file: Path,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    garbage = tmp_path / "garbage.json"
+    garbage.write_text("this is not json", encoding="utf-8")
+    paths = {
+        "missing": tmp_path / "nope.json",
+        "garbage": garbage,
+        "plan": plan_file,
+        "out": tmp_path / "out.txt",
+        "svg": tmp_path / "x.svg",
+    }
+    argv = [a.format(**{k: str(v) for k, v in paths.items()}) for a in args]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert needle in err and len(err.splitlines()) == 1 and "Traceback" not in err
