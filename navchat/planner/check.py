@@ -88,6 +88,15 @@ def _cuts(
     return out
 
 
+def _box(area: Area, pad: float) -> NDArray[np.float64]:
+    """The area's bounding box, widened by ``pad`` degrees of latitude."""
+    if _polygonal(area.geometry):
+        x0, y0, x1, y1 = shapely.bounds(area.geometry)
+        return np.asarray([x0 - pad, y0 - pad, x1 + pad, y1 + pad])
+    pad_x = pad / max(float(np.cos(np.radians(area.lat))), 1e-6)
+    return np.asarray([area.lon - pad_x, area.lat - pad, area.lon + pad_x, area.lat + pad])
+
+
 def _inside(
     area: Area, lon: NDArray[np.float64], lat: NDArray[np.float64], radius_m: float
 ) -> NDArray[np.bool_]:
@@ -122,6 +131,10 @@ def check_route(
     """
     pts = np.asarray([start, *waypoints], dtype=float).reshape(-1, 2)  # lat, lon
     lonlat = pts[:, ::-1]
+    flat = [(p, area) for p, group in areas.items() for area in group]
+    # bounding boxes (lon/lat), widened by the accept radius, to skip far features quickly
+    pad = accept_m / 111_195.0 * 1.5
+    boxes = np.asarray([_box(area, pad) for _, area in flat]).reshape(-1, 4)
     samples: list[NDArray[np.float64]] = [lonlat[:1]]
     length = 0.0
     for i in range(len(pts) - 1):
@@ -129,9 +142,14 @@ def check_route(
         seg_m = float(haversine_m(pts[i, 0], pts[i, 1], pts[i + 1, 0], pts[i + 1, 1]))
         length += seg_m
         uniform = np.linspace(0.0, 1.0, max(2, int(np.ceil(seg_m / step_m)) + 1))
-        cuts = {
-            t for group in areas.values() for area in group for t in _cuts(area, a, b, accept_m)
-        }
+        lo, hi = np.minimum(a, b), np.maximum(a, b)
+        near = np.flatnonzero(
+            (boxes[:, 0] <= hi[0])
+            & (boxes[:, 2] >= lo[0])
+            & (boxes[:, 1] <= hi[1])
+            & (boxes[:, 3] >= lo[1])
+        )
+        cuts = {t for k in near for t in _cuts(flat[k][1], a, b, accept_m)}
         # Sample between boundary crossings, not on them: a point exactly on a shared
         # boundary belongs to both sides and is not a place the robot stays.
         every = np.unique(np.concatenate([uniform, np.fromiter(cuts, float, len(cuts))]))
@@ -139,12 +157,14 @@ def check_route(
         grid = grid[grid > 0.0]
         samples.append(a + grid[:, None] * (b - a))
     xy = np.concatenate(samples)
-    inside = {
-        p: np.any([_inside(area, xy[:, 0], xy[:, 1], accept_m) for area in group], axis=0)
-        if group
-        else np.zeros(xy.shape[0], bool)
-        for p, group in areas.items()
-    }
+    inside = {p: np.zeros(xy.shape[0], bool) for p in areas}
+    for k, (p, area) in enumerate(flat):
+        x0, y0, x1, y1 = boxes[k]
+        sel = np.flatnonzero(
+            (xy[:, 0] >= x0) & (xy[:, 0] <= x1) & (xy[:, 1] >= y0) & (xy[:, 1] <= y1)
+        )
+        if sel.size:
+            inside[p][sel[_inside(area, xy[sel, 0], xy[sel, 1], accept_m)]] = True
     trace: list[frozenset[str]] = []
     for k in range(xy.shape[0]):
         letter = frozenset(p for p, col in inside.items() if col[k])

@@ -172,10 +172,16 @@ def point_mask(
     """Letter bit masks of points: bit ``i`` when inside any region of ``regions[i]``."""
     lat, lon = np.atleast_1d(np.asarray(lat, float)), np.atleast_1d(np.asarray(lon, float))
     mask = np.zeros(lat.shape[0], np.int32)
+    order = np.argsort(lon, kind="stable")
+    lon_sorted = lon[order]
     for bit, group in enumerate(regions):
         for reg in group:
             x0, y0, x1, y1 = reg.bounds()
-            sel = np.flatnonzero((lon >= x0) & (lon <= x1) & (lat >= y0) & (lat <= y1))
+            # points in the region's longitude strip, then its latitude range
+            strip = order[
+                np.searchsorted(lon_sorted, x0) : np.searchsorted(lon_sorted, x1, "right")
+            ]
+            sel = strip[(lat[strip] >= y0) & (lat[strip] <= y1)]
             if sel.size:
                 hit = sel[reg.contains(lat[sel], lon[sel])]
                 mask[hit] |= 1 << bit
@@ -193,17 +199,21 @@ def segment_sequences(
     a_lat, a_lon = np.atleast_1d(a_lat).astype(float), np.atleast_1d(a_lon).astype(float)
     b_lat, b_lon = np.atleast_1d(b_lat).astype(float), np.atleast_1d(b_lon).astype(float)
     n = a_lat.shape[0]
+    lo_x, hi_x = np.minimum(a_lon, b_lon), np.maximum(a_lon, b_lon)
+    lo_y, hi_y = np.minimum(a_lat, b_lat), np.maximum(a_lat, b_lat)
     spans: list[list[tuple[float, float, int]]] = [[] for _ in range(n)]
     for bit, group in enumerate(regions):
         for reg in group:
-            for k, ivs in enumerate(reg.intervals(a_lon, a_lat, b_lon, b_lat)):
-                spans[k].extend((t0, t1, bit) for t0, t1 in ivs)
+            x0, y0, x1, y1 = reg.bounds()
+            near = np.flatnonzero((lo_x <= x1) & (hi_x >= x0) & (lo_y <= y1) & (hi_y >= y0))
+            if near.size == 0:
+                continue
+            ivs = reg.intervals(a_lon[near], a_lat[near], b_lon[near], b_lat[near])
+            for k, iv in zip(near, ivs, strict=True):
+                spans[k].extend((t0, t1, bit) for t0, t1 in iv)
     start = point_mask(regions, a_lat, a_lon)
     end = point_mask(regions, b_lat, b_lon)
-    out = []
-    for k in range(n):
-        out.append(_sequence(spans[k], int(start[k]), int(end[k])))
-    return out
+    return [_sequence(spans[k], int(start[k]), int(end[k])) for k in range(n)]
 
 
 def _sequence(spans: list[tuple[float, float, int]], first: int, last: int) -> list[int]:
@@ -297,9 +307,47 @@ def _crossing_edges(level: Level, reg: Region) -> NDArray[np.int64]:
     return cache[reg.key]
 
 
+_BULK = 8  # more uncached regions than this: one R-tree query for all of them
+
+
+def _bulk_crossings(level: Level, regs: Sequence[Region]) -> None:
+    """Fill the crossing cache of many regions with one query of the edge R-tree."""
+    cache = _CROSS_CACHE.setdefault(level, {})
+    polys = [r for r in regs if r.polygon is not None]
+    disks = [r for r in regs if r.polygon is None]
+    found: dict[tuple[str, int, float], list[NDArray[np.int64]]] = {r.key: [] for r in regs}
+    if polys:
+        bounds = np.asarray([shapely.boundary(r.polygon) for r in polys], dtype=object)
+        ri, ei = level.edge_tree.query(bounds, predicate="intersects")
+        for k, r in enumerate(polys):
+            found[r.key].append(ei[ri == k])
+    if disks:
+        boxes = shapely.box(*np.asarray([r.bounds() for r in disks]).T)
+        ri, ei = level.edge_tree.query(boxes)
+        c_lat = np.asarray([r.lat for r in disks])[ri]
+        c_lon = np.asarray([r.lon for r in disks])[ri]
+        rad = np.asarray([r.radius_m for r in disks])[ri]
+        e = level.edges[ei]
+        c = np.cos(np.radians(c_lat)) * _DEG_M
+        ax, ay = (level.lon[e[:, 0]] - c_lon) * c, (level.lat[e[:, 0]] - c_lat) * _DEG_M
+        dx = (level.lon[e[:, 1]] - level.lon[e[:, 0]]) * c
+        dy = (level.lat[e[:, 1]] - level.lat[e[:, 0]]) * _DEG_M
+        qa = np.maximum(dx * dx + dy * dy, 1e-18)
+        t = np.clip(-(ax * dx + ay * dy) / qa, 0.0, 1.0)  # closest approach
+        close = (ax + t * dx) ** 2 + (ay + t * dy) ** 2 <= rad**2
+        for k, r in enumerate(disks):
+            found[r.key].append(ei[(ri == k) & close])
+    for key, parts in found.items():
+        cache[key] = np.unique(np.concatenate(parts)) if parts else np.zeros(0, np.int64)
+
+
 def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLetters:
     """Node letters and exact edge letter sequences for ``regions`` on ``level``."""
     node = point_mask(regions, level.lat, level.lon)
+    cache = _CROSS_CACHE.setdefault(level, {})
+    todo = [r for group in regions for r in group if r.key not in cache]
+    if len(todo) > _BULK and level.edges.shape[0]:
+        _bulk_crossings(level, todo)
     cand = [_crossing_edges(level, reg) for group in regions for reg in group]
     crossing = np.unique(np.concatenate(cand)) if cand else np.zeros(0, np.int64)
     e = level.edges[crossing]
