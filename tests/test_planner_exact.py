@@ -228,3 +228,19 @@ def test_geojson_follows_the_waypoints() -> None:
     assert [p["properties"]["order"] for p in points] == list(range(1, len(plan.waypoints) + 1))
     assert points[-1]["properties"]["labels"] == ["a"]
     json.dumps(gj)  # serialisable
+
+
+def test_a_proposition_with_many_point_features() -> None:
+    # twelve kiosks: more regions than the one-by-one path handles, so the bulk R-tree
+    # query labels the edges; every kiosk must be avoided by 250 m on the way to Eastham
+    rng = np.random.default_rng(7)
+    kiosks = tuple(("Kiosk", float(x), float(y)) for x, y in rng.random((12, 2)) * [0.5, 1.0])
+    m = toy_map(150, seed=7, cities=CITIES, points=kiosks)
+    start = unit(0.02, 0.5)
+    plan = plan_ltl(m, "F(a) & G(!b)", {"a": "Eastham", "b": "Kiosk"}, start=start, accept_m=250)
+    areas = _areas(m, plan)
+    assert len(areas["b"]) == 12
+    pts = [(w.lat, w.lon) for w in plan.waypoints]
+    assert check_route(parse("G(!b)"), {"b": areas["b"]}, start, pts, accept_m=250, step_m=2).ok
+    free = plan_ltl(m, "F(a)", {"a": "Eastham"}, start=start)
+    assert plan.length_m >= free.length_m
