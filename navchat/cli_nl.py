@@ -113,7 +113,7 @@ def register(app: typer.Typer) -> None:
     @eval_app.command("nl")
     def eval_nl_cmd(
         model: Path | None = typer.Option(None, "--model", help="Model folder (default: shipped)."),
-        size: int = typer.Option(1000, "--size", help="Generated utterances per held-out split."),
+        size: int = typer.Option(1000, "--size", help="At most this many utterances per set."),
         seed: int = typer.Option(0, "--seed"),
         as_json: bool = typer.Option(False, "--json", help="Print the rows as JSON."),
         errors: bool = typer.Option(False, "--errors", help="Also print a few misreadings."),

@@ -95,14 +95,18 @@ def _score(ex: Example, t: Translation | None) -> tuple[bool, int, int, int, str
 
 
 def eval_sets(seed: int = 0, size: int = 1000) -> dict[tuple[str, str], list[Example]]:
-    """The held-out sets: generated splits, converted datasets, the paper's tasks."""
+    """The held-out sets, each at most ``size`` rows (the pattern split a quarter of it).
+
+    Generated splits, the converted datasets' validation parts, and the paper's
+    112 tasks read from their README readings.
+    """
     return {
         ("generated", "val_gen"): generate("val_gen", size, seed),
         ("generated", "val_family"): generate("val_family", size, seed),
-        ("generated", "val_pattern"): generate("val_pattern", max(50, size // 4), seed),
-        ("lang2ltl", "val"): lang2ltl("val", seed),
-        ("cleanup", "val"): cleanup("val", seed),
-        ("paper", "readme"): paper_tasks(),
+        ("generated", "val_pattern"): generate("val_pattern", max(1, size // 4), seed),
+        ("lang2ltl", "val"): lang2ltl("val", seed)[:size],
+        ("cleanup", "val"): cleanup("val", seed)[:size],
+        ("paper", "readme"): paper_tasks()[:size],
     }
 
 

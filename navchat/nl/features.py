@@ -8,13 +8,32 @@ import numpy as np
 
 __all__ = [
     "MAX_PIECES",
+    "PSEUDO_NAMES",
     "bio_labels",
+    "lift_text",
     "mention_ids",
     "mention_numbers",
     "spans_from_tags",
 ]
 
 MAX_PIECES = 96
+# Stand-ins for the places in the lifted utterance: each one word piece of the
+# MiniLM vocabulary, so the encoder reads "go to alpha via bravo" in context.
+PSEUDO_NAMES = ("alpha", "bravo", "charlie", "delta", "echo", "oscar")
+
+
+def lift_text(
+    text: str, spans: Sequence[tuple[int, int]], numbers: Sequence[int]
+) -> tuple[str, list[tuple[int, int]]]:
+    """The utterance with mention ``k`` replaced by ``PSEUDO_NAMES[k - 1]``, and their spans."""
+    out, new, pos = "", [], 0
+    for (s, e), n in zip(spans, numbers, strict=True):
+        out += text[pos:s]
+        name = PSEUDO_NAMES[n - 1]
+        new.append((len(out), len(out) + len(name)))
+        out += name
+        pos = e
+    return out + text[pos:], new
 
 
 def bio_labels(offsets: Sequence[tuple[int, int]], spans: Sequence[tuple[int, int]]) -> np.ndarray:

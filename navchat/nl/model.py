@@ -44,6 +44,9 @@ class ModelConfig:
     scratch_vocab: int = 30522
     scratch_layers: int = 2
     dropout: float = 0.1
+    # Decoder memory from a second encoder pass over the lifted utterance
+    # (places replaced by stand-in words) rather than from the first pass.
+    lifted_pass: bool = False
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict."""
@@ -116,6 +119,12 @@ class NLModel(nn.Module):
         dec = nn.TransformerDecoderLayer(d, cfg.heads, cfg.ff, cfg.dropout, batch_first=True)
         self.dec = nn.TransformerDecoder(dec, cfg.dec_layers)
         self.out = nn.Linear(d, len(VOCAB))
+        # Mentions are pointed at, not named: a mention token's score is the
+        # match between the decoder state and that mention's memory vector.
+        self.ptr_q = nn.Linear(d, d)
+        self.ptr_k = nn.Linear(d, d)
+        self.slot_in = nn.Linear(d, d)
+        self.first_mention = VOCAB.index("p1")
 
     def encode(self, feats: Tensor | None, ids: Tensor, pad: Tensor) -> Tensor:
         """Encoder states: cached MiniLM features, or the scratch encoder's."""
@@ -132,8 +141,8 @@ class NLModel(nn.Module):
         logits: Tensor = self.tag_out(out)
         return logits
 
-    def memory(self, h: Tensor, mention: Tensor, keep: Tensor) -> tuple[Tensor, Tensor]:
-        """Decoder memory and its padding mask.
+    def memory(self, h: Tensor, mention: Tensor, keep: Tensor) -> tuple[Tensor, Tensor, Tensor]:
+        """Decoder memory, its padding mask, and one vector per mention ``(B, M, d)``.
 
         ``mention[b, i]`` is the mention number of word piece ``i`` (0 outside
         places); ``keep[b, i]`` is False at padding and at every word piece of
@@ -148,14 +157,26 @@ class NLModel(nn.Module):
         slot = self.place(mention) + self.span_proj(h)
         x = torch.where(is_place, slot, ctx) + pos
         pad = ~keep
-        out: Tensor = self.mem(x, src_key_padding_mask=pad)
-        return out, pad
+        mem: Tensor = self.mem(x, src_key_padding_mask=pad)
+        numbers = torch.arange(1, MAX_MENTIONS + 1, device=h.device)
+        first = ((mention.unsqueeze(-1) == numbers) & keep.unsqueeze(-1)).float()  # (B, L, M)
+        first = first / first.sum(1, keepdim=True).clamp(min=1.0)
+        slots = torch.einsum("blm,bld->bmd", first, mem)
+        return mem, pad, slots
 
-    def decode_logits(self, mem: Tensor, mem_pad: Tensor, prev: Tensor) -> Tensor:
+    def decode_logits(self, mem: Tensor, mem_pad: Tensor, slots: Tensor, prev: Tensor) -> Tensor:
         """Next-token logits ``(B, T, V)`` for the target prefix ``prev`` ``(B, T)``."""
         t = prev.shape[1]
         x = self.tok(prev) + self.tpos(torch.arange(t, device=prev.device))[None]
+        k = (prev - self.first_mention).clamp(0, MAX_MENTIONS - 1)
+        is_mention = (prev >= self.first_mention).unsqueeze(-1)
+        picked = torch.gather(slots, 1, k.unsqueeze(-1).expand(-1, -1, slots.shape[-1]))
+        x = x + torch.where(is_mention, self.slot_in(picked), torch.zeros_like(x))
         causal = torch.triu(torch.ones(t, t, dtype=torch.bool, device=prev.device), 1)
         y = self.dec(x, mem, tgt_mask=causal, memory_key_padding_mask=mem_pad)
         logits: Tensor = self.out(y)
-        return logits
+        scale = float(y.shape[-1]) ** -0.5
+        ptr = torch.einsum("btd,bmd->btm", self.ptr_q(y), self.ptr_k(slots)) * scale
+        absent = (slots.abs().sum(-1) == 0).unsqueeze(1)  # mentions the utterance lacks
+        ptr = ptr.masked_fill(absent, -1e4)
+        return torch.cat([logits[..., : self.first_mention], ptr], dim=-1)

@@ -26,7 +26,7 @@ from torch import Tensor
 
 from navchat.nl.datagen import Example, generate, no_place_utterances
 from navchat.nl.datasets import lang2ltl
-from navchat.nl.features import MAX_PIECES, bio_labels, mention_ids, mention_numbers
+from navchat.nl.features import MAX_PIECES, bio_labels, lift_text, mention_ids, mention_numbers
 from navchat.nl.lifting import VOCAB, to_tokens
 from navchat.nl.ltl import parse
 from navchat.nl.model import ModelConfig, NLModel, load_minilm
@@ -40,18 +40,20 @@ _TOK = {t: i for i, t in enumerate(VOCAB)}
 class TrainSettings:
     """What to train on and for how long."""
 
-    generated: int = 20000
-    lang2ltl_copies: int = 3
-    epochs: int = 8
+    generated: int = 14000
+    lang2ltl_copies: int = 2
+    epochs: int = 7
     batch: int = 64
     lr: float = 1e-3
     seed: int = 0
-    model: ModelConfig = field(default_factory=ModelConfig)
+    model: ModelConfig = field(default_factory=lambda: ModelConfig(lifted_pass=True))
 
     @classmethod
     def smoke(cls) -> TrainSettings:
         """A tiny run for tests and CI (well under a minute)."""
-        small = ModelConfig(d_model=64, heads=2, ff=128, tag_hidden=32, dec_layers=1)
+        small = ModelConfig(
+            d_model=64, heads=2, ff=128, tag_hidden=32, dec_layers=1, lifted_pass=True
+        )
         return cls(generated=300, lang2ltl_copies=0, epochs=2, batch=32, model=small)
 
 
@@ -65,6 +67,8 @@ class Encoded:
     mention: np.ndarray
     keep: np.ndarray
     target: np.ndarray | None
+    dec_ids: np.ndarray | None = None  # the decoder's input when it reads the lifted text
+    dec_feats: np.ndarray | None = None
 
 
 def training_rows(settings: TrainSettings) -> list[Example]:
@@ -77,34 +81,57 @@ def training_rows(settings: TrainSettings) -> list[Example]:
     return rows
 
 
-def encode_examples(
-    rows: Sequence[Example], with_feats: bool = True, progress: Progress | None = None
-) -> list[Encoded]:
-    """Tokenise ``rows`` (and run MiniLM over them when ``with_feats``)."""
+def _pieces(texts: list[str], with_feats: bool) -> tuple[Any, Tensor | None]:
     tok, enc = load_minilm()
+    batch = tok(
+        texts,
+        return_offsets_mapping=True,
+        truncation=True,
+        max_length=MAX_PIECES,
+        padding=True,
+        return_tensors="pt",
+    )
+    feats = None
+    if with_feats:
+        with torch.inference_mode():
+            feats = enc(
+                input_ids=batch["input_ids"], attention_mask=batch["attention_mask"]
+            ).last_hidden_state
+    return batch, feats
+
+
+def encode_examples(
+    rows: Sequence[Example],
+    with_feats: bool = True,
+    progress: Progress | None = None,
+    lifted_pass: bool = False,
+) -> list[Encoded]:
+    """Tokenise ``rows`` (and run MiniLM over them when ``with_feats``).
+
+    With ``lifted_pass`` the lifted utterances (places replaced by stand-in
+    words) are encoded too, as the decoder's input.
+    """
     out: list[Encoded] = []
     task = progress.add_task("encoding with MiniLM", total=len(rows), info="") if progress else None
     for start in range(0, len(rows), 128):
         chunk = rows[start : start + 128]
-        batch = tok(
-            [r.utterance for r in chunk],
-            return_offsets_mapping=True,
-            truncation=True,
-            max_length=MAX_PIECES,
-            padding=True,
-            return_tensors="pt",
-        )
-        feats = None
-        if with_feats:
-            with torch.inference_mode():
-                feats = enc(
-                    input_ids=batch["input_ids"], attention_mask=batch["attention_mask"]
-                ).last_hidden_state
+        batch, feats = _pieces([r.utterance for r in chunk], with_feats)
+        numbers = [mention_numbers(r.utterance, r.spans) for r in chunk]
+        lifted = [lift_text(r.utterance, r.spans, n) for r, n in zip(chunk, numbers, strict=True)]
+        if lifted_pass:
+            batch2, feats2 = _pieces([t for t, _ in lifted], with_feats)
         for j, r in enumerate(chunk):
             n = int(batch["attention_mask"][j].sum())
             offs = [tuple(o) for o in batch["offset_mapping"][j][:n].tolist()]
-            numbers = mention_numbers(r.utterance, r.spans)
-            ment, keep = mention_ids(offs, r.spans, numbers)
+            ment, keep = mention_ids(offs, r.spans, numbers[j])
+            dec_ids = dec_feats = None
+            if lifted_pass:
+                n2 = int(batch2["attention_mask"][j].sum())
+                offs2 = [tuple(o) for o in batch2["offset_mapping"][j][:n2].tolist()]
+                ment, keep = mention_ids(offs2, lifted[j][1], numbers[j])
+                dec_ids = batch2["input_ids"][j][:n2].numpy().astype(np.int64)
+                if feats2 is not None:
+                    dec_feats = feats2[j, :n2].numpy().astype(np.float16)
             target = None
             if r.target:
                 toks = [_TOK["<s>"], *(_TOK[t] for t in to_tokens(parse(r.target))), _TOK["</s>"]]
@@ -117,6 +144,8 @@ def encode_examples(
                     mention=ment,
                     keep=keep,
                     target=target,
+                    dec_ids=dec_ids,
+                    dec_feats=dec_feats,
                 )
             )
         if progress is not None and task is not None:
@@ -124,34 +153,35 @@ def encode_examples(
     return out
 
 
+def _pad(arrays: Sequence[np.ndarray], fill: float, dtype: torch.dtype) -> Tensor:
+    length = max(len(a) for a in arrays)
+    shape = (len(arrays), length, *arrays[0].shape[1:])
+    out = torch.full(shape, fill, dtype=dtype)
+    for i, a in enumerate(arrays):
+        out[i, : len(a)] = torch.from_numpy(a.astype(np.float32) if a.dtype == np.float16 else a)
+    return out
+
+
 def _collate(items: Sequence[Encoded], d_in: int) -> dict[str, Tensor]:
-    n = len(items)
-    length = max(len(e.ids) for e in items)
-    ids = torch.zeros(n, length, dtype=torch.long)
-    pad = torch.ones(n, length, dtype=torch.bool)
-    tags = torch.full((n, length), -100, dtype=torch.long)
-    ment = torch.zeros(n, length, dtype=torch.long)
-    keep = torch.zeros(n, length, dtype=torch.bool)
-    feats = torch.zeros(n, length, d_in) if items[0].feats is not None else None
-    tlen = max((len(e.target) for e in items if e.target is not None), default=2)
-    tgt = torch.zeros(n, tlen, dtype=torch.long)
-    has_tgt = torch.zeros(n, dtype=torch.bool)
-    for i, e in enumerate(items):
-        k = len(e.ids)
-        ids[i, :k] = torch.from_numpy(e.ids)
-        pad[i, :k] = False
-        tags[i, :k] = torch.from_numpy(e.tags)
-        ment[i, :k] = torch.from_numpy(e.mention)
-        keep[i, :k] = torch.from_numpy(e.keep)
-        if feats is not None and e.feats is not None:
-            feats[i, :k] = torch.from_numpy(e.feats.astype(np.float32))
-        if e.target is not None:
-            tgt[i, : len(e.target)] = torch.from_numpy(e.target)
-            has_tgt[i] = True
-    out = {"ids": ids, "pad": pad, "tags": tags, "ment": ment, "keep": keep, "tgt": tgt}
-    out["has_tgt"] = has_tgt
-    if feats is not None:
-        out["feats"] = feats
+    lens = torch.tensor([len(e.ids) for e in items])
+    out = {
+        "ids": _pad([e.ids for e in items], 0, torch.long),
+        "tags": _pad([e.tags for e in items], -100, torch.long),
+    }
+    out["pad"] = torch.arange(out["ids"].shape[1])[None] >= lens[:, None]
+    if items[0].feats is not None:
+        out["feats"] = _pad([e.feats for e in items if e.feats is not None], 0.0, torch.float32)
+    dec = [e for e in items if e.target is not None]
+    out["has_tgt"] = torch.tensor([e.target is not None for e in items])
+    if dec:
+        out["tgt"] = _pad([e.target for e in dec if e.target is not None], 0, torch.long)
+        out["ment"] = _pad([e.mention for e in dec], 0, torch.long)
+        out["keep"] = _pad([e.keep for e in dec], False, torch.bool)
+        if dec[0].dec_ids is not None:
+            out["dec_ids"] = _pad([e.dec_ids for e in dec if e.dec_ids is not None], 0, torch.long)
+            if dec[0].dec_feats is not None:
+                feats = [e.dec_feats for e in dec if e.dec_feats is not None]
+                out["dec_feats"] = _pad(feats, 0.0, torch.float32)
     return out
 
 
@@ -160,12 +190,15 @@ def _loss(model: NLModel, b: dict[str, Tensor]) -> Tensor:
     tag_loss = torch.nn.functional.cross_entropy(
         model.tag_logits(h).flatten(0, 1), b["tags"].flatten(), ignore_index=-100
     )
-    sel = b["has_tgt"]
-    if not bool(sel.any()):
+    if "tgt" not in b:
         return tag_loss
-    mem, mem_pad = model.memory(h[sel], b["ment"][sel], b["keep"][sel])
-    tgt = b["tgt"][sel]
-    logits = model.decode_logits(mem, mem_pad, tgt[:, :-1])
+    if "dec_ids" in b:
+        h = model.encode(b.get("dec_feats"), b["dec_ids"], ~b["keep"])
+    else:
+        h = h[b["has_tgt"]]
+    mem, mem_pad, slots = model.memory(h, b["ment"], b["keep"])
+    tgt = b["tgt"]
+    logits = model.decode_logits(mem, mem_pad, slots, tgt[:, :-1])
     gold = tgt[:, 1:].masked_fill(tgt[:, 1:] == 0, -100)
     dec_loss = torch.nn.functional.cross_entropy(
         logits.flatten(0, 1), gold.flatten(), ignore_index=-100
@@ -201,7 +234,9 @@ def train(out: str | Path, settings: TrainSettings | None = None) -> dict[str, A
         cfg = replace(cfg, d_in=256)
     rows = training_rows(settings)
     with progress_bar() as prog:
-        enc = encode_examples(rows, with_feats=cfg.encoder == "minilm", progress=prog)
+        enc = encode_examples(
+            rows, cfg.encoder == "minilm", progress=prog, lifted_pass=cfg.lifted_pass
+        )
         model = NLModel(cfg)
         opt = torch.optim.AdamW(model.parameters(), lr=settings.lr, weight_decay=0.01)
         steps = settings.epochs * math.ceil(len(enc) / settings.batch)

@@ -24,7 +24,13 @@ import torch
 from safetensors.torch import load_file
 
 from navchat.errors import BadInputError, InternalError
-from navchat.nl.features import MAX_PIECES, mention_ids, mention_numbers, spans_from_tags
+from navchat.nl.features import (
+    MAX_PIECES,
+    lift_text,
+    mention_ids,
+    mention_numbers,
+    spans_from_tags,
+)
 from navchat.nl.lifting import EOS, VOCAB, Grammar, from_tokens, relabel
 from navchat.nl.ltl import parse, substitute, to_str
 from navchat.nl.model import ModelConfig, NLModel, load_minilm
@@ -364,10 +370,12 @@ class Translator:
             msg = f"the utterance names {n} places: nav-chat reads at most 6 per command"
             raise BadInputError(msg)
         ment, keep = mention_ids(offsets, spans, numbers)
-        mem, mem_pad = self.model.memory(
+        if self.model.cfg.lifted_pass:
+            h, ment, keep = self._lifted(text, spans, numbers)
+        mem, mem_pad, slots = self.model.memory(
             h, torch.from_numpy(ment)[None], torch.from_numpy(keep)[None]
         )
-        tokens = self._decode(mem, mem_pad, n)
+        tokens = self._decode(mem, mem_pad, slots, n)
         lifted, mapping = relabel(from_tokens(tokens))
         texts: dict[str, str] = {}
         for (s, e), k in zip(spans, numbers, strict=True):
@@ -378,12 +386,33 @@ class Translator:
         parse(out)  # the grammar guarantees this; keep the guarantee checked
         return Translation(utterance, out, MappingProxyType(dict(sorted(props.items()))), letters)
 
-    def _decode(self, mem: torch.Tensor, mem_pad: torch.Tensor, n: int) -> list[str]:
+    def _lifted(
+        self, text: str, spans: list[tuple[int, int]], numbers: list[int]
+    ) -> tuple[torch.Tensor, Any, Any]:
+        """Encoder states of the lifted utterance and its mention numbers."""
+        lifted, pseudo = lift_text(text, spans, numbers)
+        enc = self.tokenizer(
+            [lifted], return_offsets_mapping=True, truncation=True, max_length=MAX_PIECES,
+            return_tensors="pt",
+        )  # fmt: skip
+        ids = enc["input_ids"]
+        feats = None
+        if self.model.scratch is None:
+            feats = self.encoder(input_ids=ids, attention_mask=enc["attention_mask"])
+            feats = feats.last_hidden_state
+        h = self.model.encode(feats, ids, torch.zeros_like(ids, dtype=torch.bool))
+        offsets = [tuple(o) for o in enc["offset_mapping"][0].tolist()]
+        ment, keep = mention_ids(offsets, pseudo, numbers)
+        return h, ment, keep
+
+    def _decode(
+        self, mem: torch.Tensor, mem_pad: torch.Tensor, slots: torch.Tensor, n: int
+    ) -> list[str]:
         grammar = Grammar(n, max_len=self.model.cfg.max_len)
         prev = [_TOK["<s>"]]
         out: list[str] = []
         while not grammar.done():
-            logits = self.model.decode_logits(mem, mem_pad, torch.tensor([prev]))[0, -1]
+            logits = self.model.decode_logits(mem, mem_pad, slots, torch.tensor([prev]))[0, -1]
             allowed = [t for t in grammar.allowed() if t != EOS]
             best = max(allowed, key=lambda t: float(logits[_TOK[t]]))
             grammar.push(best)
