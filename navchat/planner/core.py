@@ -337,7 +337,7 @@ def finish(task: Task, route: Route, planner: str, t0: float) -> Plan:
     trace = " → ".join("{" + ",".join(sorted(s)) + "}" for s in verdict.trace)
     explanation = (
         f"Read {lifted} as: {describe_formula(task.formula)}. {_pruning(task)}"
-        f"Places: {describe_bindings(task.bound)}. "
+        f"Places: {describe_bindings(task.bound) or 'none'}. "
         f"{route_text}; {km:.1f} km over {len(waypoints)} waypoints, planned by {planner}. "
         f"Checked along the flight: the propositions hold in the order {trace}, "
         f"which satisfies {lifted}."
@@ -364,7 +364,7 @@ def _pruning(task: Task) -> str:
     moves = [(q, a) for q in range(dfa.n_states) for a in range(dfa.n_letters)
              if int(dfa.table[q, a]) != q and task.live[q]]  # fmt: skip
     cut = [(q, a) for q, a in moves if a not in task.map_letters]
-    text = f"Its automaton has {dfa.n_states} states"
+    text = f"Its automaton has {dfa.n_states} state{'s' if dfa.n_states != 1 else ''}"
     if cut:
         _, a = min(cut, key=lambda m: (bin(m[1]).count("1"), m[1]))
         example = " & ".join(sorted(dfa.letter_set(a))) or "nothing true"

@@ -247,7 +247,8 @@ def plan_paper(
     abstract, filtered = planner.startswith("a-"), planner.endswith("-s")
     lm = task.hmap.landmarks
     stats = {"states": 0, "expanded": 0, "bellman_backups": 0}
-    for chain in dfa_chains(task):
+    chains = dfa_chains(task) if len(task.cand_node) else []
+    for chain in chains:
         v = int(task.cand_node[0])
         nodes = [v]
         for qk, qk1 in itertools.pairwise(chain):
