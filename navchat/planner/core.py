@@ -80,6 +80,7 @@ class Task:
     cand_cost: np.ndarray
     accept_m: float
     map_letters: frozenset[int] = frozenset()
+    expressions: dict[str, str] | None = None
 
 
 _LATLON = re.compile(r"^\s*(-?\d+(?:\.\d*)?)\s*,\s*(-?\d+(?:\.\d*)?)\s*$")
@@ -197,6 +198,7 @@ def prepare(
         start=(lat, lon), start_letter=start_letter, q_start=q_start, cand_node=cand[ok],
         cand_q=qs[ok], cand_cost=np.asarray(dist, float)[ok], accept_m=float(accept_m),
         map_letters=frozenset(seen),
+        expressions={p: v for p, v in bindings.items() if isinstance(v, str)},
     )  # fmt: skip
 
 
@@ -324,7 +326,11 @@ def finish(task: Task, route: Route, planner: str, t0: float) -> Plan:
             Waypoint(ft.lat, ft.lon, ft.name, ft.osm_type, ft.osm_id, ft.level, labels)
         )
     props = {
-        p: {"expression": fs[0].name, "level": fs[0].level, "features": [x.to_dict() for x in fs]}
+        p: {
+            "expression": (task.expressions or {}).get(p, fs[0].name),
+            "level": fs[0].level,
+            "features": [x.to_dict() for x in fs],
+        }
         for p, fs in task.bound.items()
     }
     lifted = to_str(task.formula)
