@@ -3,17 +3,15 @@
 import pytest
 
 from navchat.errors import BadFormulaError
-from navchat.nl.ltl import evaluate, parse, parse_prefix, propositions, substitute, to_str
-
-PAPER_TEMPLATES = [
-    "F(a)",
-    "F(a) & G(!b)",
-    "F(b & F(a))",
-    "!b U a",
-    "F(b & F(a)) & G(!c)",
-    "(!c U b) & F(b & F(a))",
-    "(!c U b) & F(b & F(a)) & G(!d)",
-]
+from navchat.nl.ltl import (
+    PAPER_TEMPLATES,
+    evaluate,
+    parse,
+    parse_prefix,
+    propositions,
+    substitute,
+    to_str,
+)
 
 
 @pytest.mark.parametrize("text", PAPER_TEMPLATES)

@@ -9,19 +9,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from navchat.errors import UnsatisfiableError
-from navchat.nl.ltl import evaluate, parse
+from navchat.nl.ltl import PAPER_TEMPLATES, evaluate, parse
 from navchat.planner import dfa as dfa_mod
 from navchat.planner.dfa import MonaMissingError, equivalent, to_dfa
 
-TEMPLATES = [
-    "F(a)",
-    "F(a) & G(!b)",
-    "F(b & F(a))",
-    "!b U a",
-    "F(b & F(a)) & G(!c)",
-    "(!c U b) & F(b & F(a))",
-    "(!c U b) & F(b & F(a)) & G(!d)",
-]
+TEMPLATES = list(PAPER_TEMPLATES)
 OTHERS = ["X(a)", "WX(a)", "a R b", "G(a -> F(b))", "a W b", "a M b", "F(a) & F(b)", "true"]
 
 traces = st.lists(

@@ -14,19 +14,11 @@ from planner_toy import toy_map, unit
 from navchat.cli import main
 from navchat.errors import UnreachableError
 from navchat.maps.hmap import haversine_m
-from navchat.nl.ltl import parse, propositions
+from navchat.nl.ltl import PAPER_TEMPLATES, parse, propositions
 from navchat.planner.check import Area, check_route
 from navchat.planner.core import plan_ltl
 
-TEMPLATES = [
-    "F(a)",
-    "F(a) & G(!b)",
-    "F(b & F(a))",
-    "!b U a",
-    "F(b & F(a)) & G(!c)",
-    "(!c U b) & F(b & F(a))",
-    "(!c U b) & F(b & F(a)) & G(!d)",
-]
+TEMPLATES = list(PAPER_TEMPLATES)
 TOWNS = ["Westville", "Middleton", "Eastham", "Northby", "Lookout"]
 CITIES = (
     ("Westville", (0.0, 0.0, 0.45, 1.0)),

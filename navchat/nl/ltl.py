@@ -49,6 +49,7 @@ from navchat.nl.ltl_ast import (
 from navchat.nl.ltl_parse import parse, parse_prefix
 
 __all__ = [
+    "PAPER_TEMPLATES",
     "Always",
     "And",
     "Const",
@@ -73,6 +74,18 @@ __all__ = [
     "to_ltlf2dfa",
     "to_str",
 ]
+
+#: The paper's seven LTLf templates (LongRangeLTLTasks), canonical form: ``a`` is the
+#: goal, ``b`` a place to pass through, ``c`` and ``d`` places to avoid.
+PAPER_TEMPLATES: tuple[str, ...] = (
+    "F(a)",
+    "F(a) & G(!b)",
+    "F(b & F(a))",
+    "!b U a",
+    "F(b & F(a)) & G(!c)",
+    "(!c U b) & F(b & F(a))",
+    "(!c U b) & F(b & F(a)) & G(!d)",
+)
 
 
 _BINARY_SYMBOL = {Until: "U", Release: "R", WeakUntil: "W", StrongRelease: "M"}
