@@ -25,6 +25,7 @@ from navchat.errors import BadInputError
 __all__ = [
     "EXPORT_FORMATS",
     "export_plan",
+    "geojson_dict",
     "route_points",
     "to_geojson",
     "to_gpx",
@@ -65,8 +66,13 @@ def route_points(record: Mapping[str, Any]) -> list[tuple[float, float, str]]:
     return points
 
 
-def to_geojson(record: Mapping[str, Any]) -> str:
-    """A GeoJSON FeatureCollection: the route as a LineString, and each waypoint."""
+def geojson_dict(record: Mapping[str, Any]) -> dict[str, Any]:
+    """The plan as a GeoJSON FeatureCollection (lon/lat order).
+
+    The first feature is the route (a LineString from the start through every
+    waypoint); then the start (``role: start``) and each waypoint (``role:
+    waypoint``, ``order`` from 1) with its name, OSM reference, level and labels.
+    """
     points = route_points(record)
     features: list[dict[str, Any]] = [
         {
@@ -76,30 +82,34 @@ def to_geojson(record: Mapping[str, Any]) -> str:
                 "coordinates": [[lon, lat] for lat, lon, _ in points],
             },
             "properties": {
-                "kind": "route",
                 "utterance": record.get("utterance"),
                 "lifted": record.get("lifted"),
                 "length_m": record.get("length_m"),
                 "planner": record.get("planner"),
             },
-        }
+        },
+        {
+            "type": "Feature",
+            "geometry": {"type": "Point", "coordinates": [points[0][1], points[0][0]]},
+            "properties": {"role": "start"},
+        },
     ]
-    waypoints = [{"name": "start", "labels": []}, *record["waypoints"]]
-    for order, ((lat, lon, name), wp) in enumerate(zip(points, waypoints, strict=True)):
-        props = {"kind": "start" if order == 0 else "waypoint", "order": order, "name": name}
-        for key in ("osm_type", "osm_id", "level", "labels"):
-            if key in wp:
-                props[key] = wp[key]
+    for order, wp in enumerate(record["waypoints"], start=1):
+        _, _, name = points[order]
+        props = {k: v for k, v in wp.items() if k not in {"lat", "lon"}}
         features.append(
             {
                 "type": "Feature",
-                "geometry": {"type": "Point", "coordinates": [lon, lat]},
-                "properties": props,
+                "geometry": {"type": "Point", "coordinates": [points[order][1], points[order][0]]},
+                "properties": {"role": "waypoint", "order": order, **props, "name": name},
             }
         )
-    return json.dumps(
-        {"type": "FeatureCollection", "features": features}, ensure_ascii=False, indent=1
-    )
+    return {"type": "FeatureCollection", "features": features}
+
+
+def to_geojson(record: Mapping[str, Any]) -> str:
+    """:func:`geojson_dict` as GeoJSON text."""
+    return json.dumps(geojson_dict(record), ensure_ascii=False, indent=1)
 
 
 def to_gpx(record: Mapping[str, Any]) -> str:

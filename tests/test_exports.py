@@ -44,8 +44,10 @@ def test_geojson_route_and_points_in_lon_lat_order() -> None:
     assert route["geometry"]["type"] == "LineString"
     assert route["geometry"]["coordinates"][0] == [-71.40328014, 41.82616165]
     assert len(route["geometry"]["coordinates"]) == 3
+    assert doc["features"][1]["properties"]["role"] == "start"
     last = doc["features"][-1]
     assert last["properties"]["name"] == "Pawtucket" and last["properties"]["labels"] == ["a"]
+    assert last["properties"]["order"] == 2 and last["properties"]["osm_id"] == 9
 
 
 def test_gpx_and_kml_are_well_formed_xml_with_every_point() -> None:

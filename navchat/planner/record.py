@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from navchat.exports import geojson_dict, to_qgc_plan
+
 __all__ = ["Plan", "Waypoint"]
 
 
@@ -91,32 +93,9 @@ class Plan:
         }
 
     def to_geojson(self) -> dict[str, Any]:
-        """The route as a GeoJSON FeatureCollection (lon/lat order)."""
-        line = [[self.start[1], self.start[0]], *([w.lon, w.lat] for w in self.waypoints)]
-        feats: list[dict[str, Any]] = [
-            {
-                "type": "Feature",
-                "geometry": {"type": "LineString", "coordinates": line},
-                "properties": {
-                    "lifted": self.lifted,
-                    "length_m": self.length_m,
-                    "planner": self.planner,
-                },
-            },
-            {
-                "type": "Feature",
-                "geometry": {"type": "Point", "coordinates": line[0]},
-                "properties": {"role": "start"},
-            },
-        ]
-        for i, w in enumerate(self.waypoints):
-            props = w.to_dict()
-            del props["lat"], props["lon"]
-            feats.append(
-                {
-                    "type": "Feature",
-                    "geometry": {"type": "Point", "coordinates": [w.lon, w.lat]},
-                    "properties": {"role": "waypoint", "order": i + 1, **props},
-                }
-            )
-        return {"type": "FeatureCollection", "features": feats}
+        """The route as a GeoJSON FeatureCollection (see :func:`navchat.exports.geojson_dict`)."""
+        return geojson_dict(self.to_dict())
+
+    def to_qgc_plan(self, altitude_m: float = 50.0) -> str:
+        """A QGroundControl ``.plan`` mission (see :func:`navchat.exports.to_qgc_plan`)."""
+        return to_qgc_plan(self.to_dict(), altitude_m=altitude_m)
