@@ -231,6 +231,10 @@ class Navigator:
         except Exception as err:  # a bug must not end a batch run
             bug = InternalError(f"{type(err).__name__}: {err}")
             return {**partial, "status": "error", "map": self._name, "error": bug.to_dict()}
+        return self.record(plan)
+
+    def record(self, plan: Plan) -> dict[str, Any]:
+        """The plan's JSON record, with ``map`` naming the map it was planned on."""
         return {**plan.to_dict(), "map": self._name}
 
     def _plan(

@@ -47,7 +47,7 @@ def plan(
     """Plan one plain-English command."""
     from navchat.api import Navigator
 
-    nav = Navigator.open(map_spec)
+    nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
     record = nav.plan_record(
         utterance, start=start, k=k, threshold=threshold, planner=planner, accept_m=accept_m
     )
@@ -99,7 +99,7 @@ def batch(
     from navchat.batch import run_batch
 
     lines = _read_lines(file)
-    nav = Navigator.open(map_spec)
+    nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
     total = sum(1 for s in lines if s.strip() and not s.lstrip().startswith("#"))
     sink = out.open("w", encoding="utf-8") if out is not None else sys.stdout
     ok = failed = 0
@@ -152,7 +152,7 @@ def chat(
 
     console = Console()
     console.print("nav-chat: loading the map and the language model …")
-    nav = Navigator.open(map_spec)
+    nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
     session = ChatSession(nav, start=start, picture_dir=pictures, planner=planner)
     console.print("Ready. Type a command for the robot, or 'help'.")
     while not session.done:
@@ -195,7 +195,7 @@ def render(
     from navchat.api import Navigator
 
     record = _read_record(plan_file)
-    nav = Navigator.open(map_spec or record.get("map"))
+    nav = Navigator.open(map_spec or record.get("map"), progress=sys.stderr.isatty())
     nav.render(record, out)
     typer.echo(f"wrote {out}")
     return 0

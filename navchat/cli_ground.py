@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -35,7 +36,7 @@ def ground(
     if file is None and not expression.strip():
         msg = "give an expression to ground, or --file FILE with one per line"
         raise BadInputError(msg)
-    nav = Navigator.open(map_spec)
+    nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
     if file is not None:
         _ground_file(nav, file, k, threshold)
         return

@@ -106,7 +106,7 @@ def register(app: typer.Typer) -> None:
                 )
             raise
         if as_json:
-            typer.echo(json.dumps(plan.to_dict()))
+            typer.echo(json.dumps(nav.record(plan)))
         else:
             _print_plan(plan)
         return 0
