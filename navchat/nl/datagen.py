@@ -12,8 +12,9 @@ Splits hold out whole things, never random rows (seeded, deterministic):
 
 * ``train``: training templates, macro items and names;
 * ``val_gen``: the same phrasing families with held-out names;
-* ``val_family``: at least one held-out template or macro item (a phrasing
-  family never seen in training), held-out names;
+* ``val_family``: exactly one held-out phrasing unit per row (a sentence
+  template or a macro item, i.e. a phrasing family never seen in training),
+  held-out names;
 * ``val_pattern``: a pattern never trained on (visit two places in any order
   while always avoiding a third).
 """
@@ -126,9 +127,11 @@ class Generator:
 
     # -- choosing phrasing ------------------------------------------------
     def _pick(self, items: list[str], out: set[str]) -> str:
-        fam = self.split == "val_family"
-        pool = [x for x in items if x not in out] if not fam else items
-        if fam and out and self.rng.random() < 0.6:
+        # A held-out-family row has exactly one held-out phrasing unit (a sentence
+        # template or one macro item); everything else is phrased as in training.
+        pool = [x for x in items if x not in out]
+        fresh = self.split == "val_family" and not self._used_heldout and out
+        if fresh and self.rng.random() < 0.5:
             pool = sorted(out)
         choice = self.rng.choice(pool or items)
         if choice in out:

@@ -85,11 +85,17 @@ def _score(ex: Example, t: Translation | None) -> tuple[bool, int, int, int, str
     pred_spans = {(s, e) for _, s, e in t.spans}
     tp = len(gold_spans & pred_spans)
     gold_f, ids = _grounded(ex)
-    mapping = {}
-    for letter, text in t.propositions.items():
-        key = _key(text)
-        ids.setdefault(key, f"q{len(ids)}")
-        mapping[letter] = ids[key]
+    # A predicted place is the gold place its span overlaps most ("blue rooms" is
+    # "blue room"); span F1 above still counts exact spans only.
+    gold_ids = [ids[_key(ex.utterance[s:e])] for s, e in ex.spans]
+    mapping: dict[str, str] = {}
+    for letter, s, e in t.spans:
+        overlap = [max(0, min(e, ge) - max(s, gs)) for gs, ge in ex.spans]
+        best = gold_ids[overlap.index(max(overlap))] if overlap and max(overlap) > 0 else None
+        if best is not None and best not in {v for k, v in mapping.items() if k != letter}:
+            mapping.setdefault(letter, best)
+        else:
+            mapping.setdefault(letter, f"x_{letter}")
     pred_f = substitute(parse(t.lifted), mapping)
     return same_meaning(gold_f, pred_f), tp, len(pred_spans), len(gold_spans), t.lifted
 

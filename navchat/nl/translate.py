@@ -251,16 +251,20 @@ def _english_words() -> frozenset[str]:
 
 
 def _check_english(text: str, spans: list[tuple[int, int]]) -> None:
+    """Reject a command whose words outside the places are mostly not English.
+
+    The tagger takes unknown foreign words for names, so a command made only
+    of "places" (more than one) is not English either.
+    """
     rest, pos = "", 0
     for s, e in spans:
         rest += " " + text[pos:s]
         pos = e
     rest += " " + text[pos:]
     words = re.findall(r"[^\W\d_]+(?:'[^\W\d_]+)?", rest.lower())
-    if len(words) < 2:
-        return
     known = sum(1 for w in words if w in _english_words())
-    if known / len(words) < 0.5:
+    only_places = not words and len(spans) > 1
+    if only_places or (len(words) >= 2 and known / len(words) < 0.5):
         msg = "the utterance does not read as English: nav-chat understands English commands only"
         raise BadInputError(msg)
 
