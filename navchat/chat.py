@@ -187,22 +187,35 @@ class ChatSession:
         lines = [f"I read this as {turn.translation.lifted}, where"]
         for letter, g in turn.groundings.items():
             best = g.candidates[0]
-            others = f" (and {len(g.candidates) - 1} more)" if len(g.candidates) > 1 else ""
-            lines.append(
-                f"  {letter} = {g.expression!r} → {best.feature.name} ({g.level}, {best.kind}, "
-                f"score {best.score:.2f}){others}"
-            )
-            if g.ambiguous:
-                options = "; ".join(
-                    f"{i}. {c.feature.name} ({c.score:.2f})" for i, c in enumerate(g.candidates, 1)
+            kind = "" if best.kind == g.level else f", {best.kind}"
+            if len(g.candidates) == 1:
+                lines.append(
+                    f"  {letter} = {g.expression!r} → {best.feature.name} "
+                    f"({g.level}{kind}, similarity {best.score:.2f})"
                 )
-                lines.append(f"    several places fit: {options}. Say 'pick {letter} N' to choose.")
+                continue
+            lines.append(f"  {letter} = {g.expression!r} → any of {len(g.candidates)} places:")
+            options = "; ".join(
+                f"{i}. {c.describe()} {c.score:.2f}" for i, c in enumerate(g.candidates, 1)
+            )
+            lines.append(f"    {options}")
+            if g.ambiguous:
+                lines.append(
+                    f"    (they fit about equally well; say 'pick {letter} N' to choose one)"
+                )
         plan = turn.plan
-        stops = " → ".join(w.name or "(unnamed)" for w in plan.waypoints[:8])
-        more = f" … ({len(plan.waypoints)} waypoints)" if len(plan.waypoints) > 8 else ""
+        km, n = plan.length_m / 1000, len(plan.waypoints)
         lines.append(
-            f"Plan ({plan.planner}): {plan.length_m / 1000:.1f} km, checked: {stops}{more}"
+            f"Plan ({plan.planner}): {km:.1f} km, {n} waypoints, checked against the formula."
         )
+        marks: list[str] = []
+        seen: tuple[str, ...] = ()
+        for w in plan.waypoints:  # where a proposition starts to hold: the milestones
+            if w.labels and w.labels != seen:
+                marks.append(f"{w.name or '(unnamed)'} ({', '.join(w.labels)})")
+            seen = w.labels
+        if marks:
+            lines.append("Milestones: " + " → ".join(marks))
         if turn.picture is not None:
             lines.append(f"Picture: {turn.picture}")
         lines.append("Ask 'why' for the reasoning.")

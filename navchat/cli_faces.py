@@ -13,7 +13,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from navchat.errors import BadInputError, exit_code_of
 
-_ERR = Console(stderr=True)
+_ERR = Console(stderr=True, soft_wrap=True)
 
 MAP_OPTION = typer.Option(None, "--map", help="Bundle dir, OSM file or built-in name.")
 START_OPTION = typer.Option(None, "--start", help="LAT,LON or a place name.")
@@ -43,13 +43,20 @@ def plan(
     accept_m: float = typer.Option(50.0, "--accept-m", help="Acceptance radius of point features."),
     as_json: bool = typer.Option(False, "--json", help="Print the JSON plan record."),
     picture: Path = typer.Option(None, "--picture", help="Also draw the plan into this PNG/HTML."),
+    no_thin: bool = typer.Option(False, "--no-thin", help="Keep every landmark of the graph path."),
 ) -> int:
     """Plan one plain-English command."""
     from navchat.api import Navigator
 
     nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
     record = nav.plan_record(
-        utterance, start=start, k=k, threshold=threshold, planner=planner, accept_m=accept_m
+        utterance,
+        start=start,
+        k=k,
+        threshold=threshold,
+        planner=planner,
+        accept_m=accept_m,
+        thin=not no_thin,
     )
     if record["status"] == "ok" and picture is not None:
         nav.render(record, picture)

@@ -1,0 +1,96 @@
+"""The chat dialogue, batch runs and `nav-chat plan`, end to end on a real map (Liechtenstein)."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from navchat.api import Navigator
+from navchat.chat import ChatSession
+from navchat.cli import main
+
+START = "47.06,9.52"  # Balzers, in the south
+
+
+@pytest.fixture(scope="module")
+def nav() -> Navigator:
+    return Navigator.open("liechtenstein")
+
+
+def test_chat_reads_grounds_plans_and_explains(nav: Navigator, tmp_path: Path) -> None:
+    chat = ChatSession(nav, start=(47.06, 9.52), picture_dir=tmp_path)
+    answer = chat.handle("fly to Vaduz but never enter Triesen")
+    assert "F(a) & G(!b)" in answer
+    assert "a = 'Vaduz' → Vaduz (city" in answer and "b = 'Triesen' → Triesen (city" in answer
+    assert "checked against the formula" in answer
+    assert (tmp_path / "plan-1.png").read_bytes()[:4] == b"\x89PNG"
+    why = chat.handle("why")
+    assert "Proof" in why and "F(a) & G(!b)" in why
+
+
+def test_chat_pick_undo_export_and_mistakes(nav: Navigator, tmp_path: Path) -> None:
+    chat = ChatSession(nav, start=(47.06, 9.52))
+    assert "no plan yet" in chat.handle("why")
+    first = chat.handle("go to the castle")
+    assert "any of" in first and "pick a N" in first
+    picked = chat.handle("pick a 2")
+    assert "any of" not in picked
+    assert chat.handle("pick a 99").startswith("Sorry: a has candidates 1 to")
+    assert chat.handle("pick q 1").startswith("Sorry: there is no proposition 'q'")
+    assert "Back to the plan before" in chat.handle("undo")
+    gpx = tmp_path / "route.gpx"
+    assert chat.handle(f"export gpx {gpx}") == f"Wrote {gpx}."
+    assert "<rtept" in gpx.read_text()
+    assert chat.handle("go there").startswith("Sorry: no place is named")
+    assert chat.handle("planner warp").startswith("Sorry: unknown planner")
+    assert chat.handle("help").startswith("Tell the robot")
+    assert chat.handle("quit") == "Bye." and chat.done
+
+
+def test_batch_keeps_going_past_bad_lines(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    src = tmp_path / "commands.txt"
+    src.write_text(
+        "\n".join(
+            [
+                "go to Vaduz and always avoid Triesen",
+                '{"utterance": "go to Schaan", "start": [47.06, 9.52]}',
+                '{"utterance": 42}',
+                "go there",
+                "go to Atlantis",
+                "# a comment",
+                "",
+                "avoid Triesen until you reach Vaduz",
+            ]
+        ),
+        encoding="utf-8",
+    )
+    out = tmp_path / "plans.jsonl"
+    code = main(["batch", str(src), "-o", str(out), "--map", "liechtenstein"])
+    records = [json.loads(line) for line in out.read_text().splitlines()]
+    assert code == 1  # some lines failed
+    assert [r["line"] for r in records] == [1, 2, 3, 4, 5, 8]
+    assert [r["status"] for r in records] == ["ok", "ok", "error", "error", "error", "ok"]
+    assert records[0]["lifted"] == "F(a) & G(!b)" and records[0]["map"] == "liechtenstein"
+    assert records[4]["error"]["code"] == "unknown_place"
+    assert records[4]["lifted"] == "F(a)"  # what was understood before the failure is kept
+    err = capsys.readouterr().err
+    assert "3 planned, 3 failed" in err and "Traceback" not in err
+
+
+def test_plan_cli_json_and_errors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    picture = tmp_path / "plan.png"
+    args = ["plan", "go to Schaan", "--map", "liechtenstein", "--start", START, "--json"]
+    assert main([*args, "--picture", str(picture)]) == 0
+    record = json.loads(capsys.readouterr().out)
+    assert (
+        record["status"] == "ok" and record["propositions"]["a"]["features"][0]["name"] == "Schaan"
+    )
+    assert set(record["timing_s"]) == {"translate", "ground", "plan", "total"}
+    assert picture.exists()
+    assert main(["plan", "go to Atlantis", "--map", "liechtenstein", "--json"]) == 2
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["error"]["code"] == "unknown_place"
+    assert len(captured.err.strip().splitlines()) == 1
+    assert main(["plan", "", "--map", "liechtenstein"]) == 2
