@@ -192,6 +192,7 @@ def substitute(f: Formula, mapping: Mapping[str, str]) -> Formula:
 
     Examples
     --------
+    >>> from navchat.nl.ltl import parse, to_str
     >>> to_str(substitute(parse("F(a) & G(!b)"), {"a": "boston", "b": "lincoln"}))
     'F(boston) & G(!lincoln)'
     """
