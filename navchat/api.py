@@ -89,6 +89,7 @@ class Navigator:
         planner: str = "exact",
         accept_m: float = 50.0,
         time_cap_s: float | None = None,
+        thin: bool = True,
     ) -> Plan:
         """Plan a route for a lifted formula whose propositions are bound to places.
 
@@ -108,6 +109,9 @@ class Navigator:
             Radius around point features within which their proposition holds.
         time_cap_s : float, optional
             Give up on a paper configuration after this many seconds.
+        thin : bool
+            Keep only the waypoints needed for the same trace (default);
+            False returns every landmark of the graph path.
 
         Raises
         ------
@@ -124,6 +128,7 @@ class Navigator:
             planner=planner,
             accept_m=accept_m,
             time_cap_s=time_cap_s,
+            thin=thin,
         )
 
     def ground(self, expression: str, k: int = 5, threshold: float = 0.55) -> Grounding:
@@ -148,6 +153,7 @@ class Navigator:
         start: str | tuple[float, float] | None = None,
         planner: str = "exact",
         accept_m: float = 50.0,
+        thin: bool = True,
     ) -> Plan:
         """Plan a translated command whose propositions are already grounded.
 
@@ -165,7 +171,7 @@ class Navigator:
         t0 = time.perf_counter()
         bindings = {letter: g.features for letter, g in groundings.items()}
         plan = self.plan_ltl(
-            translation.lifted, bindings, start=start, planner=planner, accept_m=accept_m
+            translation.lifted, bindings, start=start, planner=planner, accept_m=accept_m, thin=thin
         )
         props = {
             letter: {
@@ -195,6 +201,7 @@ class Navigator:
         threshold: float = 0.55,
         planner: str = "exact",
         accept_m: float = 50.0,
+        thin: bool = True,
     ) -> Plan:
         """Plan a plain-English command: translate, ground, plan, check.
 
@@ -206,7 +213,7 @@ class Navigator:
             When no route obeys it.
         """
         record: dict[str, Any] = {}
-        return self._plan(utterance, record, start, k, threshold, planner, accept_m)
+        return self._plan(utterance, record, start, k, threshold, planner, accept_m, thin)
 
     def plan_record(
         self,
@@ -217,6 +224,7 @@ class Navigator:
         threshold: float = 0.55,
         planner: str = "exact",
         accept_m: float = 50.0,
+        thin: bool = True,
     ) -> dict[str, Any]:
         """Like :meth:`plan`, but always return a JSON record, errors included.
 
@@ -225,7 +233,7 @@ class Navigator:
         """
         partial: dict[str, Any] = {"utterance": utterance}
         try:
-            plan = self._plan(utterance, partial, start, k, threshold, planner, accept_m)
+            plan = self._plan(utterance, partial, start, k, threshold, planner, accept_m, thin)
         except NavChatError as err:
             return {**partial, "status": "error", "map": self._name, "error": err.to_dict()}
         except Exception as err:  # a bug must not end a batch run
@@ -246,6 +254,7 @@ class Navigator:
         threshold: float,
         planner: str,
         accept_m: float,
+        thin: bool = True,
     ) -> Plan:
         t0 = time.perf_counter()
         translation = self.translate(utterance)
@@ -258,7 +267,7 @@ class Navigator:
             partial["propositions"][letter] = groundings[letter].to_dict()
         t2 = time.perf_counter()
         plan = self.plan_grounded(
-            translation, groundings, start=start, planner=planner, accept_m=accept_m
+            translation, groundings, start=start, planner=planner, accept_m=accept_m, thin=thin
         )
         t3 = time.perf_counter()
         timing = {

@@ -90,6 +90,9 @@ def register(app: typer.Typer) -> None:
             50.0, "--accept-m", help="Radius around point features (m)."
         ),
         as_json: bool = typer.Option(False, "--json", help="Print the JSON plan record."),
+        no_thin: bool = typer.Option(
+            False, "--no-thin", help="Keep every landmark of the graph path (no string pulling)."
+        ),
     ) -> int:
         """Plan a verified route for a formula with named places (no language model)."""
         from navchat.api import Navigator
@@ -98,7 +101,14 @@ def register(app: typer.Typer) -> None:
         try:
             bindings = parse_binds(bind)
             nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
-            plan = nav.plan_ltl(formula, bindings, start=start, planner=planner, accept_m=accept_m)
+            plan = nav.plan_ltl(
+                formula,
+                bindings,
+                start=start,
+                planner=planner,
+                accept_m=accept_m,
+                thin=not no_thin,
+            )
         except NavChatError as err:
             if as_json:
                 typer.echo(

@@ -5,7 +5,12 @@ centre) by each chosen planner. Per template the table gives, for each
 planner: tasks solved (every returned plan is checked), median and largest
 time, median Bellman backups, median path length, and how often the planner
 found the shortest path any planner found on that task -- the paper's
-Figure 6 as a table. On the 30 km twin only the 42 tasks whose places exist
+Figure 6 as a table. Every planner's route gets the same waypoint thinning
+(:mod:`navchat.planner.thin`); the flown (thinned) length and waypoint count
+are reported, while "shortest" and "exact longer" compare the graph paths
+(``stats["graph_length_m"]``), the quantity the planners optimise. Whether
+exact's *thinned* route is ever longer than a paper configuration's is
+counted separately and reported as it is. On the 30 km twin only the 42 tasks whose places exist
 are run, as in the paper.
 """
 
@@ -92,7 +97,8 @@ def run_tasks(
                     plan = plan_ltl(hmap, task.formula, task.bindings, planner=planner,
                                     time_cap_s=time_cap_s)  # fmt: skip
                     rec = plan.to_dict()
-                    res: dict[str, Any] = {"ok": True, "length_m": plan.length_m, **plan.stats}
+                    res: dict[str, Any] = {"ok": True, "length_m": plan.length_m, **plan.stats,
+                                           "waypoints": len(plan.waypoints)}  # fmt: skip
                 except NavChatError as err:
                     rec = {"status": "error", "lifted": task.formula, "error": err.to_dict()}
                     code = "time_cap" if isinstance(err, TimeCapError) else err.code
@@ -114,16 +120,20 @@ def _stderr_console() -> Any:
 def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, Any]:
     """Per template and planner: solved, times, backups, lengths, shortest counts.
 
-    ``shortest`` counts the tasks where the planner's path is the shortest
-    that any of the paper's configurations found (the paper's Figure 6,
-    lower right); ``length_vs_exact`` is the median ratio of its length to
-    the exact planner's on the same task.
+    ``shortest`` counts the tasks where the planner's graph path is the
+    shortest that any of the paper's configurations found (the paper's
+    Figure 6, lower right); ``length_vs_exact`` is the median ratio of its
+    flown (thinned) length to the exact planner's on the same task.
+    ``exact_longer_than_a_paper_planner`` compares graph paths,
+    ``exact_flown_longer_than_a_paper_planner`` the thinned routes.
     """
     lengths: dict[tuple[int, str], dict[str, float]] = {}
+    flown: dict[tuple[int, str], dict[str, float]] = {}
     for r in results:
         if r["ok"]:
             key = (r["task"].template_index, r["task"].goal)
-            lengths.setdefault(key, {})[r["planner"]] = r["length_m"]
+            lengths.setdefault(key, {})[r["planner"]] = _graph_m(r)
+            flown.setdefault(key, {})[r["planner"]] = r["length_m"]
     paper_best = {
         k: min((v for p, v in d.items() if p != "exact"), default=float("inf"))
         for k, d in lengths.items()
@@ -133,7 +143,14 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
         for d in lengths.values()
         if "exact" in d and any(d["exact"] > v + 1e-6 for v in d.values())
     )
-    out: dict[str, Any] = {"templates": {}, "exact_longer_than_a_paper_planner": longer}
+    flown_longer = sum(
+        1 for d in flown.values() if "exact" in d and any(d["exact"] > v + 1e-6 for v in d.values())
+    )
+    out: dict[str, Any] = {
+        "templates": {},
+        "exact_longer_than_a_paper_planner": longer,
+        "exact_flown_longer_than_a_paper_planner": flown_longer,
+    }
     for t in sorted({r["task"].template_index for r in results}):
         row: dict[str, Any] = {}
         for p in planners:
@@ -142,9 +159,9 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
             times = [r["time_s"] for r in rs]
             keys = [(t, r["task"].goal) for r in ok]
             ratios = [
-                r["length_m"] / lengths[k]["exact"]
+                r["length_m"] / flown[k]["exact"]
                 for r, k in zip(ok, keys, strict=True)
-                if lengths[k].get("exact")
+                if flown[k].get("exact")
             ]
             row[p] = {
                 "tasks": len(rs),
@@ -159,14 +176,29 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
                 "median_length_km": statistics.median([r["length_m"] for r in ok]) / 1000
                 if ok
                 else None,
+                "median_graph_km": statistics.median([_graph_m(r) for r in ok]) / 1000
+                if ok
+                else None,
+                "median_waypoints": _median(ok, "waypoints"),
+                "median_path_nodes": _median(ok, "path_nodes"),
                 "length_vs_exact": statistics.median(ratios) if ratios else None,
                 "shortest": sum(
-                    r["length_m"] <= paper_best[k] + 1e-6 for r, k in zip(ok, keys, strict=True)
+                    _graph_m(r) <= paper_best[k] + 1e-6 for r, k in zip(ok, keys, strict=True)
                 ),
             }
         formula = next(r["task"].formula for r in results if r["task"].template_index == t)
         out["templates"][formula] = row
     return out
+
+
+def _median(rs: list[dict[str, Any]], key: str) -> float | None:
+    vals = [r[key] for r in rs if key in r]
+    return statistics.median(vals) if vals else None
+
+
+def _graph_m(r: dict[str, Any]) -> float:
+    """The graph path's length (before thinning) of one result."""
+    return float(r.get("graph_length_m", r["length_m"]))
 
 
 def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s: float) -> None:
@@ -175,7 +207,7 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
 
     table = Table(title=f"paper benchmark on {map_name} (pvd.csv)", show_lines=False)
     cols = ("template", "planner", "solved", "median s", "max s", "backups", "length km",
-            "× exact", "shortest")  # fmt: skip
+            "graph km", "× exact", "waypoints", "nodes", "shortest")  # fmt: skip
     for col in cols:
         table.add_column(col, justify="left" if col in ("template", "planner") else "right")
     totals = {p: [0, 0] for p in planners}
@@ -188,17 +220,24 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
             table.add_row(formula if i == 0 else "", p, f"{c['solved']}/{c['tasks']}",
                           fmt(c["median_time_s"], ".3f"), fmt(c["max_time_s"], ".3f"),
                           fmt(c["median_backups"], ",.0f"), fmt(c["median_length_km"], ".2f"),
-                          fmt(c["length_vs_exact"], ".3f"),
+                          fmt(c["median_graph_km"], ".2f"), fmt(c["length_vs_exact"], ".3f"),
+                          fmt(c["median_waypoints"], ".0f"), fmt(c["median_path_nodes"], ".0f"),
                           f"{c['shortest']}/{c['tasks']}")  # fmt: skip
         table.add_section()
     console = Console(width=max(Console().width, 110))
     console.print(table)
-    console.print("shortest: the path is the shortest any of the paper's configurations found")
+    console.print(
+        "length: flown after waypoint thinning (same for every planner); graph: the graph path "
+        "before thinning; × exact: flown length over exact's; waypoints / nodes: after / before "
+        "thinning; shortest: the graph path is the shortest any paper configuration found"
+    )
     for p, (solved, n) in totals.items():
         console.print(f"{p}: {solved}/{n} planned and verified")
     longer = summary["exact_longer_than_a_paper_planner"]
+    flown_longer = summary["exact_flown_longer_than_a_paper_planner"]
     console.print(
-        f"exact longer than some paper configuration on {longer} tasks; "
+        f"exact's graph path longer than some paper configuration's on {longer} tasks; "
+        f"exact's thinned route longer on {flown_longer} tasks; "
         f"one-off warm-up (indexes, compiled search) {warmup_s:.1f} s, not in the times"
     )
 

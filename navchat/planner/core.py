@@ -18,9 +18,14 @@ from navchat.errors import BadInputError, InternalError, UnreachableError
 from navchat.maps.hmap import Feature, HierarchicalMap, haversine_m
 from navchat.nl.ltl import Formula, parse, propositions, to_str
 from navchat.planner.bind import resolve, resolve_bindings
-from navchat.planner.check import Area, check_route
+from navchat.planner.check import Area, CheckResult, check_route
 from navchat.planner.dfa import DFA, to_dfa
-from navchat.planner.explain import describe_bindings, describe_formula, describe_route
+from navchat.planner.explain import (
+    describe_bindings,
+    describe_formula,
+    describe_route,
+    describe_used,
+)
 from navchat.planner.labels import (
     EdgeLetters,
     Region,
@@ -31,6 +36,7 @@ from navchat.planner.labels import (
 )
 from navchat.planner.record import Plan, Waypoint
 from navchat.planner.search import product_search
+from navchat.planner.thin import thin_route
 
 __all__ = ["PLANNERS", "Task", "parse_start", "plan_ltl"]
 
@@ -258,6 +264,7 @@ def plan_ltl(
     planner: str = "exact",
     accept_m: float = 50.0,
     time_cap_s: float | None = None,
+    thin: bool = True,
 ) -> Plan:
     """Plan a route satisfying ``formula`` with its propositions bound to places.
 
@@ -276,6 +283,10 @@ def plan_ltl(
         Radius around point features within which their proposition holds.
     time_cap_s : float, optional
         Give up (``UnreachableError``) when a paper configuration runs longer.
+    thin : bool
+        Replace runs of waypoints by straight segments that keep the same
+        trace (:mod:`navchat.planner.thin`); ``stats["path_nodes"]`` and
+        ``stats["graph_length_m"]`` keep the graph path's size and length.
 
     Raises
     ------
@@ -295,11 +306,22 @@ def plan_ltl(
         route = Route([], {"states": 1, "expanded": 0, "bellman_backups": 0})
     else:
         route = run_planner(task, planner, time_cap_s)
-    return finish(task, route, planner, t0)
+    return finish(task, route, planner, t0, thin=thin)
 
 
-def finish(task: Task, route: Route, planner: str, t0: float) -> Plan:
-    """Check a route and write its plan record.
+def _check(task: Task, nodes: Sequence[int]) -> CheckResult:
+    lm = task.hmap.landmarks
+    pts = [(float(lm.lat[v]), float(lm.lon[v])) for v in nodes]
+    return check_route(
+        task.formula, areas_of(task.bound, task.hmap), task.start, pts, accept_m=task.accept_m
+    )
+
+
+def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = True) -> Plan:
+    """Thin a route (optionally), check it and write its plan record.
+
+    A thinned route that fails the check (it should not: thinning keeps the
+    letter sequence) falls back to the graph path, which is then checked.
 
     Raises
     ------
@@ -307,10 +329,19 @@ def finish(task: Task, route: Route, planner: str, t0: float) -> Plan:
         When the route does not satisfy the formula.
     """
     lm = task.hmap.landmarks
-    pts = [(float(lm.lat[v]), float(lm.lon[v])) for v in route.nodes]
-    verdict = check_route(
-        task.formula, areas_of(task.bound, task.hmap), task.start, pts, accept_m=task.accept_m
-    )
+    graph_nodes = list(route.nodes)
+    t_thin = time.perf_counter()
+    nodes = graph_nodes
+    if thin and len(graph_nodes) > 1:
+        idx = np.asarray(graph_nodes, dtype=np.int64)
+        nodes = [graph_nodes[k] for k in thin_route(task.regions, task.start, lm.lat[idx],
+                                                    lm.lon[idx])]  # fmt: skip
+    thin_s = time.perf_counter() - t_thin
+    verdict = _check(task, nodes)
+    fallback = 0
+    if not verdict.ok and nodes != graph_nodes:
+        fallback, nodes = 1, graph_nodes  # safety net; tests show it is not the normal path
+        verdict = _check(task, nodes)
     if not verdict.ok:
         msg = (
             f"planner {planner} produced a route that fails the check for "
@@ -318,7 +349,7 @@ def finish(task: Task, route: Route, planner: str, t0: float) -> Plan:
         )
         raise InternalError(msg)
     waypoints = []
-    for v in route.nodes:
+    for v in nodes:
         ft = lm.feature(v)
         labels = tuple(task.dfa.letter_set(int(task.letters.node[v])))
         labels = tuple(p for p in task.dfa.props if p in labels)
@@ -336,19 +367,27 @@ def finish(task: Task, route: Route, planner: str, t0: float) -> Plan:
     lifted = to_str(task.formula)
     km = verdict.length_m / 1000
     route_text = (
-        describe_route(task.hmap, task.start, route.nodes, task.bound)
-        if route.nodes
+        describe_route(task.hmap, task.start, nodes, task.bound)
+        + describe_used(task.bound, task.regions, task.dfa.props, _route_points(task, nodes))
+        if nodes
         else ("The start already satisfies the task; no flight is needed")
     )
     trace = " → ".join("{" + ",".join(sorted(s)) + "}" for s in verdict.trace)
     explanation = (
         f"Read {lifted} as: {describe_formula(task.formula)}. {_pruning(task)}"
         f"Places: {describe_bindings(task.bound) or 'none'}. "
-        f"{route_text}; {km:.1f} km over {len(waypoints)} waypoints, planned by {planner}. "
+        f"{route_text}; {km:.1f} km over {len(waypoints)} waypoints{_thinned(graph_nodes, nodes)}, "
+        f"planned by {planner}. "
         f"Checked along the flight: the propositions hold in the order {trace}, "
         f"which satisfies {lifted}."
     )
     elapsed = time.perf_counter() - t0
+    stats: dict[str, float] = {
+        **route.stats,
+        "path_nodes": len(graph_nodes),
+        "graph_length_m": round(route_length_m(task, graph_nodes), 3) if graph_nodes else 0.0,
+        "thin_fallback": fallback,
+    }
     return Plan(
         lifted=lifted,
         propositions=props,
@@ -357,10 +396,31 @@ def finish(task: Task, route: Route, planner: str, t0: float) -> Plan:
         length_m=float(verdict.length_m),
         accept_radius_m=task.accept_m,
         planner=planner,
-        stats=dict(route.stats),
-        timing_s={"translate": 0.0, "ground": 0.0, "plan": elapsed, "total": elapsed},
+        stats=stats,
+        timing_s={
+            "translate": 0.0,
+            "ground": 0.0,
+            "plan": elapsed,
+            "total": elapsed,
+            "thin": thin_s,
+        },
         explanation=explanation,
         trace=tuple(tuple(sorted(s)) for s in verdict.trace),
+    )
+
+
+def _thinned(graph_nodes: Sequence[int], nodes: Sequence[int]) -> str:
+    if len(nodes) == len(graph_nodes):
+        return ""
+    return f" (thinned from the graph path's {len(graph_nodes)})"
+
+
+def _route_points(task: Task, nodes: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+    lm = task.hmap.landmarks
+    idx = np.asarray(nodes, dtype=np.int64)
+    return (
+        np.concatenate([[task.start[0]], lm.lat[idx]]),
+        np.concatenate([[task.start[1]], lm.lon[idx]]),
     )
 
 

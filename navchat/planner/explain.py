@@ -21,8 +21,11 @@ from navchat.nl.ltl import (
     Until,
     to_str,
 )
+from navchat.planner.labels import Region
 
-__all__ = ["describe_bindings", "describe_formula", "describe_route"]
+__all__ = ["describe_bindings", "describe_formula", "describe_route", "describe_used"]
+
+_NAMES_SHOWN = 4
 
 
 def describe_formula(f: Formula) -> str:
@@ -87,7 +90,18 @@ def describe_bindings(bound: Mapping[str, Sequence[Feature]]) -> str:
     parts = []
     for prop, feats in bound.items():
         first = feats[0]
-        more = f" and {len(feats) - 1} more of that name" if len(feats) > 1 else ""
+        rest = feats[1:]
+        if not rest:
+            more = ""
+        elif all(ft.name == first.name for ft in rest):
+            more = f" and {len(rest)} more of that name"
+        else:
+            names = list(dict.fromkeys(ft.name or "(unnamed)" for ft in rest))
+            shown = ", ".join(names[:_NAMES_SHOWN])
+            if len(names) > _NAMES_SHOWN:
+                shown += f", ... {len(names) - _NAMES_SHOWN} more names"
+            word = "candidate" if len(rest) == 1 else "candidates"
+            more = f" and {len(rest)} more {word} ({shown})"
         parts.append(f"{prop} = {first.name} ({first.level}, {first.ref}){more}")
     return "; ".join(parts)
 
@@ -142,3 +156,48 @@ def describe_route(
             return f"From the start, within {steps[0]}"
         return "From the start, through " + ", ".join(steps[:-1]) + " to " + steps[-1]
     return f"From the start over {len(nodes)} landmarks"
+
+
+def describe_used(
+    bound: Mapping[str, Sequence[Feature]],
+    regions: Sequence[Sequence[Region]],
+    props: Sequence[str],
+    points: tuple[np.ndarray, np.ndarray],
+) -> str:
+    """Which feature of each multi-feature proposition the flight meets first.
+
+    ``regions[i]`` are the regions of ``bound[props[i]]`` in the same order;
+    ``points`` is ``(lat, lon)`` of the start and the waypoints. The flight's
+    straight segments are intersected exactly with each region, so the
+    feature named is the one whose region the route enters first.
+
+    Returns
+    -------
+    str
+        ``", passing through F. Gilbert Hills State Forest for b"``, or ``""``
+        when no proposition has more than one feature or none is met.
+    """
+    lat, lon = np.asarray(points[0], float), np.asarray(points[1], float)
+    parts = []
+    for i, p in enumerate(props):
+        feats = bound.get(p, ())
+        if len(feats) < 2 or i >= len(regions):
+            continue
+        first: tuple[int, float, int] | None = None
+        for k, reg in enumerate(regions[i]):
+            hit: tuple[int, float, int] | None = None
+            if bool(reg.contains(lat[:1], lon[:1])[0]):
+                hit = (-1, 0.0, k)
+            elif len(lat) > 1:
+                ivs = reg.intervals(lon[:-1], lat[:-1], lon[1:], lat[1:])
+                for s, iv in enumerate(ivs):
+                    if iv:
+                        hit = (s, iv[0][0], k)
+                        break
+            if hit is not None and (first is None or hit < first):
+                first = hit
+        if first is not None:
+            ft = feats[first[2]]
+            verb = "through" if regions[i][first[2]].polygon is not None else "by"
+            parts.append(f"{verb} {ft.name or ft.ref} ({ft.ref}) for {p}")
+    return f", passing {'; '.join(parts)}" if parts else ""

@@ -52,7 +52,10 @@ class Plan:
     accept_radius_m : float
     planner : str
     stats : dict
-        ``states``, ``expanded``, ``bellman_backups``.
+        ``states``, ``expanded``, ``bellman_backups``; ``path_nodes`` and
+        ``graph_length_m`` (the graph path before waypoint thinning) and
+        ``thin_fallback`` (1 when the thinned route failed the check and the
+        graph path was used instead).
     timing_s : dict
         ``translate``, ``ground``, ``plan``, ``total``.
     explanation : str
@@ -68,7 +71,7 @@ class Plan:
     length_m: float
     accept_radius_m: float
     planner: str
-    stats: dict[str, int]
+    stats: dict[str, float]
     timing_s: dict[str, float]
     explanation: str
     trace: tuple[tuple[str, ...], ...] = ()

@@ -1,0 +1,202 @@
+"""Waypoint thinning: same trace, never longer, fewer waypoints, and a way to turn it off."""
+
+from __future__ import annotations
+
+import json
+import time
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from planner_toy import toy_map, unit
+
+from navchat.cli import main
+from navchat.errors import UnreachableError
+from navchat.maps.hmap import HierarchicalMap
+from navchat.nl.ltl import PAPER_TEMPLATES, parse
+from navchat.planner.bind import resolve
+from navchat.planner.check import Area, check_route
+from navchat.planner.core import plan_ltl, prepare
+from navchat.planner.explain import describe_bindings
+from navchat.planner.thin import route_sequence, thin_route
+
+TEMPLATES = list(PAPER_TEMPLATES)
+TOWNS = ["Westville", "Middleton", "Eastham", "Northby", "Lookout"]
+POINTS = (("Lookout", 0.5, 0.15),)
+CASES: list[tuple[int, int]] = []  # (waypoints before, after) of every random case planned
+
+
+def _areas(hmap: HierarchicalMap, plan) -> dict[str, list[Area]]:  # type: ignore[no-untyped-def]
+    out: dict[str, list[Area]] = {}
+    for p, info in plan.propositions.items():
+        out[p] = []
+        for f in info["features"]:
+            lv = hmap.levels[f["level"]]
+            i = int(np.flatnonzero(lv.osm_id == f["osm_id"])[0])
+            out[p].append(Area(lv.geometry[i], f["lat"], f["lon"]))
+    return out
+
+
+def _boxes() -> st.SearchStrategy[tuple[tuple[str, tuple[float, float, float, float]], ...]]:
+    corner = st.tuples(
+        st.floats(0.0, 0.7), st.floats(0.0, 0.7), st.floats(0.1, 0.6), st.floats(0.1, 0.6)
+    )
+    return st.tuples(corner, corner, corner, corner).map(
+        lambda cs: tuple(
+            (name, (x, y, min(x + w, 1.0), min(y + h, 1.0)))
+            for name, (x, y, w, h) in zip(TOWNS[:4], cs, strict=True)
+        )
+    )
+
+
+@settings(
+    max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
+@given(
+    seed=st.integers(0, 10_000),
+    cities=_boxes(),
+    template=st.sampled_from(TEMPLATES),
+    towns=st.permutations(TOWNS),
+    sx=st.floats(0.02, 0.98),
+    sy=st.floats(0.02, 0.98),
+)
+def test_thinned_plans_keep_the_trace_and_pass_the_check(
+    seed: int,
+    cities: tuple[tuple[str, tuple[float, float, float, float]], ...],
+    template: str,
+    towns: list[str],
+    sx: float,
+    sy: float,
+) -> None:
+    m = toy_map(120, seed=seed, cities=cities, points=POINTS)
+    binds = dict(zip("abcd", towns, strict=False))
+    start = unit(sx, sy)
+    try:
+        full = plan_ltl(m, template, binds, start=start, accept_m=300, thin=False)
+    except UnreachableError:
+        return
+    thin = plan_ltl(m, template, binds, start=start, accept_m=300)
+    # the thinned route itself passed the check: no fallback to the graph path
+    assert thin.stats["thin_fallback"] == 0
+    assert thin.stats["path_nodes"] == len(full.waypoints)
+    assert thin.stats["graph_length_m"] == pytest.approx(full.length_m, abs=0.01)
+    assert thin.length_m <= full.length_m + 1e-6
+    assert len(thin.waypoints) <= len(full.waypoints)
+    assert thin.trace == full.trace
+    # the kept waypoints are a subsequence of the graph path ending at the same place
+    it = iter(full.waypoints)
+    assert all(any(w == v for v in it) for w in thin.waypoints)
+    if full.waypoints:
+        assert thin.waypoints[-1] == full.waypoints[-1]
+    # every waypoint where the labels change is kept (the explanation names them)
+    changes = [w for prev, w in zip((None, *full.waypoints), full.waypoints, strict=False) if
+               prev is None or prev.labels != w.labels]  # fmt: skip
+    changes = [w for w in changes if w.labels]
+    assert all(w in thin.waypoints for w in changes)
+    # a finer, independent check of the thinned flight
+    pts = [(w.lat, w.lon) for w in thin.waypoints]
+    res = check_route(parse(template), _areas(m, thin), start, pts, accept_m=300, step_m=2)
+    assert res.ok
+    CASES.append((len(full.waypoints), len(thin.waypoints)))
+
+
+def test_random_cases_were_planned_and_thinned() -> None:
+    # the property above must not pass vacuously, and thinning must do something
+    if CASES:
+        assert len(CASES) >= 20
+        assert sum(a for a, _ in CASES) > 1.5 * sum(b for _, b in CASES)
+
+
+def test_thin_route_on_a_straight_line_keeps_the_corner_where_a_town_starts() -> None:
+    m = toy_map(30, seed=2)
+    task = prepare(m, "F(a)", {"a": "Eastham"}, start=unit(0.05, 0.5))
+    xs = np.linspace(0.15, 0.95, 9)  # none on Eastham's edge at x = 0.6
+    lat = np.asarray([unit(x, 0.5)[0] for x in xs])
+    lon = np.asarray([unit(x, 0.5)[1] for x in xs])
+    keep = thin_route(task.regions, task.start, lat, lon)
+    # Eastham begins at x = 0.6: the first point inside it (x = 0.65) and the end stay
+    assert keep == [5, 8]
+    before = route_sequence(task.regions, np.r_[task.start[0], lat], np.r_[task.start[1], lon])
+    after = route_sequence(
+        task.regions, np.r_[task.start[0], lat[keep]], np.r_[task.start[1], lon[keep]]
+    )
+    assert before == after == [0, 1]
+
+
+def test_thinning_200_waypoints_is_fast() -> None:
+    m = toy_map(
+        30, seed=5, cities=(("Eastham", (0.6, 0.0, 1.0, 1.0)), ("Mid", (0.3, 0.3, 0.4, 0.7)))
+    )
+    task = prepare(m, "F(a) & G(!b)", {"a": "Eastham", "b": "Mid"}, start=unit(0.05, 0.5))
+    # 200 wiggling points over the avoided town (north of it) and down into Eastham
+    t = np.linspace(0, 1, 200)
+    x = 0.05 + 0.9 * t
+    y = np.where(t < 0.5, 0.5 + 0.8 * t, 0.9 - (t - 0.5))
+    y = np.clip(y + 0.01 * np.sin(40 * t), 0.0, 1.0)
+    lat = np.asarray([unit(a, b)[0] for a, b in zip(x, y, strict=True)])
+    lon = np.asarray([unit(a, b)[1] for a, b in zip(x, y, strict=True)])
+    t0 = time.perf_counter()
+    keep = thin_route(task.regions, task.start, lat, lon)
+    took = time.perf_counter() - t0
+    assert took < 0.5  # measured about 10 ms; generous for a shared machine
+    assert len(keep) < 20
+    full = route_sequence(task.regions, np.r_[task.start[0], lat], np.r_[task.start[1], lon])
+    kept = route_sequence(
+        task.regions, np.r_[task.start[0], lat[keep]], np.r_[task.start[1], lon[keep]]
+    )
+    assert kept == full
+
+
+def test_a_multi_town_route_on_liechtenstein_gets_far_fewer_waypoints(
+    liechtenstein: HierarchicalMap,
+) -> None:
+    formula = "F(a & F(b & F(c)))"
+    binds = {"a": "Balzers", "b": "Schaan", "c": "Ruggell"}
+    full = plan_ltl(liechtenstein, formula, binds, thin=False)
+    thin = plan_ltl(liechtenstein, formula, binds)
+    assert len(full.waypoints) >= 20
+    assert len(thin.waypoints) * 3 <= len(full.waypoints)
+    assert thin.stats["path_nodes"] == len(full.waypoints)
+    assert thin.length_m <= full.length_m
+    assert thin.trace == full.trace
+    assert f"thinned from the graph path's {len(full.waypoints)}" in thin.explanation
+    assert thin.timing_s["thin"] < 0.5
+
+
+def test_no_thin_flag_gives_the_graph_path(capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["plan-ltl", "F(b & F(a)) & G(!c)", "--map", "liechtenstein",
+            "--bind", "a=Vaduz", "--bind", "b=Schaan", "--bind", "c=Triesen",
+            "--start", "47.2384,9.5581", "--json"]  # fmt: skip
+    assert main([*args, "--no-thin"]) == 0
+    old = json.loads(capsys.readouterr().out)
+    assert main(args) == 0
+    new = json.loads(capsys.readouterr().out)
+    assert len(old["waypoints"]) == old["stats"]["path_nodes"] == new["stats"]["path_nodes"]
+    assert len(new["waypoints"]) < len(old["waypoints"])
+    assert new["length_m"] <= old["length_m"]
+    assert old["length_m"] == pytest.approx(old["stats"]["graph_length_m"], abs=0.01)
+    assert new["waypoints"][-1] == old["waypoints"][-1]
+
+
+def test_explanation_names_different_candidates_and_the_one_used() -> None:
+    points = (("North Kiosk", 0.5, 0.8), ("South Kiosk", 0.5, 0.2), ("Far Kiosk", 0.95, 0.95))
+    m = toy_map(120, seed=11, cities=(("Eastham", (0.8, 0.0, 1.0, 0.4)),), points=points)
+    kiosks = [
+        resolve(m, "North Kiosk")[0],
+        resolve(m, "South Kiosk")[0],
+        resolve(m, "Far Kiosk")[0],
+    ]
+    text = describe_bindings({"b": kiosks})
+    assert "and 2 more candidates (South Kiosk, Far Kiosk)" in text
+    assert "of that name" not in text
+    start = unit(0.05, 0.25)
+    plan = plan_ltl(m, "F(b & F(a))", {"a": "Eastham", "b": kiosks}, start=start, accept_m=300)
+    # the route from the south-west to a south-eastern town uses the south kiosk
+    south = kiosks[1]
+    assert f"passing by South Kiosk ({south.ref}) for b" in plan.explanation
+    area = Area(m.levels[south.level].geometry[south.index], south.lat, south.lon)
+    pts = [(w.lat, w.lon) for w in plan.waypoints]
+    assert check_route(parse("F(b)"), {"b": [area]}, start, pts, accept_m=300).ok
+    same = describe_bindings({"b": [kiosks[0], kiosks[0]]})
+    assert "and 1 more of that name" in same
