@@ -60,8 +60,9 @@ def test_record_and_geojson(capsys: pytest.CaptureFixture[str]) -> None:
     rec = json.loads(capsys.readouterr().out)
     assert list(rec) == [
         "status", "utterance", "lifted", "propositions", "start", "waypoints", "length_m",
-        "accept_radius_m", "planner", "stats", "timing_s", "explanation",
+        "accept_radius_m", "planner", "stats", "timing_s", "explanation", "map",
     ]  # fmt: skip
+    assert rec["map"] == "liechtenstein"
     assert rec["status"] == "ok" and rec["lifted"] == "F(b & F(a)) & G(!c)"
     assert rec["propositions"]["a"]["features"][0]["name"] == "Vaduz"
     assert rec["waypoints"][-1]["labels"] == ["a"]
