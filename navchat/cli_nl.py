@@ -141,6 +141,7 @@ def register(app: typer.Typer) -> None:
             out = {
                 "load_s": round(load, 3),
                 "model_load_s": round(tr.load_seconds, 3),
+                "import_s": round(tr.import_seconds, 3),
                 "rows": [
                     {k: v for k, v in r.__dict__.items() if k != "errors" or errors} for r in rows
                 ],
@@ -161,8 +162,9 @@ def register(app: typer.Typer) -> None:
             )
         console.print(table)
         console.print(
-            f"model load {tr.load_seconds:.2f} s (weights + MiniLM); "
-            f"{load:.2f} s including library imports"
+            f"model load {tr.load_seconds:.2f} s (weights + MiniLM, after imports); "
+            f"importing transformers' BERT code {tr.import_seconds:.2f} s; "
+            f"{load:.2f} s in all"
         )
         if errors:
             for r in rows:

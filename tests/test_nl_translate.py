@@ -128,7 +128,7 @@ def test_cli_translate_json_and_file(tmp_path: Path, capsys: pytest.CaptureFixtu
 def test_load_time_and_latency(tr: Translator) -> None:
     import time
 
-    assert Translator.load().load_seconds < 3.0
+    assert Translator.load().load_seconds < 3.0  # after imports (timed apart)
     t0 = time.perf_counter()
     for _ in range(10):
         tr.translate("go through the state forest on the way to Boston and never enter Lincoln")

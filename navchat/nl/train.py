@@ -74,8 +74,8 @@ class Encoded:
 def training_rows(settings: TrainSettings) -> list[Example]:
     """The training rows: generated, Lang2LTL, and no-place negatives."""
     rows = generate("train", settings.generated, settings.seed)
-    for _ in range(settings.lang2ltl_copies):
-        rows += lang2ltl("train", settings.seed + _)
+    # The same seed keeps Lang2LTL's train/val split and the held-out names fixed.
+    rows += lang2ltl("train", settings.seed, copies=settings.lang2ltl_copies)
     for text in no_place_utterances():
         rows.append(Example(text, (), "", "no_place", "negative"))
     return rows

@@ -33,7 +33,7 @@ from navchat.nl.features import (
 )
 from navchat.nl.lifting import EOS, VOCAB, Grammar, from_tokens, relabel
 from navchat.nl.ltl import parse, substitute, to_str
-from navchat.nl.model import ModelConfig, NLModel, load_minilm
+from navchat.nl.model import ModelConfig, NLModel, import_minilm_code, load_minilm
 
 __all__ = [
     "MAX_CHARS",
@@ -277,7 +277,8 @@ class Translator:
         self.config = config
         self.path = path
         self.tokenizer, self.encoder = load_minilm()
-        self.load_seconds = 0.0
+        self.load_seconds = 0.0  # weights and MiniLM, after imports
+        self.import_seconds = 0.0  # transformers' BERT code, once per process
 
     @classmethod
     def load(cls, path: str | Path | None = None) -> Translator:
@@ -290,6 +291,8 @@ class Translator:
         InternalError
             When the shipped model is missing or damaged.
         """
+        t_imp = time.perf_counter()
+        import_minilm_code()
         t0 = time.perf_counter()
         folder = Path(path) if path is not None else default_model_path()
         err = BadInputError if path is not None else InternalError
@@ -312,6 +315,7 @@ class Translator:
             raise err(msg) from ex
         tr = cls(model, config, folder)
         tr.load_seconds = time.perf_counter() - t0
+        tr.import_seconds = t0 - t_imp
         return tr
 
     def translate(self, utterance: str) -> Translation:
