@@ -98,6 +98,7 @@ def test_translation_record_and_immutability(tr: Translator) -> None:
         ("go there", "no place"),
         ("please go over there", "no place"),
         ("geh nach Boston und vermeide Cumberland bitte", "English"),
+        ("aller à Boston s'il vous plaît", "English"),
         ("去波士顿然后避开坎伯兰", "English"),
         ("go to Bos\x00ton", "control character"),
         ("go to Boston\x1b[31m", "control character"),

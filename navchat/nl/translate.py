@@ -263,8 +263,11 @@ def _check_english(text: str, spans: list[tuple[int, int]]) -> None:
     rest += " " + text[pos:]
     words = re.findall(r"[^\W\d_]+(?:'[^\W\d_]+)?", rest.lower())
     known = sum(1 for w in words if w in _english_words())
+    # A long command read as one big "place" with no instruction around it is
+    # foreign text the tagger could not read ("aller à Boston s'il vous plaît").
+    long_place = not words and len(text.split()) > 3
     only_places = not words and len(spans) > 1
-    if only_places or (len(words) >= 2 and known / len(words) < 0.5):
+    if only_places or long_place or (len(words) >= 2 and known / len(words) < 0.5):
         msg = "the utterance does not read as English: nav-chat understands English commands only"
         raise BadInputError(msg)
 
