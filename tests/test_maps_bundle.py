@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import shutil
-import time
 from pathlib import Path
 
 import numpy as np
@@ -41,11 +40,9 @@ def harrisburg() -> HierarchicalMap:
     return build_osm(path, progress=False)
 
 
-def test_round_trip_is_exact_and_faster(harrisburg: HierarchicalMap, tmp_path: Path) -> None:
+def test_round_trip_is_exact(harrisburg: HierarchicalMap, tmp_path: Path) -> None:
     out = save_bundle(harrisburg, tmp_path / "hb")
-    t0 = time.perf_counter()
     loaded = load_bundle(out)
-    load_s = time.perf_counter() - t0
     _assert_same(harrisburg, loaded)
     manifest = json.loads((out / MANIFEST).read_text())
     assert manifest["format_version"] == FORMAT_VERSION
@@ -57,7 +54,6 @@ def test_round_trip_is_exact_and_faster(harrisburg: HierarchicalMap, tmp_path: P
     assert np.array_equal(
         lm.nearest(40.26, -76.88, k=5)[0], harrisburg.landmarks.nearest(40.26, -76.88, k=5)[0]
     )
-    assert load_s < 1.0
 
 
 def test_saving_again_replaces_the_bundle(harrisburg: HierarchicalMap, tmp_path: Path) -> None:

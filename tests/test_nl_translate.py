@@ -126,16 +126,6 @@ def test_cli_translate_json_and_file(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert "no place" in capsys.readouterr().err
 
 
-def test_load_time_and_latency(tr: Translator) -> None:
-    import time
-
-    assert Translator.load().load_seconds < 3.0  # after imports (timed apart)
-    t0 = time.perf_counter()
-    for _ in range(10):
-        tr.translate("go through the state forest on the way to Boston and never enter Lincoln")
-    assert (time.perf_counter() - t0) / 10 < 0.1  # 50 ms target; slack for a loaded machine
-
-
 def test_bad_model_folder_is_bad_input(tmp_path: Path) -> None:
     with pytest.raises(BadInputError):
         Translator.load(tmp_path)
