@@ -6,6 +6,7 @@ from collections.abc import Sequence
 
 import numpy as np
 import shapely
+from hypothesis import strategies as st
 
 from navchat.maps.build import build_map
 from navchat.maps.hmap import HierarchicalMap, MapFeature
@@ -82,3 +83,21 @@ def toy_map(
 def unit(x: float, y: float) -> tuple[float, float]:
     """(lat, lon) of a point in unit coordinates."""
     return (LAT0 + y * SPAN, LON0 + x * SPAN)
+
+
+#: Town names of the random toy maps; the last one is a point feature.
+TOWNS = ["Westville", "Middleton", "Eastham", "Northby", "Lookout"]
+POINTS = (("Lookout", 0.5, 0.15),)
+
+
+def town_boxes() -> st.SearchStrategy[tuple[tuple[str, tuple[float, float, float, float]], ...]]:
+    """Hypothesis strategy: four rectangular towns placed at random in the unit square."""
+    corner = st.tuples(
+        st.floats(0.0, 0.7), st.floats(0.0, 0.7), st.floats(0.1, 0.6), st.floats(0.1, 0.6)
+    )
+    return st.tuples(corner, corner, corner, corner).map(
+        lambda cs: tuple(
+            (name, (x, y, min(x + w, 1.0), min(y + h, 1.0)))
+            for name, (x, y, w, h) in zip(TOWNS[:4], cs, strict=True)
+        )
+    )

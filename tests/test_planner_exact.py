@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from planner_toy import toy_map, unit
+from planner_toy import POINTS, TOWNS, town_boxes, toy_map, unit
 
 from navchat.cli import main
 from navchat.errors import UnreachableError
@@ -19,14 +19,12 @@ from navchat.planner.check import Area, check_route
 from navchat.planner.core import plan_ltl
 
 TEMPLATES = list(PAPER_TEMPLATES)
-TOWNS = ["Westville", "Middleton", "Eastham", "Northby", "Lookout"]
 CITIES = (
     ("Westville", (0.0, 0.0, 0.45, 1.0)),
     ("Middleton", (0.45, 0.3, 0.6, 0.7)),
     ("Eastham", (0.6, 0.0, 1.0, 1.0)),
     ("Northby", (0.2, 0.75, 0.8, 0.95)),
 )
-POINTS = (("Lookout", 0.5, 0.15),)
 
 
 def _areas(hmap, plan):  # type: ignore[no-untyped-def]
@@ -160,23 +158,10 @@ def test_exact_never_longer_than_brute_force(
         assert plan.length_m <= best + 1e-6
 
 
-def _boxes() -> st.SearchStrategy[tuple[tuple[str, tuple[float, float, float, float]], ...]]:
-    """Four towns as random (possibly overlapping) rectangles of the unit square."""
-    corner = st.tuples(
-        st.floats(0.0, 0.7), st.floats(0.0, 0.7), st.floats(0.1, 0.6), st.floats(0.1, 0.6)
-    )
-    return st.tuples(corner, corner, corner, corner).map(
-        lambda cs: tuple(
-            (name, (x, y, min(x + w, 1.0), min(y + h, 1.0)))
-            for name, (x, y, w, h) in zip(TOWNS[:4], cs, strict=True)
-        )
-    )
-
-
 @settings(max_examples=25, deadline=None, derandomize=True)
 @given(
     seed=st.integers(0, 10_000),
-    cities=_boxes(),
+    cities=town_boxes(),
     template=st.sampled_from(TEMPLATES),
     towns=st.permutations(TOWNS),
     sx=st.floats(0.02, 0.98),

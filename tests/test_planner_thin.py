@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from planner_toy import toy_map, unit
+from planner_toy import POINTS, TOWNS, town_boxes, toy_map, unit
 
 from navchat.cli import main
 from navchat.errors import UnreachableError
@@ -21,8 +21,6 @@ from navchat.planner.explain import describe_bindings
 from navchat.planner.thin import route_sequence, thin_route
 
 TEMPLATES = list(PAPER_TEMPLATES)
-TOWNS = ["Westville", "Middleton", "Eastham", "Northby", "Lookout"]
-POINTS = (("Lookout", 0.5, 0.15),)
 CASES: list[tuple[int, int]] = []  # (waypoints before, after) of every random case planned
 
 
@@ -37,24 +35,12 @@ def _areas(hmap: HierarchicalMap, plan) -> dict[str, list[Area]]:  # type: ignor
     return out
 
 
-def _boxes() -> st.SearchStrategy[tuple[tuple[str, tuple[float, float, float, float]], ...]]:
-    corner = st.tuples(
-        st.floats(0.0, 0.7), st.floats(0.0, 0.7), st.floats(0.1, 0.6), st.floats(0.1, 0.6)
-    )
-    return st.tuples(corner, corner, corner, corner).map(
-        lambda cs: tuple(
-            (name, (x, y, min(x + w, 1.0), min(y + h, 1.0)))
-            for name, (x, y, w, h) in zip(TOWNS[:4], cs, strict=True)
-        )
-    )
-
-
 @settings(
     max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
 )
 @given(
     seed=st.integers(0, 10_000),
-    cities=_boxes(),
+    cities=town_boxes(),
     template=st.sampled_from(TEMPLATES),
     towns=st.permutations(TOWNS),
     sx=st.floats(0.02, 0.98),
