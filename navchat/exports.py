@@ -50,7 +50,7 @@ def route_points(record: Mapping[str, Any]) -> list[tuple[float, float, str]]:
         When the record is not a successful plan (no ``start`` or waypoints).
     """
     if record.get("status") != "ok":
-        msg = "this record is not a successful plan (status is not 'ok'); nothing to export"
+        msg = "this record is not a successful plan (status is not 'ok'): nothing to draw or export"
         raise BadInputError(msg)
     try:
         start = record["start"]
