@@ -76,6 +76,34 @@ def _setup(ax: Any, title: str, lat0: float) -> None:
     ax.tick_params(labelsize=7)
 
 
+def _draw_level(
+    ax: Any,
+    lv: Level,
+    palette: list[Any],
+    *,
+    alpha: float,
+    width: float,
+    size: float,
+    label_limit: int,
+    dashed: bool = False,
+) -> None:
+    """One level's geometries, Delaunay edges and points, named when few enough to read."""
+    from matplotlib.collections import LineCollection
+
+    _draw_polygons(
+        ax, lv.geometry, colours=palette, alpha=alpha, dashed=lv.approximated if dashed else None
+    )
+    edges = list(_edges_in(lv, np.ones(len(lv), bool)))
+    ax.add_collection(LineCollection(edges, colors="k", linewidths=width))
+    ax.scatter(lv.lon, lv.lat, s=size, color=_LEVEL_COLOURS[lv.name], zorder=3)
+    if len(lv) <= label_limit:
+        for i in range(len(lv)):
+            ax.annotate(
+                lv.names[i], (lv.lon[i], lv.lat[i]), fontsize=6, xytext=(2, 2),
+                textcoords="offset points",
+            )  # fmt: skip
+
+
 def render_map(hmap: HierarchicalMap, out: str | os.PathLike[str], *, dpi: int = 130) -> Path:
     """Write a four-panel PNG picture of ``hmap`` to ``out``.
 
@@ -123,20 +151,7 @@ def render_map(hmap: HierarchicalMap, out: str | os.PathLike[str], *, dpi: int =
 
     # 2. Neighbourhoods with their geometries.
     ax = axes[1]
-    _draw_polygons(ax, nb.geometry, colours=palette, alpha=0.25)
-    ax.add_collection(
-        LineCollection(list(_edges_in(nb, np.ones(len(nb), bool))), colors="k", linewidths=0.6)
-    )
-    ax.scatter(nb.lon, nb.lat, s=14, color=_LEVEL_COLOURS["neighbourhood"], zorder=3)
-    if len(nb) <= 30:
-        for i in range(len(nb)):
-            ax.annotate(
-                nb.names[i],
-                (nb.lon[i], nb.lat[i]),
-                fontsize=6,
-                xytext=(2, 2),
-                textcoords="offset points",
-            )
+    _draw_level(ax, nb, palette, alpha=0.25, width=0.6, size=14, label_limit=30)
     _setup(
         ax, f"neighbourhood level: {len(nb):,} locations, {int(nb.edges.shape[0]):,} edges", lat0
     )
@@ -144,20 +159,7 @@ def render_map(hmap: HierarchicalMap, out: str | os.PathLike[str], *, dpi: int =
 
     # 3. Cities; approximated boundaries dashed.
     ax = axes[2]
-    _draw_polygons(ax, ct.geometry, colours=palette, alpha=0.3, dashed=ct.approximated)
-    ax.add_collection(
-        LineCollection(list(_edges_in(ct, np.ones(len(ct), bool))), colors="k", linewidths=0.8)
-    )
-    ax.scatter(ct.lon, ct.lat, s=20, color=_LEVEL_COLOURS["city"], zorder=3)
-    if len(ct) <= 40:
-        for i in range(len(ct)):
-            ax.annotate(
-                ct.names[i],
-                (ct.lon[i], ct.lat[i]),
-                fontsize=6,
-                xytext=(2, 2),
-                textcoords="offset points",
-            )
+    _draw_level(ax, ct, palette, alpha=0.3, width=0.8, size=20, label_limit=40, dashed=True)
     closed = int((~ct.approximated).sum())
     title = (
         f"city level: {len(ct)} cities ({closed} closed, {len(ct) - closed} approximated, dashed)"
