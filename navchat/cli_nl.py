@@ -163,7 +163,7 @@ def register(app: typer.Typer) -> None:
         console.print(table)
         console.print(
             f"model load {tr.load_seconds:.2f} s (weights + MiniLM, after imports); "
-            f"importing transformers' BERT code {tr.import_seconds:.2f} s; "
+            f"importing MiniLM's libraries {tr.import_seconds:.2f} s; "
             f"{load:.2f} s in all"
         )
         if errors:

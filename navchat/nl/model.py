@@ -13,16 +13,14 @@ scratch on the same word pieces). Two heads share it:
 
 from __future__ import annotations
 
-import os
 from dataclasses import asdict, dataclass
-from functools import cache
-from pathlib import Path
 from typing import Any
 
 import torch
 from torch import Tensor, nn
 
 from navchat.nl.lifting import MAX_MENTIONS, VOCAB
+from navchat.nl.minilm import load_minilm
 
 __all__ = ["Encoder", "ModelConfig", "NLModel", "load_minilm", "minilm_path"]
 
@@ -62,37 +60,15 @@ def minilm_path() -> str:
 
 
 def import_minilm_code() -> None:
-    """Import transformers' BERT code (about 2 s once per process; timed apart from loading)."""
-    os.environ.setdefault("HF_HUB_OFFLINE", "1")
-    os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
-    import transformers.models.bert.modeling_bert  # noqa: F401
+    """Import the libraries MiniLM loads with (``tokenizers``, ``safetensors``).
 
-
-@cache
-def load_minilm() -> tuple[Any, nn.Module]:
-    """The MiniLM tokenizer and encoder (loaded once, offline, eval mode, frozen).
-
-    Built from the package's ``config.json``, ``tokenizer.json`` and
-    ``model.safetensors`` directly: no hub look-up, no code from the folder.
+    Timed apart from loading: milliseconds once torch is imported, since the
+    encoder is the hand-written :mod:`navchat.nl.minilm`, not transformers'.
     """
-    import_minilm_code()
-    from safetensors.torch import load_file
-    from transformers import BertTokenizerFast  # type: ignore[attr-defined]
-    from transformers.models.bert.configuration_bert import BertConfig
-    from transformers.models.bert.modeling_bert import BertModel
+    import safetensors.torch  # noqa: F401
+    import tokenizers  # noqa: F401
 
-    path = Path(minilm_path())
-    tok = BertTokenizerFast(tokenizer_file=str(path / "tokenizer.json"))
-    enc = BertModel(BertConfig.from_json_file(str(path / "config.json")), add_pooling_layer=False)
-    state = {
-        k.removeprefix("bert."): v for k, v in load_file(str(path / "model.safetensors")).items()
-    }
-    state = {k: v for k, v in state.items() if not k.startswith("pooler.")}
-    enc.load_state_dict(state, strict=False)
-    enc.eval()
-    for p in enc.parameters():
-        p.requires_grad_(False)
-    return tok, enc
+    import navchat.nl.minilm  # noqa: F401
 
 
 class Encoder(nn.Module):

@@ -29,6 +29,7 @@ from navchat.nl.datasets import lang2ltl
 from navchat.nl.features import MAX_PIECES, bio_labels, lift_text, mention_ids, mention_numbers
 from navchat.nl.lifting import VOCAB, to_tokens
 from navchat.nl.ltl import parse
+from navchat.nl.minilm import Encoded as MiniLMEncoded
 from navchat.nl.model import ModelConfig, NLModel, load_minilm
 
 __all__ = ["Encoded", "TrainSettings", "encode_examples", "train", "training_rows"]
@@ -81,22 +82,13 @@ def training_rows(settings: TrainSettings) -> list[Example]:
     return rows
 
 
-def _pieces(texts: list[str], with_feats: bool) -> tuple[Any, Tensor | None]:
+def _pieces(texts: list[str], with_feats: bool) -> tuple[MiniLMEncoded, Tensor | None]:
     tok, enc = load_minilm()
-    batch = tok(
-        texts,
-        return_offsets_mapping=True,
-        truncation=True,
-        max_length=MAX_PIECES,
-        padding=True,
-        return_tensors="pt",
-    )
+    batch = tok.encode(texts, max_length=MAX_PIECES)
     feats = None
     if with_feats:
         with torch.inference_mode():
-            feats = enc(
-                input_ids=batch["input_ids"], attention_mask=batch["attention_mask"]
-            ).last_hidden_state
+            feats = enc(batch.input_ids, batch.attention_mask)
     return batch, feats
 
 
@@ -121,15 +113,15 @@ def encode_examples(
         if lifted_pass:
             batch2, feats2 = _pieces([t for t, _ in lifted], with_feats)
         for j, r in enumerate(chunk):
-            n = int(batch["attention_mask"][j].sum())
-            offs = [tuple(o) for o in batch["offset_mapping"][j][:n].tolist()]
+            n = int(batch.attention_mask[j].sum())
+            offs = batch.offsets[j][:n]
             ment, keep = mention_ids(offs, r.spans, numbers[j])
             dec_ids = dec_feats = None
             if lifted_pass:
-                n2 = int(batch2["attention_mask"][j].sum())
-                offs2 = [tuple(o) for o in batch2["offset_mapping"][j][:n2].tolist()]
+                n2 = int(batch2.attention_mask[j].sum())
+                offs2 = batch2.offsets[j][:n2]
                 ment, keep = mention_ids(offs2, lifted[j][1], numbers[j])
-                dec_ids = batch2["input_ids"][j][:n2].numpy().astype(np.int64)
+                dec_ids = batch2.input_ids[j][:n2].numpy().astype(np.int64)
                 if feats2 is not None:
                     dec_feats = feats2[j, :n2].numpy().astype(np.float16)
             target = None
@@ -138,7 +130,7 @@ def encode_examples(
                 target = np.array(toks, dtype=np.int64)
             out.append(
                 Encoded(
-                    ids=batch["input_ids"][j][:n].numpy().astype(np.int64),
+                    ids=batch.input_ids[j][:n].numpy().astype(np.int64),
                     feats=None if feats is None else feats[j, :n].numpy().astype(np.float16),
                     tags=bio_labels(offs, r.spans),
                     mention=ment,

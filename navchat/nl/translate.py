@@ -281,7 +281,7 @@ class Translator:
         self.path = path
         self.tokenizer, self.encoder = load_minilm()
         self.load_seconds = 0.0  # weights and MiniLM, after imports
-        self.import_seconds = 0.0  # transformers' BERT code, once per process
+        self.import_seconds = 0.0  # MiniLM's libraries (tokenizers, safetensors), once per process
 
     @classmethod
     def load(cls, path: str | Path | None = None) -> Translator:
@@ -350,22 +350,15 @@ class Translator:
             no place, or is not English.
         """
         text = check_utterance(utterance)
-        enc = self.tokenizer(
-            [text],
-            return_offsets_mapping=True,
-            truncation=True,
-            max_length=MAX_PIECES,
-            return_tensors="pt",
-        )
-        ids = enc["input_ids"]
+        enc = self.tokenizer.encode([text], max_length=MAX_PIECES)
+        ids = enc.input_ids
         pad = torch.zeros_like(ids, dtype=torch.bool)
         feats = None
         if self.model.scratch is None:
-            feats = self.encoder(input_ids=ids, attention_mask=enc["attention_mask"])
-            feats = feats.last_hidden_state
+            feats = self.encoder(ids, enc.attention_mask)
         h = self.model.encode(feats, ids, pad)
         tags = self.model.tag_logits(h)[0].argmax(-1).tolist()
-        offsets = [tuple(o) for o in enc["offset_mapping"][0].tolist()]
+        offsets = enc.offsets[0]
         spans = [
             (s, e)
             for s, e in spans_from_tags(text, offsets, tags)
@@ -402,17 +395,13 @@ class Translator:
     ) -> tuple[torch.Tensor, Any, Any]:
         """Encoder states of the lifted utterance and its mention numbers."""
         lifted, pseudo = lift_text(text, spans, numbers)
-        enc = self.tokenizer(
-            [lifted], return_offsets_mapping=True, truncation=True, max_length=MAX_PIECES,
-            return_tensors="pt",
-        )  # fmt: skip
-        ids = enc["input_ids"]
+        enc = self.tokenizer.encode([lifted], max_length=MAX_PIECES)
+        ids = enc.input_ids
         feats = None
         if self.model.scratch is None:
-            feats = self.encoder(input_ids=ids, attention_mask=enc["attention_mask"])
-            feats = feats.last_hidden_state
+            feats = self.encoder(ids, enc.attention_mask)
         h = self.model.encode(feats, ids, torch.zeros_like(ids, dtype=torch.bool))
-        offsets = [tuple(o) for o in enc["offset_mapping"][0].tolist()]
+        offsets = enc.offsets[0]
         ment, keep = mention_ids(offsets, pseudo, numbers)
         return h, ment, keep
 
