@@ -34,6 +34,7 @@ from navchat.nl.features import (
 from navchat.nl.lifting import EOS, VOCAB, Grammar, from_tokens, relabel
 from navchat.nl.ltl import parse, substitute, to_str
 from navchat.nl.model import ModelConfig, NLModel, import_minilm_code, load_minilm
+from navchat.nl.spans import tidy_spans
 
 __all__ = [
     "MAX_CHARS",
@@ -84,11 +85,17 @@ class Translation:
 
 
 def default_model_path() -> Path:
-    """Where the shipped model lives: ``$NAVCHAT_NL_MODEL`` or the repository's ``models/nl``."""
+    """Where the shipped model lives.
+
+    ``$NAVCHAT_NL_MODEL`` when set; else ``navchat/models/nl`` of an installed
+    wheel; else ``models/nl`` of the source checkout this package runs from.
+    """
     env = os.environ.get("NAVCHAT_NL_MODEL")
     if env:
         return Path(env)
-    return Path(__file__).resolve().parents[2] / "models" / "nl"
+    package = Path(__file__).resolve().parents[1]
+    installed = package / "models" / "nl"
+    return installed if installed.is_dir() else package.parent / "models" / "nl"
 
 
 def check_utterance(text: object) -> str:
@@ -361,7 +368,7 @@ class Translator:
         offsets = enc.offsets[0]
         spans = [
             (s, e)
-            for s, e in spans_from_tags(text, offsets, tags)
+            for s, e in tidy_spans(text, spans_from_tags(text, offsets, tags))
             if " ".join(text[s:e].lower().split()) not in _DEICTIC
         ]
         if not spans:
@@ -412,9 +419,12 @@ class Translator:
         prev = [_TOK["<s>"]]
         out: list[str] = []
         while not grammar.done():
-            logits = self.model.decode_logits(mem, mem_pad, slots, torch.tensor([prev]))[0, -1]
             allowed = [t for t in grammar.allowed() if t != EOS]
-            best = max(allowed, key=lambda t: float(logits[_TOK[t]]))
+            if len(allowed) == 1:
+                best = allowed[0]  # forced by the grammar: no need to ask the network
+            else:
+                logits = self.model.decode_logits(mem, mem_pad, slots, torch.tensor([prev]))
+                best = max(allowed, key=lambda t: float(logits[0, -1, _TOK[t]]))
             grammar.push(best)
             out.append(best)
             prev.append(_TOK[best])

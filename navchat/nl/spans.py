@@ -1,0 +1,175 @@
+"""Tidying the tagger's place spans into whole referring expressions.
+
+The tagger reads word pieces; where it slips, it does so in a few ways that
+English rules out: it splits one name at a hyphen or an apostrophe
+("Elmgrove" + "Lloyd Brook"), it cuts a generic word off a name ("Whipple" +
+"Brook", "the" + "ice rink"), or it takes a filler word for a place ("make
+tracks for ...", "... asap", "Ok, Sutton"). A generic word such as "Brook"
+cannot stand alone as a name, so it is joined to the name beside it; a filler
+cannot be a place, so it is dropped. Two real names side by side ("Manchester
+Stafford Springs") are left apart: only the tagger can tell those.
+
+>>> text = "go to Elmgrove-Lloyd Brook, then Whipple Brook"
+>>> [text[s:e] for s, e in tidy_spans(text, [(6, 14), (15, 26), (33, 40), (41, 46)])]
+['Elmgrove-Lloyd Brook', 'Whipple Brook']
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Sequence
+from functools import cache
+from importlib import resources
+
+__all__ = ["GENERIC_WORDS", "MODIFIER_WORDS", "tidy_spans"]
+
+
+def _set(words: str) -> frozenset[str]:
+    return frozenset(words.split())
+
+
+# Place-type nouns: a name's head, never a name on its own.
+GENERIC_WORDS = _set(
+    """
+    park pond lake hill hills woods wood brook river beach cemetery church school library
+    hospital mill farm orchard bridge station reservoir marsh field common green mall airport
+    course club marina lighthouse hall refuge area trail street avenue road boulevard lane
+    drive place square plaza court parkway pike turnpike terrace forest center centre village
+    falls springs heights corner corners junction crossing harbor harbour point neck island
+    cove bay pier dam crest overlook rink arena tower quarry garage plant yard museum diner
+    garden gardens preserve reservation sanctuary meadow meadows swamp grove ferry landing
+    wharf dock port gate exit interchange highway route university college campus office store
+    market shop depot terminal substation playground cathedral chapel temple synagogue mosque
+    stadium theater theatre academy
+    """
+)
+# Words that open a name but are not one ("the", "North", "St.").
+MODIFIER_WORDS = _set(
+    """
+    the a an old new big little north south east west northeast northwest southeast southwest
+    upper lower main central great grand st st. saint first second third
+    """
+)
+# Whole spans that are never a place in a command: fillers, times, the robot itself.
+_NOT_PLACES = _set(
+    """
+    ok okay right alright so now asap thanks thank please tracks route en steering traversing
+    there here
+    first then next later soon today tonight tomorrow immediately quickly directly straight
+    robot drone truck van car rover uav quadcopter vehicle package parcel delivery cargo me us
+    """
+) | frozenset(
+    f"{det} {noun}"
+    for det in ("the", "this", "that", "my", "your", "our")
+    for noun in _set(
+        """
+        robot drone truck van car rover uav quadcopter vehicle package parcel delivery cargo way
+        route trip mission flight
+        """
+    )
+)
+
+
+@cache
+def _generic_phrases() -> frozenset[str]:
+    """Place-type phrases ("fire station", "town hall") from the generator's name parts."""
+    text = resources.files("navchat.nl").joinpath("data/name_parts.json").read_text("utf-8")
+    parts = json.loads(text)
+    return frozenset(p.lower() for key in ("nouns", "types") for p in parts[key])
+
+
+_ABBREVIATIONS = _set(
+    """
+    st ave rd mt ft dr jr sr blvd ln pkwy co inc
+    """
+)
+_JOINERS = re.compile(r"[-'’/&]*")
+
+
+def _words(text: str) -> list[str]:
+    return [w.strip(".,") for w in text.lower().replace("-", " ").split()]
+
+
+def _trim(text: str, s: int, e: int) -> tuple[int, int]:
+    """Drop trailing punctuation that ends the sentence, not the name ("there.", "Boston,")."""
+    while e > s and text[e - 1] in ',;:!?)"':
+        e -= 1
+    if e > s and text[e - 1] == ".":
+        last = text[s : e - 1].split()[-1:] or [""]
+        if last[0].lower() not in _ABBREVIATIONS and len(last[0]) > 1:
+            e -= 1
+    while s < e and text[s] in "(\"'":
+        s += 1
+    return s, e
+
+
+def _joins(text: str, a: tuple[int, int], b: tuple[int, int]) -> bool:
+    """Whether span ``a`` and the next span ``b`` are one name."""
+    gap = text[a[1] : b[0]]
+    if _JOINERS.fullmatch(gap):
+        return True  # "Elmgrove-Lloyd Brook", "St. John's" + "Brook" after widening
+    if gap.strip():
+        # "the" + "second" + "ice rink": only modifiers may sit between a
+        # modifier-only span and the rest of its name.
+        gap_words = _words(gap)
+        return all(w in MODIFIER_WORDS for w in _words(text[a[0] : a[1]])) and all(
+            w in MODIFIER_WORDS or w in GENERIC_WORDS for w in gap_words
+        )
+    first, second = _words(text[a[0] : a[1]]), _words(text[b[0] : b[1]])
+    if all(w in MODIFIER_WORDS for w in first):
+        return True  # "New" + "Braintree"
+    # "Whipple" + "Brook", "the east falmouth" + "ranger station"; but not
+    # "the beach" + "the park" (a new article starts a new name).
+    if second[0] in ("the", "a", "an"):
+        return False
+    return all(w in GENERIC_WORDS for w in second) or " ".join(second) in _generic_phrases()
+
+
+# "the school in Lincoln": a description placed by another place is one
+# referring expression; grounding resolves it relative to its anchor.
+_RELATION = re.compile(
+    r"\s+(?:in|inside|within|near|next to|close to|around|outside(?: of)?|"
+    r"(?:just )?(?:north|south|east|west) of)\s+",
+    re.IGNORECASE,
+)
+
+
+def _described_by(text: str, a: tuple[int, int], b: tuple[int, int]) -> bool:
+    """Whether ``a`` is a description ("the school") placed by ``b`` ("in Lincoln")."""
+    if not _RELATION.fullmatch(text[a[1] : b[0]]):
+        return False
+    head = _words(text[a[0] : a[1]])
+    return head[0] in ("the", "a", "an") or all(w in GENERIC_WORDS for w in head)
+
+
+def tidy_spans(text: str, spans: Sequence[tuple[int, int]]) -> list[tuple[int, int]]:
+    """Whole referring expressions from the tagger's character ``spans`` (in order).
+
+    Parts of one name are joined, a description and the place it is placed
+    by become one expression ("the school in Lincoln"), trailing sentence
+    punctuation is trimmed, and spans that are only fillers, modifiers or the
+    vehicle are dropped.
+
+    >>> text = "Ok Sutton, but bring the truck there asap"
+    >>> [text[s:e] for s, e in tidy_spans(text, [(0, 2), (3, 10), (21, 30), (37, 41)])]
+    ['Sutton']
+    """
+    trimmed = [_trim(text, s, e) for s, e in spans]
+    merged: list[tuple[int, int]] = []
+    for span in trimmed:
+        if span[1] <= span[0]:
+            continue
+        if merged and (_joins(text, merged[-1], span) or _described_by(text, merged[-1], span)):
+            merged[-1] = (merged[-1][0], span[1])
+        else:
+            merged.append(span)
+    out = []
+    for s, e in merged:
+        words = _words(text[s:e])
+        if not words or " ".join(words) in _NOT_PLACES:
+            continue
+        if all(w in MODIFIER_WORDS for w in words):
+            continue
+        out.append((s, e))
+    return out
