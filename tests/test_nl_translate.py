@@ -76,6 +76,28 @@ def test_people_phrasings(tr: Translator, utterance: str, formula: str, places: 
     assert same_meaning(_grounded(t), _grounded(expected)), (t.lifted, dict(t.propositions))
 
 
+def test_commands_written_by_people_are_read_right(tr: Translator) -> None:
+    # The team's own dev set (navchat/nl/data/people_dev.tsv), never generated.
+    from navchat.nl.datasets import people_dev
+    from navchat.nl.evaluate import evaluate
+
+    (row,) = evaluate(tr, {("people", "dev"): people_dev()})
+    assert row.accuracy >= 0.95, row.errors
+
+
+@pytest.mark.parametrize(
+    ("utterance", "places"),
+    [
+        ("go to Elmgrove-Lloyd Brook and never enter Whipple's Brook",
+         {"Elmgrove-Lloyd Brook", "Whipple's Brook"}),
+        ("Bring the truck to Johnston asap", {"Johnston"}),
+        ("fly the drone to the school in Lincoln", {"the school in Lincoln"}),
+    ],
+)  # fmt: skip
+def test_one_name_is_one_place(tr: Translator, utterance: str, places: set[str]) -> None:
+    assert set(tr.translate(utterance).propositions.values()) == places
+
+
 def test_translation_record_and_immutability(tr: Translator) -> None:
     t = tr.translate("go to Providence and always avoid Pawtucket")
     assert t.to_dict() == {

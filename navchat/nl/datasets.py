@@ -95,7 +95,10 @@ def lang2ltl(split: str, seed: int = 0, copies: int = 1) -> list[Example]:
             for m in re.finditer(r"\b[a-z]\b", utt):
                 if m.group() not in letters:
                     continue
-                text += utt[pos : m.start()]
+                gap = utt[pos : m.start()]
+                # Lang2LTL has no punctuation; a list of names reads as people
+                # type it ("Boston, Cranston and Warwick"), not run together.
+                text += ", " if keys and not gap.strip() else gap
                 spans.append((len(text), len(text) + len(fills[m.group()])))
                 keys.append(m.group())
                 text += fills[m.group()]
@@ -154,3 +157,30 @@ def paper_tasks() -> list[Example]:
             raise ValueError(msg)
         out.append(ex)
     return out
+
+
+_MARK = re.compile(r"\{(\w):([^{}]+)\}")
+
+
+def people_dev() -> list[Example]:
+    """Commands the team wrote as people would (``data/people_dev.tsv``; a dev set)."""
+    out: list[Example] = []
+    for line in _read("people_dev.tsv").splitlines():
+        if not line.strip() or line.startswith("#"):
+            continue
+        marked, formula = line.split("\t")
+        text, spans, keys, pos = "", [], [], 0
+        for m in _MARK.finditer(marked):
+            text += marked[pos : m.start()]
+            spans.append((len(text), len(text) + len(m.group(2))))
+            keys.append(m.group(1))
+            text += m.group(2)
+            pos = m.end()
+        text += marked[pos:]
+        ex = _example(text, spans, keys, parse(formula), "people", "people")
+        if ex is None:
+            msg = f"people_dev.tsv line cannot be converted: {line!r}"
+            raise ValueError(msg)
+        out.append(ex)
+    return out
+
