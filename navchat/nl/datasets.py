@@ -91,7 +91,9 @@ def lang2ltl(split: str, seed: int = 0, copies: int = 1) -> list[Example]:
                     if cand.lower() not in {v.lower() for v in fills.values()}:
                         break
                 fills[letter] = cand
-            text, spans, keys, pos = "", [], [], 0
+            text, pos = "", 0
+            spans: list[tuple[int, int]] = []
+            keys: list[str] = []
             for m in re.finditer(r"\b[a-z]\b", utt):
                 if m.group() not in letters:
                     continue
