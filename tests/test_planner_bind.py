@@ -6,7 +6,8 @@ import pytest
 from planner_toy import toy_map
 
 from navchat.errors import UnknownPlaceError
-from navchat.planner.bind import normalise, resolve, resolve_bindings
+from navchat.maps.names import normalize_name
+from navchat.planner.bind import resolve, resolve_bindings
 
 
 @pytest.fixture(scope="module")
@@ -17,8 +18,8 @@ def hmap():  # type: ignore[no-untyped-def]
 
 
 def test_normalise() -> None:
-    assert normalise("  The   Old MILL ") == "old mill"
-    assert normalise("Theatre") == "theatre"
+    assert normalize_name("  The   Old MILL ") == "old mill"
+    assert normalize_name("Theatre") == "theatre"
 
 
 def test_highest_level_first(hmap) -> None:  # type: ignore[no-untyped-def]

@@ -20,9 +20,9 @@ Examples
 
 from __future__ import annotations
 
-import re
-import unicodedata
 from collections.abc import Mapping
+
+from navchat.maps.names import normalize_name
 
 __all__ = ["feature_kind", "normalize_name"]
 
@@ -93,14 +93,3 @@ def feature_kind(tags: Mapping[str, str], level: str) -> str:
             continue  # leisure=nature_reserve says it better
         return _VALUE_WORDS.get((key, value), value.replace("_", " "))
     return "place"
-
-
-def normalize_name(text: str) -> str:
-    """Case-fold, strip accents' compatibility forms, collapse spaces, drop a leading "the".
-
-    Used for exact name matching, so that "the North Smithfield" and
-    "north smithfield" are the same name.
-    """
-    text = unicodedata.normalize("NFKC", text).casefold()
-    text = re.sub(r"[\s_]+", " ", text).strip(" .,;:!?\"'")
-    return re.sub(r"^the ", "", text)

@@ -1,9 +1,10 @@
 """Binding propositions to map features by name or OSM reference (``--bind a=NAME``).
 
-A name matches when it is equal after normalisation (case folded, spaces
-stripped and collapsed, a leading "the" dropped). The highest level with a
-match wins (city, then neighbourhood, then landmark), and every feature of that
-level with the name is bound, so "a" is true in any of them.
+A name matches when it is equal after normalisation
+(:func:`navchat.maps.names.normalize_name`, the key grounding matches by too).
+The highest level with a match wins (city, then neighbourhood, then
+landmark), and every feature of that level with the name is bound, so "a" is
+true in any of them.
 """
 
 from __future__ import annotations
@@ -17,25 +18,14 @@ import numpy as np
 
 from navchat.errors import UnknownPlaceError
 from navchat.maps.hmap import LEVEL_NAMES, OSM_TYPES, Feature, HierarchicalMap
+from navchat.maps.names import normalize_name
 
-__all__ = ["normalise", "resolve", "resolve_bindings"]
+__all__ = ["resolve", "resolve_bindings"]
 
 _REF = re.compile(r"^osm:(node|way|relation)/(-?\d+)$")
 _INDEX: weakref.WeakKeyDictionary[HierarchicalMap, dict[int, dict[str, list[int]]]] = (
     weakref.WeakKeyDictionary()
 )
-
-
-def normalise(name: str) -> str:
-    """Case-fold, trim, collapse spaces and drop a leading "the".
-
-    Examples
-    --------
-    >>> normalise("  The  Quaddick State  Forest ")
-    'quaddick state forest'
-    """
-    text = " ".join(name.casefold().split())
-    return text[4:] if text.startswith("the ") else text
 
 
 def _index(hmap: HierarchicalMap, rank: int) -> dict[str, list[int]]:
@@ -75,7 +65,7 @@ def resolve(hmap: HierarchicalMap, text: str) -> list[Feature]:
             msg = f"no feature {text.strip()} on this map; check the type and id (osm:relation/123)"
             raise UnknownPlaceError(msg)
         return found
-    key = normalise(text)
+    key = normalize_name(text)
     for rank in reversed(range(len(LEVEL_NAMES))):  # highest level first
         named = _index(hmap, rank).get(key) if key else None
         if named:
