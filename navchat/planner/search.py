@@ -24,8 +24,9 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from navchat.maps.hmap import EARTH_RADIUS_M, Level
+from navchat.maps.hmap import Level
 from navchat.planner.dfa import DFA
+from navchat.planner.greatcircle import distance_m, spread_m
 from navchat.planner.labels import EdgeLetters
 
 __all__ = ["Graph", "SearchResult", "graph_of", "product_search", "progress_clusters"]
@@ -163,21 +164,11 @@ def _clusters(
     for c in range(int(inv.max()) + 1):
         sel = inv == c
         clat, clon = float(lat[sel].mean()), float(lon[sel].mean())
-        r = float(_hav(clat, clon, lat[sel], lon[sel]).max())
+        r = float(spread_m(clat, clon, lat[sel], lon[sel]).max())
         out_lat.append(clat)
         out_lon.append(clon)
         out_rad.append(r * (1 + 1e-9) + 1e-6)
     return out_lat, out_lon, out_rad
-
-
-def _hav(
-    lat1: float, lon1: float, lat2: NDArray[np.float64], lon2: NDArray[np.float64]
-) -> NDArray[np.float64]:
-    a = (
-        np.sin((lat2 - lat1) / 2) ** 2
-        + np.cos(lat1) * np.cos(lat2) * np.sin((lon2 - lon1) / 2) ** 2
-    )
-    return np.asarray(2 * EARTH_RADIUS_M * np.arcsin(np.sqrt(np.clip(a, 0.0, 1.0))))
 
 
 @numba.njit(cache=True)
@@ -186,11 +177,7 @@ def _h(w, q, accepting, cl_ptr, cl_lat, cl_lon, cl_rad, lat, lon):
         return 0.0
     best = np.inf
     for c in range(cl_ptr[q], cl_ptr[q + 1]):
-        a = (
-            np.sin((cl_lat[c] - lat[w]) / 2) ** 2
-            + np.cos(lat[w]) * np.cos(cl_lat[c]) * np.sin((cl_lon[c] - lon[w]) / 2) ** 2
-        )
-        d = 2 * 6371008.8 * np.arcsin(np.sqrt(min(max(a, 0.0), 1.0))) - cl_rad[c]
+        d = distance_m(lat[w], lon[w], cl_lat[c], cl_lon[c]) - cl_rad[c]
         if d < best:
             best = d
     return max(best, 0.0)

@@ -17,6 +17,8 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from navchat.planner.greatcircle import distance_m, spread_m
+
 __all__ = ["astar", "filtered_entries"]
 
 
@@ -47,11 +49,7 @@ def _astar(indptr, indices, weight, entry_ok, node_ok, source, target, lat, lon,
             if nd < dist[w]:
                 dist[w] = nd
                 pred[w] = v
-                a = (
-                    np.sin((c_lat - lat[w]) / 2) ** 2
-                    + np.cos(lat[w]) * np.cos(c_lat) * np.sin((c_lon - lon[w]) / 2) ** 2
-                )
-                h = 2 * 6371008.8 * np.arcsin(np.sqrt(min(max(a, 0.0), 1.0))) - rad
+                h = distance_m(lat[w], lon[w], c_lat, c_lon) - rad
                 heapq.heappush(heap, (nd + max(h, 0.0), np.int64(w)))
     return np.int64(-1), pred, expanded
 
@@ -80,11 +78,7 @@ def astar(
     if tgt.size == 0:
         return [], 0
     c_lat, c_lon = float(lat[tgt].mean()), float(lon[tgt].mean())
-    a = (
-        np.sin((lat[tgt] - c_lat) / 2) ** 2
-        + np.cos(c_lat) * np.cos(lat[tgt]) * np.sin((lon[tgt] - c_lon) / 2) ** 2
-    )
-    radius = float((2 * 6371008.8 * np.arcsin(np.sqrt(np.clip(a, 0, 1)))).max()) * (1 + 1e-9) + 1e-6
+    radius = float(spread_m(c_lat, c_lon, lat[tgt], lon[tgt]).max()) * (1 + 1e-9) + 1e-6
     goal, pred, expanded = _astar(
         indptr, indices, weight, entry_ok, node_ok, np.int64(source), target, lat, lon,
         c_lat, c_lon, radius,
