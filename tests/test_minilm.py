@@ -28,7 +28,7 @@ TEXTS = [
     "avoid   the\tstate forest until you reach Providence's harbour",
     "Café Olé: a naïve façade near Zürich, then 東京 and ﬁsh (x\u00a0y)",
     "",
-    "visit the Blackstone River Bikeway " * 20,
+    "visit the Blackstone River Bikeway " * 50,  # past 256 word pieces: truncated
 ]
 
 
@@ -83,7 +83,7 @@ def test_sentence_embedding_matches_sentence_transformers() -> None:
 
     from navchat.grounding.encoder import SentenceEncoder
 
-    texts = [f"{t} {i}" for i in range(25) for t in TEXTS[:5]]  # several batches
+    texts = [f"{t} {i}" for i in range(25) for t in TEXTS]  # several batches
     want = SentenceTransformer(minilm_path(), device="cpu").encode(
         texts, normalize_embeddings=True, show_progress_bar=False
     )
