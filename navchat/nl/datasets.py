@@ -30,7 +30,7 @@ from navchat.nl.lifting import canonical, mention, to_tokens
 from navchat.nl.ltl import Formula, parse, parse_prefix, propositions, substitute, to_str
 from navchat.nl.names import NameSampler
 
-__all__ = ["cleanup", "lang2ltl", "paper_tasks"]
+__all__ = ["cleanup", "lang2ltl", "paper_tasks", "people", "people_dev"]
 
 _SKIP = {
     "upper_restricted_avoidance",
@@ -164,10 +164,18 @@ def paper_tasks() -> list[Example]:
 _MARK = re.compile(r"\{(\w):([^{}]+)\}")
 
 
-def people_dev() -> list[Example]:
-    """Commands the team wrote as people would (``data/people_dev.tsv``; a dev set)."""
+def people(split: str = "dev") -> list[Example]:
+    """Commands the team wrote as people would: ``dev`` (error analysis) or ``test``.
+
+    ``data/people_dev.tsv`` guided the generator's phrasing;
+    ``data/people_test.tsv`` was written before the shipped model was trained
+    and has never been used to change it.
+    """
+    if split not in ("dev", "test"):
+        msg = f"unknown people split {split!r}: use dev or test"
+        raise ValueError(msg)
     out: list[Example] = []
-    for line in _read("people_dev.tsv").splitlines():
+    for line in _read(f"people_{split}.tsv").splitlines():
         if not line.strip() or line.startswith("#"):
             continue
         marked, formula = line.split("\t")
@@ -181,8 +189,12 @@ def people_dev() -> list[Example]:
         text += marked[pos:]
         ex = _example(text, spans, keys, parse(formula), "people", "people")
         if ex is None:
-            msg = f"people_dev.tsv line cannot be converted: {line!r}"
+            msg = f"people_{split}.tsv line cannot be converted: {line!r}"
             raise ValueError(msg)
         out.append(ex)
     return out
 
+
+def people_dev() -> list[Example]:
+    """The people's dev set (see :func:`people`)."""
+    return people("dev")

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 from navchat.errors import NavChatError
 from navchat.nl.datagen import Example, generate
-from navchat.nl.datasets import cleanup, lang2ltl, paper_tasks, people_dev
+from navchat.nl.datasets import cleanup, lang2ltl, paper_tasks, people
 from navchat.nl.features import mention_numbers
 from navchat.nl.ltl import Formula, parse, substitute
 from navchat.nl.translate import Translation, Translator
@@ -113,7 +113,8 @@ def eval_sets(seed: int = 0, size: int = 1000) -> dict[tuple[str, str], list[Exa
         ("lang2ltl", "val"): lang2ltl("val", seed)[:size],
         ("cleanup", "val"): cleanup("val", seed)[:size],
         ("paper", "readme"): paper_tasks()[:size],
-        ("people", "dev"): people_dev()[:size],
+        ("people", "dev"): people("dev")[:size],
+        ("people", "test"): people("test")[:size],
     }
 
 
