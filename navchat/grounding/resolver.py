@@ -7,6 +7,12 @@ best match becomes the proposition's level, and up to ``k`` features of that
 level above the similarity threshold are its groundings. An exact name match
 (after normalisation) beats every similarity, so "Boston" is the city and
 not "Boston Street".
+
+An expression that is no name but places a description by another place
+("the school in Lincoln", "the pond near Cumberland") is grounded in two
+steps: the anchor first (preferring a city or neighbourhood), then the head
+only among the locations in that relation to the anchor's best feature (see
+:mod:`navchat.grounding.relation`).
 """
 
 from __future__ import annotations
@@ -22,7 +28,13 @@ from navchat.errors import BadInputError, UnknownPlaceError
 from navchat.grounding.describe import normalize_name
 from navchat.grounding.encoder import SentenceEncoder
 from navchat.grounding.index import GroundingIndex
-from navchat.maps.hmap import Feature, HierarchicalMap
+from navchat.grounding.relation import (
+    PlacedExpression,
+    nearest_to_anchor,
+    parse_relation,
+    related_locations,
+)
+from navchat.maps.hmap import LEVEL_NAMES, Feature, HierarchicalMap, haversine_m
 
 __all__ = ["Candidate", "Grounding", "Resolver", "ground_expression"]
 
@@ -34,6 +46,11 @@ _KIND_WEIGHT = 0.9
 _AMBIGUITY_MARGIN = 0.08
 # Higher levels win ties: "Providence" the city before a shop of that name.
 _LEVEL_RANK = {"city": 0, "neighbourhood": 1, "landmark": 2}
+# At most this many keys are embedded for the head of a placed expression.
+_RECALL = 300
+
+# (score, level rank, tie-break distance, key, level, index): one located match.
+_Located = tuple[float, int, float, int, str, int]
 
 
 @dataclass(frozen=True)
@@ -73,12 +90,23 @@ class Grounding:
     ambiguous : bool
         True when several features match about equally well, so the user
         may want to pick one.
+    relation : str
+        For a placed expression ("the school in Lincoln"), the relation
+        applied ("in", "near", "outside", "north of", ...); else "".
+    anchor : Candidate or None
+        The place the candidates were placed by (Lincoln, the city).
+    matched : int
+        How many features in the relation matched the head (the candidates
+        are the best ``k`` of them); 0 for a plain expression.
     """
 
     expression: str
     level: str
     candidates: tuple[Candidate, ...]
     ambiguous: bool
+    relation: str = ""
+    anchor: Candidate | None = None
+    matched: int = 0
 
     @property
     def features(self) -> list[Feature]:
@@ -86,14 +114,26 @@ class Grounding:
         return [c.feature for c in self.candidates]
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``ground`` record of DESIGN.md section 3."""
-        return {
+        """The ``ground`` record of DESIGN.md section 3 (``relation``, ``anchor`` if placed)."""
+        out = {
             "status": "ok",
             "expression": self.expression,
             "level": self.level,
             "ambiguous": self.ambiguous,
             "features": [c.to_dict() for c in self.candidates],
         }
+        if self.relation and self.anchor is not None:
+            out.update(relation=self.relation, anchor=self.anchor.to_dict(), matched=self.matched)
+        return out
+
+    def describe_relation(self) -> str:
+        """``2 of 14 matches in Lincoln (city)``, or "" for a plain expression."""
+        if not self.relation or self.anchor is None:
+            return ""
+        a = self.anchor.feature
+        return (
+            f"{len(self.candidates)} of {self.matched} matches {self.relation} {a.name} ({a.level})"
+        )
 
 
 class Resolver:
@@ -103,6 +143,7 @@ class Resolver:
         self.hmap = hmap
         self._encoder = encoder
         self._index: GroundingIndex | None = None
+        self._key_of: dict[str, np.ndarray[Any, np.dtype[np.int64]]] | None = None
 
     @property
     def index(self) -> GroundingIndex:
@@ -143,24 +184,182 @@ class Resolver:
             raise BadInputError(msg)
         idx = self.index
         exact = idx.exact(text)
+        if not exact:
+            placed = parse_relation(text, is_name=lambda t: bool(idx.exact(t)))
+            if placed is not None:
+                return self._ground_placed(text, placed, k, threshold)
         scored = dict.fromkeys(exact, 1.0) if exact else self._similar(text, idx)
-        located = [
-            (score, _LEVEL_RANK[level], key, level, i)
-            for key, score in scored.items()
-            if score >= threshold
-            for level, i in idx.entries[key]
-        ]
+        located = self._locate(scored, threshold)
         if not located:
             raise UnknownPlaceError(self._unknown_message(text, threshold))
-        located.sort(key=lambda c: (-c[0], c[1], c[2], c[4]))
-        level = located[0][3]
-        top = [c for c in located if c[3] == level][:k]
-        candidates = tuple(
-            Candidate(self.hmap.feature(level, i), score, idx.keys[key][1], self._context(level, i))
-            for score, _, key, _, i in top
+        return self._grounding(text, located, k)
+
+    def _locate(
+        self,
+        scored: dict[int, float],
+        threshold: float,
+        allowed: dict[str, set[int]] | None = None,
+        origin: tuple[float, float] | None = None,
+    ) -> list[_Located]:
+        """The locations of the keys scoring at least ``threshold``, best first.
+
+        ``allowed`` keeps only those locations; ``origin`` (lat, lon) breaks
+        score ties by distance from it (nearest first).
+        """
+        located = [
+            (score, _LEVEL_RANK[level], 0.0, key, level, i)
+            for key, score in scored.items()
+            if score >= threshold
+            for level, i in self.index.entries[key]
+            if allowed is None or i in allowed[level]
+        ]
+        if origin is not None:
+            located = [
+                (s, r, self._distance(origin, lv, i), key, lv, i) for s, r, _, key, lv, i in located
+            ]
+        located.sort(key=lambda c: (-c[0], c[1], c[2], c[3], c[5]))
+        return located
+
+    def _distance(self, origin: tuple[float, float], level: str, index: int) -> float:
+        lv = self.hmap.level(level)
+        return float(haversine_m(origin[0], origin[1], lv.lat[index], lv.lon[index]))
+
+    def _candidate(self, score: float, key: int, level: str, index: int) -> Candidate:
+        return Candidate(
+            self.hmap.feature(level, index),
+            score,
+            self.index.keys[key][1],
+            self._context(level, index),
         )
+
+    def _grounding(self, text: str, located: list[_Located], k: int, **placed: Any) -> Grounding:
+        level = located[0][4]
+        top = [c for c in located if c[4] == level][:k]
+        candidates = tuple(self._candidate(c[0], c[3], level, c[5]) for c in top)
         ambiguous = len(top) > 1 and top[1][0] >= top[0][0] - _AMBIGUITY_MARGIN
-        return Grounding(text, level, candidates, ambiguous)
+        matched = sum(c[4] == level for c in located) if placed else 0
+        return Grounding(text, level, candidates, ambiguous, matched=matched, **placed)
+
+    def _ground_placed(
+        self, text: str, placed: PlacedExpression, k: int, threshold: float
+    ) -> Grounding:
+        """Ground the anchor, then the head among the locations related to it.
+
+        Raises
+        ------
+        UnknownPlaceError
+            When the anchor matches nothing, or no location in the relation
+            matches the head.
+        """
+        anchor = self._ground_anchor(text, placed, threshold)
+        a = anchor.feature
+        related, relation = related_locations(self.hmap, placed.relation, a.level, a.index)
+        allowed = {lv: set(related[lv].tolist()) for lv in LEVEL_NAMES}
+        idx = self.index
+        exact = [key for key in idx.exact(placed.head) if self._has_location(key, allowed)]
+        if exact:
+            scored = dict.fromkeys(exact, 1.0)
+        else:
+            keys = self._related_keys(placed.head, related, threshold)
+            scored = self._similar(placed.head, idx, keys)
+        located = self._locate(scored, threshold, allowed, origin=(a.lat, a.lon))
+        if not located:
+            msg = self._no_head_message(text, placed, relation, anchor, threshold)
+            raise UnknownPlaceError(msg)
+        return self._grounding(text, located, k, relation=relation, anchor=anchor)
+
+    def _ground_anchor(self, text: str, placed: PlacedExpression, threshold: float) -> Candidate:
+        """The anchor's best feature: an exact name, else the most similar, towns first."""
+        idx = self.index
+        exact = idx.exact(placed.anchor)
+        scored = dict.fromkeys(exact, 1.0) if exact else self._similar(placed.anchor, idx)
+        located = self._locate(scored, threshold)
+        if not located:
+            hint = self._close_names(placed.anchor)
+            msg = (
+                f"no place on this map matches {placed.anchor!r} (in {text!r}) with similarity"
+                f" >= {threshold:g}{hint} (check the place after {placed.word!r})"
+            )
+            raise UnknownPlaceError(msg)
+        # A town or neighbourhood about as similar as the best wins: one is
+        # "in Lincoln" the town rather than "in Lincoln Pond".
+        best = located[0][0]
+        areas = [c for c in located if c[4] != "landmark" and c[0] >= best - _AMBIGUITY_MARGIN]
+        s, _, _, key, level, i = (areas or located)[0]
+        return self._candidate(s, key, level, i)
+
+    def _has_location(self, key: int, allowed: dict[str, set[int]]) -> bool:
+        return any(i in allowed[level] for level, i in self.index.entries[key])
+
+    def _keys_at(self, level: str) -> np.ndarray[Any, np.dtype[np.int64]]:
+        """For each location of ``level``, the key it carries (-1 if unnamed)."""
+        if self._key_of is None:
+            key_of = {lv: np.full(len(self.hmap.level(lv)), -1, np.int64) for lv in LEVEL_NAMES}
+            for key, entries in enumerate(self.index.entries):
+                for lv, i in entries:
+                    key_of[lv][i] = key
+            self._key_of = key_of
+        return self._key_of[level]
+
+    def _related_keys(self, head: str, related: dict[str, Any], threshold: float) -> list[int]:
+        """Keys of related locations worth embedding for ``head``.
+
+        The index's lexical recall ranks the whole map, so it is read in full
+        and cut to the related keys; keys whose kind is similar to the head
+        ("the house of worship": church) join them, since a town may hold no
+        name sharing a word with the head.
+        """
+        idx = self.index
+        mine = set()
+        for level, where in related.items():
+            keys = self._keys_at(level)[where]
+            mine.update(keys[keys >= 0].tolist())
+        recalled = [key for key in idx.recall(head, limit=len(idx)) if key in mine][:_RECALL]
+        kinds = sorted({idx.keys[key][1] for key in mine})
+        if kinds and len(recalled) < _RECALL:
+            vecs = self.encoder.encode([head, *kinds])
+            near = {
+                kd
+                for kd, v in zip(kinds, vecs[1:], strict=True)
+                if v @ vecs[0] * _KIND_WEIGHT >= threshold
+            }
+            seen = set(recalled)
+            extra = sorted(key for key in mine if idx.keys[key][1] in near and key not in seen)
+            recalled += extra[: _RECALL - len(recalled)]
+        return recalled
+
+    def _no_head_message(
+        self,
+        text: str,
+        placed: PlacedExpression,
+        relation: str,
+        anchor: Candidate,
+        threshold: float,
+    ) -> str:
+        """Say what the head matches elsewhere, and how far from the anchor the nearest is."""
+        a = anchor.feature
+        idx = self.index
+        exact = idx.exact(placed.head)
+        scored = dict.fromkeys(exact, 1.0) if exact else self._similar(placed.head, idx)
+        located = self._locate(scored, threshold)
+        where = f"{relation} {a.name}"
+        if not located:
+            return (
+                f"no place {where} matches {placed.head!r}, nor anywhere on this map"
+                f" (in {text!r}); name the place another way"
+            )
+        kind = idx.keys[located[0][3]][1]
+        d, level, i = nearest_to_anchor(
+            self.hmap, a.level, a.index, [(c[4], c[5]) for c in located[:1000]]
+        )
+        if d == 0:
+            off = "inside"
+        else:
+            off = f"{d / 1000:.1f} km {'outside' if relation == 'in' else 'from'}"
+        return (
+            f"no {kind}-like place {where} matches {placed.head!r}"
+            f" (nearest: {self.hmap.level(level).names[i]}, {off} {a.name})"
+        )
 
     def _context(self, level: str, index: int) -> str:
         """The city (or neighbourhood) a location lies in, to tell namesakes apart."""
@@ -172,15 +371,17 @@ class Resolver:
                 return name
         return ""
 
-    def _similar(self, text: str, idx: GroundingIndex) -> dict[int, float]:
-        """Cosine similarity of the expression with each recalled key.
+    def _similar(
+        self, text: str, idx: GroundingIndex, keys: list[int] | None = None
+    ) -> dict[int, float]:
+        """Cosine similarity of the expression with each recalled key (or ``keys``).
 
         A key is compared three ways, keeping the best: by its name
         ("Douglas State Forest"), by its kind ("school", weighted down), and
         by both together ("Schloss Vaduz, castle"), which is what an
         expression like "vaduz castle" means.
         """
-        keys = idx.recall(text)
+        keys = idx.recall(text) if keys is None else keys
         if not keys:
             return {}
         names = [idx.keys[k][0] for k in keys]
@@ -196,14 +397,16 @@ class Resolver:
         best = np.maximum(np.maximum(name_sim, both_sim), kind_sim)
         return {k: float(s) for k, s in zip(keys, best, strict=True)}
 
-    def _unknown_message(self, text: str, threshold: float) -> str:
+    def _close_names(self, text: str) -> str:
         close = difflib.get_close_matches(
             normalize_name(text), list(self.index.by_exact_name), n=3, cutoff=0.6
         )
-        hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+        return f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+
+    def _unknown_message(self, text: str, threshold: float) -> str:
         return (
             f"no place on this map matches {text!r} with similarity >= {threshold:g}"
-            f"{hint} (lower --threshold or use another name)"
+            f"{self._close_names(text)} (lower --threshold or use another name)"
         )
 
 
