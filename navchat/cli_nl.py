@@ -110,6 +110,24 @@ def register(app: typer.Typer) -> None:
 
     eval_app = typer.Typer(help="Evaluate a part of nav-chat.", no_args_is_help=True)
 
+    def _cold_start_seconds(model: Path | None) -> float:
+        """Wall time of a new Python process that imports nav-chat and loads the model."""
+        import subprocess
+        import sys
+        import time
+
+        code = (
+            "import sys; from navchat.nl.translate import Translator; "
+            "Translator.load(sys.argv[1] if len(sys.argv) > 1 else None)"
+        )
+        t0 = time.perf_counter()
+        done = subprocess.run(
+            [sys.executable, "-c", code, *([str(model)] if model else [])],
+            capture_output=True,
+            check=False,
+        )
+        return time.perf_counter() - t0 if done.returncode == 0 else float("nan")
+
     @eval_app.command("nl")
     def eval_nl_cmd(
         model: Path | None = typer.Option(None, "--model", help="Model folder (default: shipped)."),
@@ -133,6 +151,7 @@ def register(app: typer.Typer) -> None:
         t0 = time.perf_counter()
         tr = _translator(model)
         load = time.perf_counter() - t0
+        cold = _cold_start_seconds(model)
         sets = eval_sets(seed, size)
         with progress_bar() as prog:
             task = prog.add_task("evaluating", total=sum(map(len, sets.values())), info="")
@@ -142,6 +161,7 @@ def register(app: typer.Typer) -> None:
                 "load_s": round(load, 3),
                 "model_load_s": round(tr.load_seconds, 3),
                 "import_s": round(tr.import_seconds, 3),
+                "cold_start_s": round(cold, 3),
                 "rows": [
                     {k: v for k, v in r.__dict__.items() if k != "errors" or errors} for r in rows
                 ],
@@ -164,7 +184,8 @@ def register(app: typer.Typer) -> None:
         console.print(
             f"model load {tr.load_seconds:.2f} s (weights + MiniLM, after imports); "
             f"importing MiniLM's libraries {tr.import_seconds:.2f} s; "
-            f"{load:.2f} s in all"
+            f"{load:.2f} s in all; a fresh process (Python and torch imports included) "
+            f"is ready to translate in {cold:.2f} s"
         )
         if errors:
             for r in rows:
