@@ -305,6 +305,7 @@ def _describe_reading(translation: Translation, groundings: Mapping[str, Groundi
             parts.append(
                 f"{letter} = {g.expression!r}: {best.describe()}, similarity {best.score:.2f}"
             )
+        parts[-1] += f", {g.describe_relation()}" if g.relation else ""
     return (
         f"I read {translation.utterance!r} as {translation.lifted}, where " + "; ".join(parts) + "."
     )
