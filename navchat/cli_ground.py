@@ -51,6 +51,8 @@ def ground(
         f = c.feature
         table.add_row(f"{c.score:.3f}", f.name, c.kind, f.ref, f"{f.lat:.5f}, {f.lon:.5f}")
     Console().print(table)
+    if grounding.relation and grounding.anchor is not None:
+        Console().print(f"{grounding.describe_relation()}; anchor {grounding.anchor.feature.ref}")
     if grounding.ambiguous:
         Console().print("[yellow]ambiguous:[/] several places match about equally well")
 
