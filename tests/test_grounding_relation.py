@@ -98,6 +98,9 @@ def test_a_map_name_with_in_is_grounded_exactly(li: Resolver) -> None:
     assert g.candidates[0].score == 1.0
     assert g.relation == "" and g.anchor is None
     assert "relation" not in g.to_dict() and "anchor" not in g.to_dict()
+    # A misspelt such name is still that name, not a "Made" placed in "Itali".
+    typo = li.ground("Made in Itali")
+    assert typo.relation == "" and typo.candidates[0].feature.name == "Made in Italy"
 
 
 def _assert_in(g: Grounding, r: Resolver | HierarchicalMap, town: str) -> None:

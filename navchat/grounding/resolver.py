@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import difflib
 import weakref
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -34,7 +33,8 @@ from navchat.grounding.relation import (
     parse_relation,
     related_locations,
 )
-from navchat.maps.hmap import LEVEL_NAMES, Feature, HierarchicalMap, haversine_m
+from navchat.grounding.result import Candidate, Grounding
+from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap, haversine_m
 
 __all__ = ["Candidate", "Grounding", "Resolver", "ground_expression"]
 
@@ -46,94 +46,13 @@ _KIND_WEIGHT = 0.9
 _AMBIGUITY_MARGIN = 0.08
 # Higher levels win ties: "Providence" the city before a shop of that name.
 _LEVEL_RANK = {"city": 0, "neighbourhood": 1, "landmark": 2}
+# A name with a relation word this similar to the expression keeps it whole.
+_PLACED_NAME_SIMILARITY = 0.85
 # At most this many keys are embedded for the head of a placed expression.
 _RECALL = 300
 
 # (score, level rank, tie-break distance, key, level, index): one located match.
 _Located = tuple[float, int, float, int, str, int]
-
-
-@dataclass(frozen=True)
-class Candidate:
-    """One feature an expression may refer to, with its similarity score."""
-
-    feature: Feature
-    score: float
-    kind: str
-    context: str = ""
-
-    def to_dict(self) -> dict[str, Any]:
-        """The feature object of the JSON records, with ``score``, ``kind`` and ``in``."""
-        out = {**self.feature.to_dict(), "score": round(self.score, 4), "kind": self.kind}
-        if self.context:
-            out["in"] = self.context
-        return out
-
-    def describe(self) -> str:
-        """``Hope Street (street, in Providence)``: enough to tell namesakes apart."""
-        where = f", in {self.context}" if self.context else ""
-        return f"{self.feature.name} ({self.kind}{where})"
-
-
-@dataclass(frozen=True)
-class Grounding:
-    """The features a referring expression was grounded to.
-
-    Attributes
-    ----------
-    expression : str
-        The referring expression as given.
-    level : str
-        The level chosen for the proposition (that of the best match).
-    candidates : tuple of Candidate
-        Best first; all on ``level``.
-    ambiguous : bool
-        True when several features match about equally well, so the user
-        may want to pick one.
-    relation : str
-        For a placed expression ("the school in Lincoln"), the relation
-        applied ("in", "near", "outside", "north of", ...); else "".
-    anchor : Candidate or None
-        The place the candidates were placed by (Lincoln, the city).
-    matched : int
-        How many features in the relation matched the head (the candidates
-        are the best ``k`` of them); 0 for a plain expression.
-    """
-
-    expression: str
-    level: str
-    candidates: tuple[Candidate, ...]
-    ambiguous: bool
-    relation: str = ""
-    anchor: Candidate | None = None
-    matched: int = 0
-
-    @property
-    def features(self) -> list[Feature]:
-        """The grounded features, best first."""
-        return [c.feature for c in self.candidates]
-
-    def to_dict(self) -> dict[str, Any]:
-        """The ``ground`` record of DESIGN.md section 3 (``relation``, ``anchor`` if placed)."""
-        out = {
-            "status": "ok",
-            "expression": self.expression,
-            "level": self.level,
-            "ambiguous": self.ambiguous,
-            "features": [c.to_dict() for c in self.candidates],
-        }
-        if self.relation and self.anchor is not None:
-            out.update(relation=self.relation, anchor=self.anchor.to_dict(), matched=self.matched)
-        return out
-
-    def describe_relation(self) -> str:
-        """``2 of 14 matches in Lincoln (city)``, or "" for a plain expression."""
-        if not self.relation or self.anchor is None:
-            return ""
-        a = self.anchor.feature
-        return (
-            f"{len(self.candidates)} of {self.matched} matches {self.relation} {a.name} ({a.level})"
-        )
 
 
 class Resolver:
@@ -186,7 +105,7 @@ class Resolver:
         exact = idx.exact(text)
         if not exact:
             placed = parse_relation(text, is_name=lambda t: bool(idx.exact(t)))
-            if placed is not None:
+            if placed is not None and not self._like_a_placed_name(text):
                 return self._ground_placed(text, placed, k, threshold)
         scored = dict.fromkeys(exact, 1.0) if exact else self._similar(text, idx)
         located = self._locate(scored, threshold)
@@ -267,6 +186,27 @@ class Resolver:
             msg = self._no_head_message(text, placed, relation, anchor, threshold)
             raise UnknownPlaceError(msg)
         return self._grounding(text, located, k, relation=relation, anchor=anchor)
+
+    def _like_a_placed_name(self, text: str) -> bool:
+        """Whether ``text`` is nearly a map name that itself has a relation word.
+
+        "Made in Itali" means the restaurant "Made in Italy", not a made
+        thing in Itali: a typo (spelling ratio) or other words (embedding)
+        close enough to such a name keep the expression whole. Such names are
+        rare, so this costs an embedding only when the lexical recall finds one.
+        """
+        idx = self.index
+        names = [idx.keys[key][0] for key in idx.recall(text, limit=50)]
+        names = [n for n in names if parse_relation(n)]
+        if not names:
+            return False
+        norm = normalize_name(text)
+        spelling = max(
+            difflib.SequenceMatcher(None, norm, normalize_name(n)).ratio() for n in names
+        )
+        vecs = self.encoder.encode([text, *names])
+        meaning = float(np.max(vecs[1:] @ vecs[0]))
+        return max(spelling, meaning) >= _PLACED_NAME_SIMILARITY
 
     def _ground_anchor(self, text: str, placed: PlacedExpression, threshold: float) -> Candidate:
         """The anchor's best feature: an exact name, else the most similar, towns first."""

@@ -1,0 +1,97 @@
+"""What grounding returns: :class:`Grounding`, the ranked :class:`Candidate` features.
+
+Small frozen value types, kept apart from the resolver so that the API, the
+chat and the planner can read groundings without loading the resolver.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from navchat.maps.hmap import Feature
+
+__all__ = ["Candidate", "Grounding"]
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One feature an expression may refer to, with its similarity score."""
+
+    feature: Feature
+    score: float
+    kind: str
+    context: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        """The feature object of the JSON records, with ``score``, ``kind`` and ``in``."""
+        out = {**self.feature.to_dict(), "score": round(self.score, 4), "kind": self.kind}
+        if self.context:
+            out["in"] = self.context
+        return out
+
+    def describe(self) -> str:
+        """``Hope Street (street, in Providence)``: enough to tell namesakes apart."""
+        where = f", in {self.context}" if self.context else ""
+        return f"{self.feature.name} ({self.kind}{where})"
+
+
+@dataclass(frozen=True)
+class Grounding:
+    """The features a referring expression was grounded to.
+
+    Attributes
+    ----------
+    expression : str
+        The referring expression as given.
+    level : str
+        The level chosen for the proposition (that of the best match).
+    candidates : tuple of Candidate
+        Best first; all on ``level``.
+    ambiguous : bool
+        True when several features match about equally well, so the user
+        may want to pick one.
+    relation : str
+        For a placed expression ("the school in Lincoln"), the relation
+        applied ("in", "near", "outside", "north of", ...); else "".
+    anchor : Candidate or None
+        The place the candidates were placed by (Lincoln, the city).
+    matched : int
+        How many features in the relation matched the head (the candidates
+        are the best ``k`` of them); 0 for a plain expression.
+    """
+
+    expression: str
+    level: str
+    candidates: tuple[Candidate, ...]
+    ambiguous: bool
+    relation: str = ""
+    anchor: Candidate | None = None
+    matched: int = 0
+
+    @property
+    def features(self) -> list[Feature]:
+        """The grounded features, best first."""
+        return [c.feature for c in self.candidates]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``ground`` record of DESIGN.md section 3 (``relation``, ``anchor`` if placed)."""
+        out = {
+            "status": "ok",
+            "expression": self.expression,
+            "level": self.level,
+            "ambiguous": self.ambiguous,
+            "features": [c.to_dict() for c in self.candidates],
+        }
+        if self.relation and self.anchor is not None:
+            out.update(relation=self.relation, anchor=self.anchor.to_dict(), matched=self.matched)
+        return out
+
+    def describe_relation(self) -> str:
+        """``2 of 14 matches in Lincoln (city)``, or "" for a plain expression."""
+        if not self.relation or self.anchor is None:
+            return ""
+        a = self.anchor.feature
+        return (
+            f"{len(self.candidates)} of {self.matched} matches {self.relation} {a.name} ({a.level})"
+        )
