@@ -48,6 +48,8 @@ _AMBIGUITY_MARGIN = 0.08
 _LEVEL_RANK = {"city": 0, "neighbourhood": 1, "landmark": 2}
 # A name with a relation word this similar to the expression keeps it whole.
 _PLACED_NAME_SIMILARITY = 0.85
+# At most this many namesakes of an anchor ("Hope Street") place its head.
+_MAX_ANCHORS = 10
 # At most this many keys are embedded for the head of a placed expression.
 _RECALL = 300
 
@@ -118,12 +120,12 @@ class Resolver:
         scored: dict[int, float],
         threshold: float,
         allowed: dict[str, set[int]] | None = None,
-        origin: tuple[float, float] | None = None,
+        origins: list[tuple[float, float]] | None = None,
     ) -> list[_Located]:
         """The locations of the keys scoring at least ``threshold``, best first.
 
-        ``allowed`` keeps only those locations; ``origin`` (lat, lon) breaks
-        score ties by distance from it (nearest first).
+        ``allowed`` keeps only those locations; ``origins`` (lat, lon) break
+        score ties by distance from the nearest of them.
         """
         located = [
             (score, _LEVEL_RANK[level], 0.0, key, level, i)
@@ -132,16 +134,18 @@ class Resolver:
             for level, i in self.index.entries[key]
             if allowed is None or i in allowed[level]
         ]
-        if origin is not None:
+        if origins:
             located = [
-                (s, r, self._distance(origin, lv, i), key, lv, i) for s, r, _, key, lv, i in located
+                (s, r, self._distance(origins, lv, i), key, lv, i)
+                for s, r, _, key, lv, i in located
             ]
         located.sort(key=lambda c: (-c[0], c[1], c[2], c[3], c[5]))
         return located
 
-    def _distance(self, origin: tuple[float, float], level: str, index: int) -> float:
+    def _distance(self, origins: list[tuple[float, float]], level: str, index: int) -> float:
         lv = self.hmap.level(level)
-        return float(haversine_m(origin[0], origin[1], lv.lat[index], lv.lon[index]))
+        lat, lon = np.asarray(origins).T
+        return float(np.min(haversine_m(lat, lon, lv.lat[index], lv.lon[index])))
 
     def _candidate(self, score: float, key: int, level: str, index: int) -> Candidate:
         return Candidate(
@@ -170,10 +174,19 @@ class Resolver:
             When the anchor matches nothing, or no location in the relation
             matches the head.
         """
-        anchor = self._ground_anchor(text, placed, threshold)
-        a = anchor.feature
-        related, relation = related_locations(self.hmap, placed.relation, a.level, a.index)
-        allowed = {lv: set(related[lv].tolist()) for lv in LEVEL_NAMES}
+        anchors = self._ground_anchor(text, placed, threshold)
+        anchor, a = anchors[0], anchors[0].feature
+        allowed: dict[str, set[int]] = {lv: set() for lv in LEVEL_NAMES}
+        for other in reversed(anchors):  # the best anchor's relation is the one reported
+            f = other.feature
+            related, relation = related_locations(self.hmap, placed.relation, f.level, f.index)
+            for lv in LEVEL_NAMES:
+                allowed[lv].update(related[lv].tolist())
+        # Lincoln's own place node is not "a town near Lincoln".
+        for lv in LEVEL_NAMES:
+            names = self.hmap.level(lv).names
+            allowed[lv] = {i for i in allowed[lv] if names[i] != a.name}
+        related = {lv: np.asarray(sorted(allowed[lv]), np.int64) for lv in LEVEL_NAMES}
         idx = self.index
         exact = [key for key in idx.exact(placed.head) if self._has_location(key, allowed)]
         if exact:
@@ -181,7 +194,8 @@ class Resolver:
         else:
             keys = self._related_keys(placed.head, related, threshold)
             scored = self._similar(placed.head, idx, keys)
-        located = self._locate(scored, threshold, allowed, origin=(a.lat, a.lon))
+        origins = [(c.feature.lat, c.feature.lon) for c in anchors]
+        located = self._locate(scored, threshold, allowed, origins=origins)
         if not located:
             msg = self._no_head_message(text, placed, relation, anchor, threshold)
             raise UnknownPlaceError(msg)
@@ -208,8 +222,14 @@ class Resolver:
         meaning = float(np.max(vecs[1:] @ vecs[0]))
         return max(spelling, meaning) >= _PLACED_NAME_SIMILARITY
 
-    def _ground_anchor(self, text: str, placed: PlacedExpression, threshold: float) -> Candidate:
-        """The anchor's best feature: an exact name, else the most similar, towns first."""
+    def _ground_anchor(
+        self, text: str, placed: PlacedExpression, threshold: float
+    ) -> list[Candidate]:
+        """The anchor's best feature, then its namesakes (same name and kind, same level).
+
+        The best is an exact name, else the most similar, towns first; the
+        namesakes ("Hope Street" in several towns) place the head as well.
+        """
         idx = self.index
         exact = idx.exact(placed.anchor)
         scored = dict.fromkeys(exact, 1.0) if exact else self._similar(placed.anchor, idx)
@@ -226,7 +246,8 @@ class Resolver:
         best = located[0][0]
         areas = [c for c in located if c[4] != "landmark" and c[0] >= best - _AMBIGUITY_MARGIN]
         s, _, _, key, level, i = (areas or located)[0]
-        return self._candidate(s, key, level, i)
+        same = [c[5] for c in located if c[3] == key and c[4] == level and c[5] != i]
+        return [self._candidate(s, key, level, j) for j in [i, *same][:_MAX_ANCHORS]]
 
     def _has_location(self, key: int, allowed: dict[str, set[int]]) -> bool:
         return any(i in allowed[level] for level, i in self.index.entries[key])
