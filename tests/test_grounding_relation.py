@@ -42,10 +42,11 @@ def _inside(geom: shapely.Geometry, f: Feature) -> bool:
 
 
 def _distance_m(geom: shapely.Geometry, f: Feature) -> float:
-    """Great-circle distance from a feature's point to an area (0 inside), within ~10 m."""
+    """Great-circle distance from a feature's point to a geometry (0 inside), within ~10 m."""
     if _inside(geom, f):
         return 0.0
-    ring = shapely.get_coordinates(shapely.segmentize(shapely.boundary(geom), 0.0001))
+    edge = shapely.boundary(geom) if shapely.area(geom) > 0 else geom
+    ring = shapely.get_coordinates(shapely.segmentize(edge, 0.0001))
     return float(np.min(haversine_m(f.lat, f.lon, ring[:, 1], ring[:, 0])))
 
 
@@ -221,3 +222,16 @@ def test_cli_ground_json_says_the_relation(capsys: pytest.CaptureFixture[str]) -
     assert {f["name"] for f in record["features"]} >= {"St. Laurentiuskirche", "St. Peter"}
     assert main(["ground", "the church in Vaduzz", "--map", "liechtenstein"]) == 2
     assert "'Vaduzz' (in 'the church in Vaduzz')" in capsys.readouterr().err
+
+
+def test_near_a_street_means_within_2_km_of_any_street_of_that_name(pvd: Resolver) -> None:
+    lm = pvd.hmap.landmarks
+    streets = [lm.geometry[i] for i in range(len(lm)) if lm.names[i] == "Hope Street"]
+    assert len(streets) == 2
+    g = pvd.ground("the cafe near Hope Street", k=100)
+    assert g.relation == "near" and g.anchor is not None
+    assert g.anchor.feature.name == "Hope Street" and g.anchor.kind == "street"
+    assert g.candidates[0].kind == "cafe" and len(g.candidates) == g.matched
+    for c in g.candidates:
+        d = min(_distance_m(s, c.feature) for s in streets)
+        assert d <= 2_000 + 20, (c.describe(), d)

@@ -11,8 +11,8 @@ not "Boston Street".
 An expression that is no name but places a description by another place
 ("the school in Lincoln", "the pond near Cumberland") is grounded in two
 steps: the anchor first (preferring a city or neighbourhood), then the head
-only among the locations in that relation to the anchor's best feature (see
-:mod:`navchat.grounding.relation`).
+only among the locations in that relation to the anchor's best feature or its
+namesakes (see :mod:`navchat.grounding.relation`).
 """
 
 from __future__ import annotations
@@ -266,9 +266,8 @@ class Resolver:
         """Keys of related locations worth embedding for ``head``.
 
         The index's lexical recall ranks the whole map, so it is read in full
-        and cut to the related keys; keys whose kind is similar to the head
-        ("the house of worship": church) join them, since a town may hold no
-        name sharing a word with the head.
+        and cut to the related keys; keys whose kind is similar enough to the
+        head join them, since a town may hold no name sharing a word with it.
         """
         idx = self.index
         mine = set()
