@@ -173,13 +173,9 @@ class Navigator:
         plan = self.plan_ltl(
             translation.lifted, bindings, start=start, planner=planner, accept_m=accept_m, thin=thin
         )
+        # The ground record without its status: the plan record's proposition object.
         props = {
-            letter: {
-                "expression": g.expression,
-                "level": g.level,
-                "ambiguous": g.ambiguous,
-                "features": [c.to_dict() for c in g.candidates],
-            }
+            letter: {k: v for k, v in g.to_dict().items() if k != "status"}
             for letter, g in groundings.items()
         }
         reading = _describe_reading(translation, groundings)
