@@ -264,12 +264,15 @@ class Generator:
         drop_commas = rng.random() < 0.2
         contract = rng.random()
         text, spans, order = "", [], []
-        for kind, val in segs:
+        for i, (kind, val) in enumerate(segs):
             if kind == "t":
                 val = re.sub(r"\s+", " ", val)
                 if not text or text.endswith(" "):
                     val = val.lstrip()
-                if drop_commas:
+                # A comma between two names is all that tells "Manchester, Stafford
+                # Springs" from one place; people keep it, so the data does too.
+                between = 0 < i < len(segs) - 1 and segs[i - 1][0] == segs[i + 1][0] == "s"
+                if drop_commas and not (between and not val.replace(",", "").strip()):
                     val = val.replace(",", "")
                 if contract < 0.2:
                     val = val.replace("do not ", "don't ").replace("you have ", "you've ")

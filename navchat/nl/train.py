@@ -41,7 +41,7 @@ _TOK = {t: i for i, t in enumerate(VOCAB)}
 class TrainSettings:
     """What to train on and for how long."""
 
-    generated: int = 14000
+    generated: int = 18000
     lang2ltl_copies: int = 2
     epochs: int = 7
     batch: int = 64
