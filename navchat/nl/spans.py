@@ -55,7 +55,7 @@ MODIFIER_WORDS = _set(
 _NOT_PLACES = _set(
     """
     ok okay right alright so now asap thanks thank please tracks route en steering traversing
-    there here
+    there here which who whom whose
     first then next later soon today tonight tomorrow immediately quickly directly straight
     robot drone truck van car rover uav quadcopter vehicle package parcel delivery cargo me us
     """
@@ -79,6 +79,9 @@ def _generic_phrases() -> frozenset[str]:
     return frozenset(p.lower() for key in ("nouns", "types") for p in parts[key])
 
 
+_NOT_PLACES |= frozenset(
+    ("all costs", "all times", "any time", "any cost", "no point", "the way", "the whole way")
+)
 _ABBREVIATIONS = _set(
     """
     st ave rd mt ft dr jr sr blvd ln pkwy co inc
@@ -143,6 +146,28 @@ def _described_by(text: str, a: tuple[int, int], b: tuple[int, int]) -> bool:
     return head[0] in ("the", "a", "an") or all(w in GENERIC_WORDS for w in head)
 
 
+# Generic words that are never also a verb or a direction of the command
+# ("crossing", "drive", "exit", "route" are both).
+_TRAILING_HEADS = GENERIC_WORDS - _set(
+    """
+    crossing landing drive place route exit gate course point port dock shop store market
+    office area field
+    """
+)
+
+
+def _extend(text: str, s: int, e: int) -> tuple[int, int]:
+    """Take in generic words the tagger left off the end ("Whipple-Union" + " Overlook")."""
+    while True:
+        m = re.match(r" ([A-Za-z]+)\b", text[e:])
+        if m is None or m.group(1).lower() not in _TRAILING_HEADS:
+            return s, e
+        last = text[s:e].split()[-1]
+        if m.group(1)[0].isupper() != last[0].isupper():
+            return s, e  # "Boston park" is not "Boston Park"
+        e += m.end()
+
+
 def tidy_spans(text: str, spans: Sequence[tuple[int, int]]) -> list[tuple[int, int]]:
     """Whole referring expressions from the tagger's character ``spans`` (in order).
 
@@ -164,6 +189,7 @@ def tidy_spans(text: str, spans: Sequence[tuple[int, int]]) -> list[tuple[int, i
             merged[-1] = (merged[-1][0], span[1])
         else:
             merged.append(span)
+    merged = [_extend(text, s, e) for s, e in merged]
     out = []
     for s, e in merged:
         words = _words(text[s:e])
