@@ -6,6 +6,8 @@ forest on the way") or one of the session's own words:
 
 ``help``, ``quit``, ``why`` (the last plan's explanation and proof),
 ``pick b 2`` (ground proposition b to its 2nd candidate and plan again),
+``always b`` / ``enroute b`` (avoid b the whole time / only on the way),
+``read FORMULA`` (correct the reading),
 ``start LAT,LON`` or ``start NAME`` (where the robot is), ``undo`` (back to
 the plan before), ``planner NAME``, ``export FORMAT FILE``.
 """
@@ -21,8 +23,11 @@ from navchat.errors import BadInputError, NavChatError
 from navchat.exports import export_plan
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from navchat.api import Navigator
     from navchat.grounding.resolver import Grounding
+    from navchat.nl.ltl import Formula
     from navchat.nl.translate import Translation
     from navchat.planner.record import Plan
 
@@ -34,11 +39,38 @@ HELP = """Tell the robot where to go, in plain English, e.g.
 Then:
   why              how the command was read, and the proof that the plan obeys it
   pick b 2         ground proposition b to its 2nd candidate and plan again
+  always b         avoid b for the whole flight, not only on the way
+  enroute b        avoid b only until the goal is reached
+  read FORMULA     take this reading instead (same letters), e.g. read F(b & F(a)) & G(!c)
   start 41.8,-71.4 set where the robot is (or: start Providence)
   planner a-s      use another planner (exact, na-ns, na-s, a-s, a-ns)
   export gpx FILE  write the last plan (geojson, gpx, kml, qgc)
   undo             go back to the plan before
   quit             leave"""
+
+
+# What follows a session word when the line is that word and not a command to
+# the robot: "always b" corrects a reading, "always avoid Pawtucket and go to
+# Lincoln" is a command; "start Providence" sets the start, "start by going to
+# Lincoln" is a command.
+_ARGUMENTS = {
+    "help": r"", "quit": r"", "exit": r"", "why": r"", "undo": r"",
+    "pick": r"[a-z]\s+\d+", "always": r"[a-z]", "enroute": r"[a-z]",
+    "start": r"-?\d+(?:\.\d+)?\s*,\s*-?\d+(?:\.\d+)?|(?!(?:by|at|from|with|going)\b)[^,;]{1,60}",
+    "planner": r"[a-z-]+", "export": r"\w+\s+\S+", "read": r".*[()!&|].*|[a-z]",
+}  # fmt: skip
+_COMMAND_WORDS = re.compile(r"\b(?:go|head|fly|drive|then|via|through|visit|avoid|to)\b", re.I)
+
+
+def _is_session_word(word: str, rest: str) -> bool:
+    pattern = _ARGUMENTS.get(word)
+    if pattern is None or not re.fullmatch(pattern, rest):
+        return False
+    return (
+        word != "start"
+        or re.fullmatch(r"[-\d.,\s]+", rest) is not None
+        or not (_COMMAND_WORDS.search(rest))
+    )
 
 
 @dataclass
@@ -82,11 +114,10 @@ class ChatSession:
             return ""
         word, _, rest = text.partition(" ")
         command = getattr(self, f"_cmd_{word.lower()}", None)
+        rest = rest.strip()
         try:
-            if command is not None and (
-                rest or word.lower() in {"help", "quit", "exit", "why", "undo"}
-            ):
-                return str(command(rest.strip()))
+            if command is not None and _is_session_word(word.lower(), rest):
+                return str(command(rest))
             return self._plan(text)
         except NavChatError as err:
             return f"Sorry: {err.message}"
@@ -154,6 +185,51 @@ class ChatSession:
         groundings = {**turn.groundings, letter: chosen}
         return self._replan(turn.utterance, turn.translation, groundings)
 
+    def _cmd_always(self, rest: str) -> str:
+        from navchat.nl.rewrite import avoid_always
+
+        return self._reread(lambda f: avoid_always(f, self._letter(rest)))
+
+    def _cmd_enroute(self, rest: str) -> str:
+        from navchat.nl.rewrite import avoid_on_the_way
+
+        return self._reread(lambda f: avoid_on_the_way(f, self._letter(rest)))
+
+    def _cmd_read(self, rest: str) -> str:
+        from navchat.nl.ltl import parse, propositions
+
+        formula = parse(rest)
+        turn = self._last()
+        unknown = sorted(set(propositions(formula)) - set(turn.groundings))
+        if unknown:
+            known = ", ".join(turn.groundings)
+            msg = f"{', '.join(unknown)} not in the last command; use its letters ({known})"
+            raise BadInputError(msg)
+        return self._reread(lambda _: formula)
+
+    def _letter(self, rest: str) -> str:
+        turn = self._last()
+        if rest not in turn.groundings:
+            known = ", ".join(turn.groundings)
+            msg = f"say a letter of the last command ({known}), e.g. 'always b'"
+            raise BadInputError(msg)
+        return rest
+
+    def _reread(self, change: Callable[[Formula], Formula]) -> str:
+        """Plan the last command again under a corrected reading."""
+        from navchat.nl.ltl import parse, propositions, to_str
+
+        turn = self._last()
+        formula = change(parse(turn.translation.lifted))
+        used = set(propositions(formula))
+        translation = replace(
+            turn.translation,
+            lifted=to_str(formula),
+            propositions={k: v for k, v in turn.translation.propositions.items() if k in used},
+        )
+        groundings = {k: g for k, g in turn.groundings.items() if k in used}
+        return self._replan(turn.utterance, translation, groundings)
+
     def _last(self) -> Turn:
         if not self.history:
             msg = "there is no plan yet: give a command first"
@@ -203,6 +279,14 @@ class ChatSession:
                 lines.append(
                     f"    (they fit about equally well; say 'pick {letter} N' to choose one)"
                 )
+        from navchat.nl.ltl import parse
+        from navchat.nl.rewrite import avoided_on_the_way
+
+        for letter in avoided_on_the_way(parse(turn.translation.lifted)):
+            lines.append(
+                f"  ({letter} is avoided only on the way; say 'always {letter}' to avoid it "
+                "for the whole flight)"
+            )
         plan = turn.plan
         km, n = plan.length_m / 1000, len(plan.waypoints)
         lines.append(

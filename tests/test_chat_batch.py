@@ -47,6 +47,28 @@ def test_chat_pick_undo_export_and_mistakes(nav: Navigator, tmp_path: Path) -> N
     assert chat.handle("quit") == "Bye." and chat.done
 
 
+def test_chat_corrects_how_an_avoidance_was_read(nav: Navigator) -> None:
+    chat = ChatSession(nav, start=(47.06, 9.52))
+    first = chat.handle("go to Vaduz but avoid Triesen")
+    assert "!b U a" in first and "say 'always b'" in first
+    always = chat.handle("always b")
+    assert "I read this as F(a) & G(!b)" in always and "say 'always b'" not in always
+    assert "!b U a" in chat.handle("enroute b")
+    assert chat.handle("always q").startswith("Sorry: say a letter of the last command (a, b)")
+    assert "I read this as F(a)," in chat.handle("read F(a)")
+    assert chat.handle("read F(a) & G(!z)").startswith("Sorry: z not in the last command")
+    assert chat.handle("read F(a").startswith("Sorry:")
+
+
+def test_chat_tells_its_own_words_from_commands(nav: Navigator) -> None:
+    chat = ChatSession(nav, start=(47.06, 9.52))
+    # Lines that begin with a session word but are commands to the robot.
+    assert "I read this as F(a) & G(!b)" in chat.handle("always avoid Triesen and go to Vaduz")
+    assert "I read this as" in chat.handle("start by going to Schaan")
+    assert chat.start == (47.06, 9.52)
+    assert chat.handle("start Vaduz") == "Start set to Vaduz."
+
+
 def test_batch_keeps_going_past_bad_lines(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
