@@ -289,9 +289,15 @@ class ChatSession:
             )
         plan = turn.plan
         km, n = plan.length_m / 1000, len(plan.waypoints)
-        lines.append(
-            f"Plan ({plan.planner}): {km:.1f} km, {n} waypoints, checked against the formula."
-        )
+        if n == 0:
+            lines.append(
+                f"Plan ({plan.planner}): nothing to fly, the start already satisfies the formula."
+            )
+        else:
+            lines.append(
+                f"Plan ({plan.planner}): {km:.1f} km, {n} waypoint{'s' if n != 1 else ''}, "
+                "checked against the formula."
+            )
         marks: list[str] = []
         seen: tuple[str, ...] = ()
         for w in plan.waypoints:  # where a proposition starts to hold: the milestones

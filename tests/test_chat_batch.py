@@ -67,6 +67,7 @@ def test_chat_tells_its_own_words_from_commands(nav: Navigator) -> None:
     assert "I read this as" in chat.handle("start by going to Schaan")
     assert chat.start == (47.06, 9.52)
     assert chat.handle("start Vaduz") == "Start set to Vaduz."
+    assert "nothing to fly, the start already satisfies" in chat.handle("never enter Triesen")
 
 
 def test_batch_keeps_going_past_bad_lines(
