@@ -187,6 +187,12 @@ def test_an_unknown_anchor_is_named(li: Resolver) -> None:
     assert "\n" not in msg and err.value.exit_code == 2
 
 
+def test_a_loose_anchor_match_is_not_taken_for_a_place(li: Resolver) -> None:
+    # "Italy" is 0.6-similar to the restaurant "Made in Italy": not a place to be in.
+    with pytest.raises(UnknownPlaceError, match=r"no place on this map matches 'Italy'"):
+        li.ground("the restaurant in Italy")
+
+
 def test_no_head_in_the_anchor_says_where_the_nearest_is(li: Resolver) -> None:
     with pytest.raises(UnknownPlaceError) as err:
         li.ground("the castle in Schaan")

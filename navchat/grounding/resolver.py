@@ -48,6 +48,8 @@ _AMBIGUITY_MARGIN = 0.08
 _LEVEL_RANK = {"city": 0, "neighbourhood": 1, "landmark": 2}
 # A name with a relation word this similar to the expression keeps it whole.
 _PLACED_NAME_SIMILARITY = 0.85
+# The least similarity of an anchor ("Lincoln" in "the school in Lincoln").
+_ANCHOR_THRESHOLD = 0.7
 # At most this many namesakes of an anchor ("Hope Street") place its head.
 _MAX_ANCHORS = 10
 # At most this many keys are embedded for the head of a placed expression.
@@ -233,6 +235,9 @@ class Resolver:
         idx = self.index
         exact = idx.exact(placed.anchor)
         scored = dict.fromkeys(exact, 1.0) if exact else self._similar(placed.anchor, idx)
+        # An anchor is a place the user names: a loose match ("Italy" for the
+        # restaurant "Made in Italy") would place the head somewhere unmeant.
+        threshold = max(threshold, _ANCHOR_THRESHOLD)
         located = self._locate(scored, threshold)
         if not located:
             hint = self._close_names(placed.anchor)
