@@ -24,6 +24,7 @@ import torch
 from safetensors.torch import load_file
 
 from navchat.errors import BadInputError, InternalError
+from navchat.nl.decode import IncrementalDecoder
 from navchat.nl.features import (
     MAX_PIECES,
     lift_text,
@@ -416,18 +417,16 @@ class Translator:
         self, mem: torch.Tensor, mem_pad: torch.Tensor, slots: torch.Tensor, n: int
     ) -> list[str]:
         grammar = Grammar(n, max_len=self.model.cfg.max_len)
-        prev = [_TOK["<s>"]]
+        decoder = IncrementalDecoder(self.model, mem, mem_pad, slots)
+        logits = decoder.step(_TOK["<s>"])
         out: list[str] = []
         while not grammar.done():
             allowed = [t for t in grammar.allowed() if t != EOS]
-            if len(allowed) == 1:
-                best = allowed[0]  # forced by the grammar: no need to ask the network
-            else:
-                logits = self.model.decode_logits(mem, mem_pad, slots, torch.tensor([prev]))
-                best = max(allowed, key=lambda t: float(logits[0, -1, _TOK[t]]))
+            best = max(allowed, key=lambda t: float(logits[_TOK[t]]))
             grammar.push(best)
             out.append(best)
-            prev.append(_TOK[best])
+            if not grammar.done():
+                logits = decoder.step(_TOK[best])
         return out
 
 
