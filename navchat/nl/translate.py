@@ -12,7 +12,6 @@ import json
 import os
 import re
 import time
-import unicodedata
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cache
@@ -32,6 +31,7 @@ from navchat.nl.features import (
     mention_numbers,
     spans_from_tags,
 )
+from navchat.nl.inputs import MAX_CHARS, check_english, check_utterance
 from navchat.nl.lifting import EOS, VOCAB, Grammar, from_tokens, relabel
 from navchat.nl.ltl import parse, substitute, to_str
 from navchat.nl.model import ModelConfig, NLModel, import_minilm_code, load_minilm
@@ -46,7 +46,6 @@ __all__ = [
     "default_translator",
 ]
 
-MAX_CHARS = 1000
 _TOK = {t: i for i, t in enumerate(VOCAB)}
 _DEICTIC = {
     "there", "here", "it", "that", "this", "them", "home", "somewhere", "anywhere", "everywhere",
@@ -97,187 +96,6 @@ def default_model_path() -> Path:
     package = Path(__file__).resolve().parents[1]
     installed = package / "models" / "nl"
     return installed if installed.is_dir() else package.parent / "models" / "nl"
-
-
-def check_utterance(text: object) -> str:
-    """Reject input no reading can come from; returns the text with tabs as spaces.
-
-    Raises
-    ------
-    BadInputError
-        For an empty utterance, one without words, one longer than
-        ``MAX_CHARS``, one with control characters, or one not in Latin script.
-    """
-    if not isinstance(text, str):
-        msg = f"the utterance must be text, not {type(text).__name__}"
-        raise BadInputError(msg)
-    text = text.replace("\t", " ").strip()
-    if not text:
-        msg = "the utterance is empty: type a command such as 'go to Boston'"
-        raise BadInputError(msg)
-    if len(text) > MAX_CHARS:
-        msg = f"the utterance is {len(text)} characters long: keep a command under {MAX_CHARS}"
-        raise BadInputError(msg)
-    for ch in text:
-        if unicodedata.category(ch) in ("Cc", "Cf", "Cs", "Co", "Cn"):
-            msg = (
-                f"the utterance contains the control character U+{ord(ch):04X}: "
-                "remove it and type plain text"
-            )
-            raise BadInputError(msg)
-    letters = [ch for ch in text if ch.isalpha()]
-    if not letters:
-        msg = "the utterance has no words: type a command such as 'go to Boston'"
-        raise BadInputError(msg)
-    latin = sum(1 for ch in letters if ch.isascii() or "LATIN" in unicodedata.name(ch, ""))
-    if latin / len(letters) < 0.7:
-        msg = "the utterance is not in English: nav-chat understands English commands only"
-        raise BadInputError(msg)
-    return text
-
-
-@cache
-def _english_words() -> frozenset[str]:
-    from navchat.nl.datagen import phrases
-
-    data = phrases()
-    text = json.dumps(data["macros"]) + json.dumps(data["patterns"]) + json.dumps(data)
-    words = set(re.findall(r"[a-z']+", text.lower()))
-    words |= set(
-        [
-            "a",
-            "an",
-            "the",
-            "to",
-            "of",
-            "in",
-            "on",
-            "at",
-            "and",
-            "or",
-            "but",
-            "not",
-            "no",
-            "never",
-            "always",
-            "go",
-            "get",
-            "me",
-            "my",
-            "you",
-            "your",
-            "i",
-            "we",
-            "us",
-            "is",
-            "are",
-            "be",
-            "been",
-            "was",
-            "it",
-            "its",
-            "this",
-            "that",
-            "there",
-            "here",
-            "from",
-            "for",
-            "with",
-            "by",
-            "via",
-            "through",
-            "into",
-            "onto",
-            "over",
-            "under",
-            "near",
-            "far",
-            "then",
-            "first",
-            "last",
-            "after",
-            "before",
-            "until",
-            "till",
-            "while",
-            "when",
-            "if",
-            "once",
-            "every",
-            "each",
-            "all",
-            "any",
-            "some",
-            "please",
-            "thanks",
-            "thank",
-            "ok",
-            "okay",
-            "also",
-            "just",
-            "only",
-            "now",
-            "later",
-            "soon",
-            "again",
-            "do",
-            "does",
-            "did",
-            "don't",
-            "dont",
-            "can",
-            "could",
-            "would",
-            "should",
-            "must",
-            "will",
-            "shall",
-            "let's",
-            "lets",
-            "want",
-            "need",
-            "like",
-            "make",
-            "sure",
-            "keep",
-            "stay",
-            "avoid",
-            "visit",
-            "reach",
-            "head",
-            "take",
-            "bring",
-            "find",
-            "way",
-            "way",
-            "trip",
-            "route",
-            "path",
-        ]
-    )
-    return frozenset(words)
-
-
-def _check_english(text: str, spans: list[tuple[int, int]]) -> None:
-    """Reject a command whose words outside the places are mostly not English.
-
-    The tagger takes unknown foreign words for names, so a command made only
-    of "places" (more than one) is not English either.
-    """
-    rest, pos = "", 0
-    for s, e in spans:
-        rest += " " + text[pos:s]
-        pos = e
-    rest += " " + text[pos:]
-    words = re.findall(r"[^\W\d_]+(?:'[^\W\d_]+)?", rest.lower())
-    known = sum(1 for w in words if w in _english_words())
-    # A long command read as one big "place" with no instruction around it is
-    # foreign text the tagger could not read ("aller à Boston s'il vous plaît").
-    long_place = not words and len(text.split()) > 3
-    only_places = not words and len(spans) > 1
-    if only_places or long_place or (len(words) >= 2 and known / len(words) < 0.5):
-        msg = "the utterance does not read as English: nav-chat understands English commands only"
-        raise BadInputError(msg)
 
 
 class Translator:
@@ -375,7 +193,7 @@ class Translator:
         if not spans:
             msg = "no place is named in the utterance: say where, e.g. 'go to Boston'"
             raise BadInputError(msg)
-        _check_english(text, spans)
+        check_english(text, spans)
         numbers = mention_numbers(text, spans)
         n = max(numbers)
         if n > 6:

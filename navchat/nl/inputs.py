@@ -1,0 +1,201 @@
+"""Checks on what the user typed, before and after the tagger reads it.
+
+An utterance must be text, not empty, not too long, free of control
+characters, in Latin script, and (once the places are taken out) made of
+English words; each failure is a :class:`~navchat.errors.BadInputError` that
+says what to do.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import unicodedata
+from functools import cache
+
+from navchat.errors import BadInputError
+
+__all__ = ["MAX_CHARS", "check_english", "check_utterance"]
+
+MAX_CHARS = 1000
+
+
+def check_utterance(text: object) -> str:
+    """Reject input no reading can come from; returns the text with tabs as spaces.
+
+    Raises
+    ------
+    BadInputError
+        For an empty utterance, one without words, one longer than
+        ``MAX_CHARS``, one with control characters, or one not in Latin script.
+    """
+    if not isinstance(text, str):
+        msg = f"the utterance must be text, not {type(text).__name__}"
+        raise BadInputError(msg)
+    text = text.replace("\t", " ").strip()
+    if not text:
+        msg = "the utterance is empty: type a command such as 'go to Boston'"
+        raise BadInputError(msg)
+    if len(text) > MAX_CHARS:
+        msg = f"the utterance is {len(text)} characters long: keep a command under {MAX_CHARS}"
+        raise BadInputError(msg)
+    for ch in text:
+        if unicodedata.category(ch) in ("Cc", "Cf", "Cs", "Co", "Cn"):
+            msg = (
+                f"the utterance contains the control character U+{ord(ch):04X}: "
+                "remove it and type plain text"
+            )
+            raise BadInputError(msg)
+    letters = [ch for ch in text if ch.isalpha()]
+    if not letters:
+        msg = "the utterance has no words: type a command such as 'go to Boston'"
+        raise BadInputError(msg)
+    latin = sum(1 for ch in letters if ch.isascii() or "LATIN" in unicodedata.name(ch, ""))
+    if latin / len(letters) < 0.7:
+        msg = "the utterance is not in English: nav-chat understands English commands only"
+        raise BadInputError(msg)
+    return text
+
+
+@cache
+def _english_words() -> frozenset[str]:
+    from navchat.nl.datagen import phrases
+
+    data = phrases()
+    text = json.dumps(data["macros"]) + json.dumps(data["patterns"]) + json.dumps(data)
+    words = set(re.findall(r"[a-z']+", text.lower()))
+    words |= set(
+        [
+            "a",
+            "an",
+            "the",
+            "to",
+            "of",
+            "in",
+            "on",
+            "at",
+            "and",
+            "or",
+            "but",
+            "not",
+            "no",
+            "never",
+            "always",
+            "go",
+            "get",
+            "me",
+            "my",
+            "you",
+            "your",
+            "i",
+            "we",
+            "us",
+            "is",
+            "are",
+            "be",
+            "been",
+            "was",
+            "it",
+            "its",
+            "this",
+            "that",
+            "there",
+            "here",
+            "from",
+            "for",
+            "with",
+            "by",
+            "via",
+            "through",
+            "into",
+            "onto",
+            "over",
+            "under",
+            "near",
+            "far",
+            "then",
+            "first",
+            "last",
+            "after",
+            "before",
+            "until",
+            "till",
+            "while",
+            "when",
+            "if",
+            "once",
+            "every",
+            "each",
+            "all",
+            "any",
+            "some",
+            "please",
+            "thanks",
+            "thank",
+            "ok",
+            "okay",
+            "also",
+            "just",
+            "only",
+            "now",
+            "later",
+            "soon",
+            "again",
+            "do",
+            "does",
+            "did",
+            "don't",
+            "dont",
+            "can",
+            "could",
+            "would",
+            "should",
+            "must",
+            "will",
+            "shall",
+            "let's",
+            "lets",
+            "want",
+            "need",
+            "like",
+            "make",
+            "sure",
+            "keep",
+            "stay",
+            "avoid",
+            "visit",
+            "reach",
+            "head",
+            "take",
+            "bring",
+            "find",
+            "way",
+            "way",
+            "trip",
+            "route",
+            "path",
+        ]
+    )
+    return frozenset(words)
+
+
+def check_english(text: str, spans: list[tuple[int, int]]) -> None:
+    """Reject a command whose words outside the places are mostly not English.
+
+    The tagger takes unknown foreign words for names, so a command made only
+    of "places" (more than one) is not English either.
+    """
+    rest, pos = "", 0
+    for s, e in spans:
+        rest += " " + text[pos:s]
+        pos = e
+    rest += " " + text[pos:]
+    words = re.findall(r"[^\W\d_]+(?:'[^\W\d_]+)?", rest.lower())
+    known = sum(1 for w in words if w in _english_words())
+    # A long command read as one big "place" with no instruction around it is
+    # foreign text the tagger could not read ("aller à Boston s'il vous plaît").
+    long_place = not words and len(text.split()) > 3
+    only_places = not words and len(spans) > 1
+    if only_places or long_place or (len(words) >= 2 and known / len(words) < 0.5):
+        msg = "the utterance does not read as English: nav-chat understands English commands only"
+        raise BadInputError(msg)
