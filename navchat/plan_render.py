@@ -57,6 +57,7 @@ def render_plan_png(
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     points = route_points(record)
     box = _view_box(points)
@@ -92,6 +93,8 @@ def render_plan_png(
     ax.legend(loc="lower left", fontsize=8)
     ax.set_xlabel("longitude")
     ax.set_ylabel("latitude")
+    # A tall route leaves a narrow plot: fewer longitude ticks keep them legible.
+    ax.xaxis.set_major_locator(MaxNLocator(5))
     fig.text(0.99, 0.005, "© OpenStreetMap contributors", ha="right", fontsize=6)
     fig.tight_layout()
     fig.savefig(path, format="png")
