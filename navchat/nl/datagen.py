@@ -15,8 +15,9 @@ Splits hold out whole things, never random rows (seeded, deterministic):
 * ``val_family``: exactly one held-out phrasing unit per row (a sentence
   template or a macro item, i.e. a phrasing family never seen in training),
   held-out names;
-* ``val_pattern``: a pattern never trained on (visit two places in any order
-  while always avoiding a third).
+* ``val_pattern``: a pattern never trained on, from any source (future
+  avoidance: "once you have been to a, never go to b"; rare in robot
+  commands, so the common "visit a and b but never c" can be trained).
 """
 
 from __future__ import annotations

@@ -30,8 +30,10 @@ from navchat.nl.lifting import canonical, mention, to_tokens
 from navchat.nl.ltl import Formula, parse, parse_prefix, propositions, substitute, to_str
 from navchat.nl.names import NameSampler
 
-__all__ = ["cleanup", "lang2ltl", "paper_tasks", "people", "people_dev"]
+__all__ = ["HELD_OUT_PATTERN", "cleanup", "lang2ltl", "paper_tasks", "people", "people_dev"]
 
+# Lang2LTL's name for the pattern the generator holds out (``future_avoid``).
+HELD_OUT_PATTERN = "future_avoidance"
 _SKIP = {
     "upper_restricted_avoidance",
     "lower_restricted_avoidance",
@@ -78,6 +80,8 @@ def lang2ltl(split: str, seed: int = 0, copies: int = 1) -> list[Example]:
     for row in rows:
         if row["pattern_type"] in _SKIP:
             continue
+        if split == "train" and row["pattern_type"] == HELD_OUT_PATTERN:
+            continue  # the generator's held-out pattern is never trained, from any source
         utt = " ".join(row["utterance"].split())
         if _split_of(utt, seed) != split:
             continue

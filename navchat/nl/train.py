@@ -43,7 +43,7 @@ class TrainSettings:
 
     generated: int = 18000
     lang2ltl_copies: int = 2
-    epochs: int = 7
+    epochs: int = 8
     batch: int = 64
     lr: float = 1e-3
     seed: int = 0
