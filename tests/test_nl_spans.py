@@ -7,7 +7,7 @@ import re
 import pytest
 
 from navchat.nl.datagen import generate
-from navchat.nl.datasets import lang2ltl, paper_tasks, people_dev
+from navchat.nl.datasets import lang2ltl, paper_tasks, people
 from navchat.nl.spans import tidy_spans
 
 
@@ -74,7 +74,7 @@ def test_gold_spans_of_every_dataset_survive_tidying() -> None:
     # The rules must never break a correct reading: every labelled span of the
     # training and evaluation data comes through unchanged.
     rows = generate("train", 1500, 3) + generate("val_family", 500, 3)
-    rows += lang2ltl("train", 0) + paper_tasks() + people_dev()
+    rows += lang2ltl("train", 0) + paper_tasks() + people("dev")
     changed = [
         (r.utterance, r.spans)
         for r in rows

@@ -78,10 +78,10 @@ def test_people_phrasings(tr: Translator, utterance: str, formula: str, places: 
 
 def test_commands_written_by_people_are_read_right(tr: Translator) -> None:
     # The team's own dev set (navchat/nl/data/people_dev.tsv), never generated.
-    from navchat.nl.datasets import people_dev
+    from navchat.nl.datasets import people
     from navchat.nl.evaluate import evaluate
 
-    (row,) = evaluate(tr, {("people", "dev"): people_dev()})
+    (row,) = evaluate(tr, {("people", "dev"): people("dev")})
     assert row.accuracy >= 0.95, row.errors
 
 

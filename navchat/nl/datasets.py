@@ -30,7 +30,7 @@ from navchat.nl.lifting import canonical, mention, to_tokens
 from navchat.nl.ltl import Formula, parse, parse_prefix, propositions, substitute, to_str
 from navchat.nl.names import NameSampler
 
-__all__ = ["HELD_OUT_PATTERN", "cleanup", "lang2ltl", "paper_tasks", "people", "people_dev"]
+__all__ = ["HELD_OUT_PATTERN", "cleanup", "lang2ltl", "paper_tasks", "people"]
 
 # Lang2LTL's name for the pattern the generator holds out (``future_avoid``).
 HELD_OUT_PATTERN = "future_avoidance"
@@ -197,8 +197,3 @@ def people(split: str = "dev") -> list[Example]:
             raise ValueError(msg)
         out.append(ex)
     return out
-
-
-def people_dev() -> list[Example]:
-    """The people's dev set (see :func:`people`)."""
-    return people("dev")
