@@ -41,7 +41,7 @@ def _child_build(spec: str, out: str) -> dict[str, float | int | str]:
 
     gen_s = 0.0
     if spec in TWIN_MAPS:
-        from navchat.maps.twin import write_twin_pbf
+        from navchat.maps.twin.generate import write_twin_pbf
 
         t0 = time.perf_counter()
         path = write_twin_pbf(
@@ -128,7 +128,7 @@ def main() -> int:
         "--twins",
         action=argparse.BooleanOptionalAction,
         default=None,
-        help="also the Providence twins (default: when navchat.maps.twin exists)",
+        help="also the Providence twins (default: when navchat.maps.twin.generate exists)",
     )
     parser.add_argument("--only", default="", help="comma-separated map names")
     parser.add_argument("--json", action="store_true", help="print one JSON record per map")
@@ -148,7 +148,7 @@ def main() -> int:
     twins = (
         args.twins
         if args.twins is not None
-        else importlib.util.find_spec("navchat.maps.twin") is not None
+        else importlib.util.find_spec("navchat.maps.twin.generate") is not None
     )
     if twins:
         specs += sorted(TWIN_MAPS)

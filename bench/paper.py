@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from navchat.planner.bench import run_paper_bench
+from navchat.planner.suite import run_paper_bench
 
 
 def main() -> int:

@@ -18,17 +18,18 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from navchat.errors import InternalError, NavChatError
+from navchat.errors import InternalError, NavChatError, error_record
+from navchat.ltl.formula import Formula
 from navchat.maps.hmap import Feature, HierarchicalMap
-from navchat.nl.ltl import Formula
 from navchat.planner.core import plan_ltl
+from navchat.planner.options import PlanOptions
 from navchat.planner.record import Plan
 
 if TYPE_CHECKING:  # the translation model (torch) loads only when used
     from navchat.grounding.resolver import Grounding
     from navchat.nl.translate import Translation
 
-__all__ = ["Navigator"]
+__all__ = ["Navigator", "PlanOptions"]
 
 
 class Navigator:
@@ -84,12 +85,8 @@ class Navigator:
         self,
         formula: str | Formula,
         bindings: Mapping[str, str | Feature | Sequence[Feature]],
-        *,
-        start: str | tuple[float, float] | None = None,
-        planner: str = "exact",
-        accept_m: float = 50.0,
-        time_cap_s: float | None = None,
-        thin: bool = True,
+        options: PlanOptions | None = None,
+        **overrides: Any,
     ) -> Plan:
         """Plan a route for a lifted formula whose propositions are bound to places.
 
@@ -99,19 +96,14 @@ class Navigator:
             Lifted LTLf, e.g. ``"F(b & F(a)) & G(!c)"``.
         bindings : mapping
             Proposition → place name, ``"osm:relation/123"``, or features.
-        start : str or (lat, lon), optional
-            ``"LAT,LON"``, a place name or a pair; the map's centre by default
-            (for the Providence twins, the paper's start point).
-        planner : str
-            ``exact`` (default, shortest), or one of the paper's configurations
-            ``na-ns``, ``na-s``, ``a-s``, ``a-ns``.
-        accept_m : float
-            Radius around point features within which their proposition holds.
-        time_cap_s : float, optional
-            Give up on a paper configuration after this many seconds.
-        thin : bool
-            Keep only the waypoints needed for the same trace (default);
-            False returns every landmark of the graph path.
+        options : PlanOptions, optional
+            ``start`` (``"LAT,LON"``, a place name or a pair; the map's centre
+            by default, for the Providence twins the paper's start point),
+            ``planner`` (``exact``, default and shortest, or one of the paper's
+            ``na-ns``, ``na-s``, ``a-s``, ``a-ns``), ``accept_m``, ``thin``,
+            ``time_cap_s``.
+        **overrides
+            Any field of :class:`PlanOptions` by keyword (``start=(41.8, -71.4)``).
 
         Raises
         ------
@@ -120,16 +112,7 @@ class Navigator:
         UnsatisfiableError, UnreachableError
             No plan exists.
         """
-        return plan_ltl(
-            self._map,
-            formula,
-            bindings,
-            start=start,
-            planner=planner,
-            accept_m=accept_m,
-            time_cap_s=time_cap_s,
-            thin=thin,
-        )
+        return plan_ltl(self._map, formula, bindings, PlanOptions.of(options, **overrides))
 
     def ground(self, expression: str, k: int = 5, threshold: float = 0.55) -> Grounding:
         """Ground a referring expression to ranked features across the three levels.
@@ -149,11 +132,8 @@ class Navigator:
         self,
         translation: Translation,
         groundings: Mapping[str, Grounding],
-        *,
-        start: str | tuple[float, float] | None = None,
-        planner: str = "exact",
-        accept_m: float = 50.0,
-        thin: bool = True,
+        options: PlanOptions | None = None,
+        **overrides: Any,
     ) -> Plan:
         """Plan a translated command whose propositions are already grounded.
 
@@ -170,9 +150,7 @@ class Navigator:
         """
         t0 = time.perf_counter()
         bindings = {letter: g.features for letter, g in groundings.items()}
-        plan = self.plan_ltl(
-            translation.lifted, bindings, start=start, planner=planner, accept_m=accept_m, thin=thin
-        )
+        plan = self.plan_ltl(translation.lifted, bindings, PlanOptions.of(options, **overrides))
         # The ground record without its status: the plan record's proposition object.
         props = {
             letter: {k: v for k, v in g.to_dict().items() if k != "status"}
@@ -188,18 +166,11 @@ class Navigator:
             timing_s=timing,
         )
 
-    def plan(
-        self,
-        utterance: str,
-        *,
-        start: str | tuple[float, float] | None = None,
-        k: int = 5,
-        threshold: float = 0.55,
-        planner: str = "exact",
-        accept_m: float = 50.0,
-        thin: bool = True,
-    ) -> Plan:
+    def plan(self, utterance: str, options: PlanOptions | None = None, **overrides: Any) -> Plan:
         """Plan a plain-English command: translate, ground, plan, check.
+
+        ``options`` and ``overrides`` are as in :meth:`plan_ltl`, with ``k``
+        and ``threshold`` for grounding.
 
         Raises
         ------
@@ -208,19 +179,10 @@ class Navigator:
         UnsatisfiableError, UnreachableError
             When no route obeys it.
         """
-        record: dict[str, Any] = {}
-        return self._plan(utterance, record, start, k, threshold, planner, accept_m, thin)
+        return self._plan(utterance, {}, PlanOptions.of(options, **overrides))
 
     def plan_record(
-        self,
-        utterance: str,
-        *,
-        start: str | tuple[float, float] | None = None,
-        k: int = 5,
-        threshold: float = 0.55,
-        planner: str = "exact",
-        accept_m: float = 50.0,
-        thin: bool = True,
+        self, utterance: str, options: PlanOptions | None = None, **overrides: Any
     ) -> dict[str, Any]:
         """Like :meth:`plan`, but always return a JSON record, errors included.
 
@@ -229,29 +191,19 @@ class Navigator:
         """
         partial: dict[str, Any] = {"utterance": utterance}
         try:
-            plan = self._plan(utterance, partial, start, k, threshold, planner, accept_m, thin)
+            plan = self._plan(utterance, partial, PlanOptions.of(options, **overrides))
         except NavChatError as err:
-            return {**partial, "status": "error", "map": self._name, "error": err.to_dict()}
+            return error_record(err, **partial, map=self._name)
         except Exception as err:  # a bug must not end a batch run
             bug = InternalError(f"{type(err).__name__}: {err}")
-            return {**partial, "status": "error", "map": self._name, "error": bug.to_dict()}
+            return error_record(bug, **partial, map=self._name)
         return self.record(plan)
 
     def record(self, plan: Plan) -> dict[str, Any]:
         """The plan's JSON record, with ``map`` naming the map it was planned on."""
         return {**plan.to_dict(), "map": self._name}
 
-    def _plan(
-        self,
-        utterance: str,
-        partial: dict[str, Any],
-        start: str | tuple[float, float] | None,
-        k: int,
-        threshold: float,
-        planner: str,
-        accept_m: float,
-        thin: bool = True,
-    ) -> Plan:
+    def _plan(self, utterance: str, partial: dict[str, Any], opts: PlanOptions) -> Plan:
         t0 = time.perf_counter()
         translation = self.translate(utterance)
         t1 = time.perf_counter()
@@ -259,12 +211,10 @@ class Navigator:
         groundings: dict[str, Grounding] = {}
         for letter, expression in translation.propositions.items():
             partial["propositions"][letter] = {"expression": expression}
-            groundings[letter] = self.ground(expression, k=k, threshold=threshold)
+            groundings[letter] = self.ground(expression, k=opts.k, threshold=opts.threshold)
             partial["propositions"][letter] = groundings[letter].to_dict()
         t2 = time.perf_counter()
-        plan = self.plan_grounded(
-            translation, groundings, start=start, planner=planner, accept_m=accept_m, thin=thin
-        )
+        plan = self.plan_grounded(translation, groundings, opts)
         t3 = time.perf_counter()
         timing = {
             "translate": round(t1 - t0, 4),
@@ -282,7 +232,7 @@ class Navigator:
         BadInputError
             For another file type, or a record that is not a successful plan.
         """
-        from navchat.plan_render import render_plan
+        from navchat.output.render import render_plan
 
         record = plan.to_dict() if isinstance(plan, Plan) else plan
         return render_plan(record, self._map, Path(path))

@@ -1,20 +1,26 @@
 """Typed errors shared by every part of nav-chat.
 
-Each error carries the ``code`` used in JSON records (DESIGN.md section 4) and
-the CLI exit code (0 ok, 1 no plan exists, 2 bad input, 3 internal error).
+Each error carries the ``code`` used in JSON records (docs/contract.md, "Error codes") and
+the CLI exit code (0 ok, 1 no plan exists, 2 bad input, 3 internal error). Every
+deliberate error of every part is defined here, so that a caller catches one family.
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 __all__ = [
     "BadFormulaError",
     "BadInputError",
     "InternalError",
     "MapError",
+    "MonaMissingError",
     "NavChatError",
+    "TimeCapError",
     "UnknownPlaceError",
     "UnreachableError",
     "UnsatisfiableError",
+    "error_record",
     "exit_code_of",
 ]
 
@@ -79,11 +85,19 @@ class UnreachableError(NavChatError):
     exit_code = 1
 
 
+class TimeCapError(UnreachableError):
+    """A paper configuration ran past its time cap."""
+
+
 class InternalError(NavChatError):
     """A bug: something nav-chat should have handled was not."""
 
     code = "internal_error"
     exit_code = 3
+
+
+class MonaMissingError(InternalError):
+    """The ``mona`` program that builds automata is not installed."""
 
 
 _BY_CODE: dict[str, type[NavChatError]] = {
@@ -109,3 +123,18 @@ def exit_code_of(code: str) -> int:
     (1, 2, 3)
     """
     return _BY_CODE.get(code, InternalError).exit_code
+
+
+def error_record(err: NavChatError, **context: Any) -> dict[str, Any]:
+    """The JSON record of a failed command: ``status``, what was understood, ``error``.
+
+    Every face (plan, batch, ground, translate, bench) writes its failures
+    through this one function, so the records agree.
+
+    Examples
+    --------
+    >>> error_record(BadInputError("empty command"), utterance="")
+    {'status': 'error', 'utterance': '', 'error': {'code': 'bad_input', 'message': 'empty command'}}
+    """
+    context.pop("status", None)
+    return {"status": "error", **context, "error": err.to_dict()}

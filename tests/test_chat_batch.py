@@ -6,8 +6,8 @@ from pathlib import Path
 import pytest
 
 from navchat.api import Navigator
-from navchat.chat import ChatSession
 from navchat.cli import main
+from navchat.faces.chat import ChatSession
 
 START = "47.06,9.52"  # Balzers, in the south
 

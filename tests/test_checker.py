@@ -1,10 +1,10 @@
-"""The plan checker on hand-made routes: correctness as DESIGN.md section 4 defines it."""
+"""The plan checker on hand-made routes: correctness as docs/contract.md defines it."""
 
 from __future__ import annotations
 
 import shapely
 
-from navchat.nl.ltl import parse
+from navchat.ltl.formula import parse
 from navchat.planner.check import Area, check_route
 
 # Two towns side by side in lon/lat: B (x 0..1) and C (x 2..3), y 0..1.

@@ -6,7 +6,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from navchat.errors import BadInputError
-from navchat.exports import export_plan, to_geojson, to_gpx, to_kml, to_qgc_plan
+from navchat.output.exports import export_plan, to_geojson, to_gpx, to_kml, to_qgc_plan
 
 RECORD = {
     "status": "ok",

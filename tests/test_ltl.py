@@ -3,7 +3,7 @@
 import pytest
 
 from navchat.errors import BadFormulaError
-from navchat.nl.ltl import (
+from navchat.ltl.formula import (
     PAPER_TEMPLATES,
     evaluate,
     parse,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -14,10 +15,13 @@ from navchat.maps.hmap import HierarchicalMap, Level
 from navchat.maps.osm import read_osm
 from navchat.maps.store import BUILTIN_MAPS, builtin_path, open_map
 
-SHARED_OSM = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "osm"
+# More extracts to check, from outside the repository (optional): a folder of .osm.pbf files.
+EXTRA_OSM = (
+    Path(os.environ.get("NAVCHAT_EXTRA_OSM", "")) if os.environ.get("NAVCHAT_EXTRA_OSM") else None
+)
 PLACES = {"neighbourhood", "suburb", "quarter"}
 
-# From ../shared/data/osm/STATS.md (measured there with pyosmium by someone else):
+# Measured with pyosmium by someone else, when the extracts were collected:
 # admin_level=8 relations and how many of them assemble into areas.
 STATS_ADMIN8 = {
     "andorra_2020-05-01.osm.pbf": (14, 3),
@@ -33,10 +37,10 @@ STATS_ADMIN8 = {
 
 
 def _extracts() -> list[Path]:
-    """The shipped extracts, plus any other in ../shared (CI has it beside the repo)."""
+    """The shipped extracts, plus any in $NAVCHAT_EXTRA_OSM."""
     paths = {p.name: p for name in BUILTIN_MAPS if (p := builtin_path(name)) is not None}
-    if SHARED_OSM.is_dir():
-        for p in sorted(SHARED_OSM.glob("*.osm.pbf")):
+    if EXTRA_OSM is not None and EXTRA_OSM.is_dir():
+        for p in sorted(EXTRA_OSM.glob("*.osm.pbf")):
             paths.setdefault(p.name, p)
     return [paths[k] for k in sorted(paths)]
 

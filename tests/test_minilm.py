@@ -16,8 +16,13 @@ import torch
 from safetensors.torch import load_file, save_file
 
 from navchat.errors import InternalError
-from navchat.nl.minilm import MiniLM, MiniLMTokenizer, load_minilm, sentence_embedding
-from navchat.nl.model import minilm_path
+from navchat.minilm.encoder import (
+    MiniLM,
+    MiniLMTokenizer,
+    load_minilm,
+    minilm_path,
+    sentence_embedding,
+)
 from navchat.nl.translate import default_model_path
 
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
@@ -174,7 +179,7 @@ import sys
 from navchat.nl.translate import Translator
 from navchat.grounding.encoder import SentenceEncoder
 import navchat.grounding.resolver
-import navchat.nl.minilm as m
+import navchat.minilm.encoder as m
 t = Translator.load().translate("go to Boston but avoid the state forest")
 assert t.propositions["a"] == "Boston", t
 SentenceEncoder.shared().encode(["vaduz castle"])

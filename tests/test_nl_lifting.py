@@ -5,11 +5,11 @@ import random
 import pytest
 
 from navchat.errors import BadFormulaError
-from navchat.nl.datagen import SPLITS, generate
-from navchat.nl.datasets import cleanup, lang2ltl, paper_tasks
+from navchat.ltl.formula import parse, propositions, to_str
 from navchat.nl.features import bio_labels, mention_numbers, spans_from_tags
 from navchat.nl.lifting import Grammar, canonical, from_tokens, relabel, to_tokens
-from navchat.nl.ltl import parse, propositions, to_str
+from navchat.nl.training.datagen import SPLITS, generate
+from navchat.nl.training.datasets import cleanup, lang2ltl, paper_tasks
 
 PAPER = [
     "F(a)",
@@ -29,7 +29,7 @@ def test_relabel_gives_the_papers_letters_whatever_the_mention_order(text: str) 
         names = list(propositions(f))
         random.Random(seed).shuffle(names)
         renamed = {n: f"p{i + 1}" for i, n in enumerate(names)}
-        from navchat.nl.ltl import substitute
+        from navchat.ltl.formula import substitute
 
         lifted, _ = relabel(substitute(f, renamed))
         assert to_str(lifted) == text

@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 
 from navchat.errors import BadInputError
-from navchat.nl.ltl import parse
-from navchat.nl.rewrite import avoid_always, avoid_on_the_way, avoided_on_the_way
-from navchat.planner.dfa import equivalent
+from navchat.ltl.dfa import equivalent
+from navchat.ltl.formula import parse
+from navchat.ltl.rewrite import avoid_always, avoid_on_the_way, avoided_on_the_way
 
 
 @pytest.mark.parametrize(

@@ -6,9 +6,9 @@ import re
 
 import pytest
 
-from navchat.nl.datagen import generate
-from navchat.nl.datasets import lang2ltl, paper_tasks, people
 from navchat.nl.spans import tidy_spans
+from navchat.nl.training.datagen import generate
+from navchat.nl.training.datasets import lang2ltl, paper_tasks, people
 
 
 def _spans(text: str, *parts: str) -> list[tuple[int, int]]:

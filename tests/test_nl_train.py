@@ -10,7 +10,7 @@ from safetensors import safe_open
 
 from navchat.cli import main
 from navchat.errors import BadInputError
-from navchat.nl.ltl import parse
+from navchat.ltl.formula import parse
 from navchat.nl.translate import Translator
 
 

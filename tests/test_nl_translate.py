@@ -9,9 +9,9 @@ import pytest
 
 from navchat.cli import main
 from navchat.errors import BadInputError
-from navchat.nl.datasets import paper_tasks
-from navchat.nl.evaluate import same_meaning
-from navchat.nl.ltl import Formula, parse, substitute
+from navchat.ltl.formula import Formula, parse, substitute
+from navchat.nl.training.datasets import paper_tasks
+from navchat.nl.training.evaluate import same_meaning
 from navchat.nl.translate import Translation, Translator, default_model_path
 
 pytestmark = pytest.mark.skipif(
@@ -46,7 +46,7 @@ def test_all_112_paper_tasks_read_from_their_readme_readings(tr: Translator) -> 
 
 
 def _canon(text: str) -> str:
-    from navchat.nl.ltl import to_str
+    from navchat.ltl.formula import to_str
 
     return to_str(parse(text))
 
@@ -78,8 +78,8 @@ def test_people_phrasings(tr: Translator, utterance: str, formula: str, places: 
 
 def test_commands_written_by_people_are_read_right(tr: Translator) -> None:
     # The team's own dev set (navchat/nl/data/people_dev.tsv), never generated.
-    from navchat.nl.datasets import people
-    from navchat.nl.evaluate import evaluate
+    from navchat.nl.training.datasets import people
+    from navchat.nl.training.evaluate import evaluate
 
     (row,) = evaluate(tr, {("people", "dev"): people("dev")})
     assert row.accuracy >= 0.95, row.errors

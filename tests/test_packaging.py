@@ -30,6 +30,9 @@ def test_the_wheel_carries_the_translation_model_and_the_maps(tmp_path: Path) ->
     ):
         assert path in names, path
     assert any(n.startswith("navchat/data/osm/") and n.endswith(".pbf") for n in names)
+    # Every module of the source tree is in the wheel: no subpackage is left behind.
+    source = {p.relative_to(ROOT).as_posix() for p in (ROOT / "navchat").rglob("*.py")}
+    assert source - names == set()
     target = tmp_path / "site"
     subprocess.run(
         [sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(target),

@@ -6,7 +6,7 @@ import pytest
 
 from navchat.errors import BadInputError
 from navchat.maps.hmap import HierarchicalMap
-from navchat.plan_render import render_plan
+from navchat.output.render import render_plan
 
 
 def _record(hmap: HierarchicalMap) -> dict:

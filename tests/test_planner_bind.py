@@ -6,7 +6,7 @@ import pytest
 from planner_toy import toy_map
 
 from navchat.errors import UnknownPlaceError
-from navchat.maps.names import normalize_name
+from navchat.maps.normalize import normalize_name
 from navchat.planner.bind import resolve, resolve_bindings
 
 

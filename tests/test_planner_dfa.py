@@ -8,10 +8,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from navchat.errors import UnsatisfiableError
-from navchat.nl.ltl import PAPER_TEMPLATES, evaluate, parse
-from navchat.planner import dfa as dfa_mod
-from navchat.planner.dfa import MonaMissingError, equivalent, to_dfa
+from navchat.errors import MonaMissingError, UnsatisfiableError
+from navchat.ltl import dfa as dfa_mod
+from navchat.ltl.dfa import equivalent, to_dfa
+from navchat.ltl.formula import PAPER_TEMPLATES, evaluate, parse
 
 TEMPLATES = list(PAPER_TEMPLATES)
 OTHERS = ["X(a)", "WX(a)", "a R b", "G(a -> F(b))", "a W b", "a M b", "F(a) & F(b)", "true"]

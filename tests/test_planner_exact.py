@@ -13,8 +13,9 @@ from planner_toy import POINTS, TOWNS, town_boxes, toy_map, unit
 
 from navchat.cli import main
 from navchat.errors import UnreachableError
+from navchat.ltl.formula import PAPER_TEMPLATES, parse, propositions
 from navchat.maps.hmap import haversine_m
-from navchat.nl.ltl import PAPER_TEMPLATES, parse, propositions
+from navchat.output.exports import geojson_dict
 from navchat.planner.check import Area, check_route
 from navchat.planner.core import plan_ltl
 
@@ -196,7 +197,7 @@ def test_brute_force_found_plans() -> None:
 def test_geojson_follows_the_waypoints() -> None:
     m = toy_map(60, seed=4, cities=CITIES)
     plan = plan_ltl(m, "F(b & F(a))", {"a": "Eastham", "b": "Middleton"}, start=unit(0.1, 0.1))
-    gj = plan.to_geojson()
+    gj = geojson_dict(plan.to_dict())
     assert gj["type"] == "FeatureCollection"
     line = gj["features"][0]["geometry"]
     assert line["type"] == "LineString"

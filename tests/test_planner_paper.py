@@ -10,11 +10,12 @@ from planner_toy import toy_map, unit
 
 from navchat.cli import main
 from navchat.errors import UnreachableError
-from navchat.planner.bench import load_tasks, summarise
-from navchat.planner.core import plan_ltl, prepare
+from navchat.planner.core import plan_ltl
 from navchat.planner.mdp import ALMDP, rewards, rollout, value_iteration
 from navchat.planner.paper import _abstract_entries, _level_labels
 from navchat.planner.search import graph_of
+from navchat.planner.suite import load_tasks, summarise
+from navchat.planner.task import prepare
 
 PAPER = ["na-ns", "na-s", "a-s", "a-ns"]
 # a thin Middleton between two towns whose centres are Delaunay neighbours across it
@@ -146,7 +147,7 @@ def test_exact_on_all_112_tasks_of_the_80km_twin() -> None:
     import statistics
 
     from navchat.maps.store import open_map
-    from navchat.planner.bench import run_tasks
+    from navchat.planner.suite import run_tasks
 
     m = open_map("providence-80km", progress=False)
     tasks = load_tasks()

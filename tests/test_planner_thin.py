@@ -12,12 +12,13 @@ from planner_toy import POINTS, TOWNS, town_boxes, toy_map, unit
 
 from navchat.cli import main
 from navchat.errors import UnreachableError
+from navchat.ltl.formula import PAPER_TEMPLATES, parse
 from navchat.maps.hmap import HierarchicalMap
-from navchat.nl.ltl import PAPER_TEMPLATES, parse
 from navchat.planner.bind import resolve
 from navchat.planner.check import Area, check_route
-from navchat.planner.core import plan_ltl, prepare
+from navchat.planner.core import plan_ltl
 from navchat.planner.explain import describe_bindings
+from navchat.planner.task import prepare
 from navchat.planner.thin import route_sequence, thin_route
 
 TEMPLATES = list(PAPER_TEMPLATES)

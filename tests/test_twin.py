@@ -13,9 +13,10 @@ import pytest
 
 from navchat.errors import BadInputError
 from navchat.maps.hmap import haversine_m
-from navchat.maps.twin import TWIN_CENTER, TWIN_RADII, plan_twin, write_twin_pbf
+from navchat.maps.twin.generate import TWIN_CENTER, TWIN_RADII, plan_twin, write_twin_pbf
 
-PVD = Path(__file__).resolve().parents[2] / "shared/data/language/LongRangeLTLTasks/pvd.csv"
+# The paper's benchmark tasks, as shipped with the package.
+PVD = Path(__file__).resolve().parents[1] / "navchat" / "planner" / "data" / "pvd.csv"
 # The paper's counts (section IV) and the allowed relative error.
 PAPER = {
     80.0: {"landmark": 250_502, "neighbourhood": 408, "city": 274},
@@ -104,7 +105,6 @@ def test_pvd_names_exist_at_the_dataset_distances(plan80) -> None:  # type: igno
             assert abs(got - dist_km) < 4.0, (name, got, dist_km)
 
 
-@pytest.mark.skipif(not PVD.is_file(), reason="pvd.csv not available")
 def test_the_table_above_is_pvd_csv() -> None:
     names: dict[str, float | None] = {}
     with PVD.open() as f:
@@ -172,7 +172,7 @@ def test_towns_stop_at_the_coast() -> None:
     import numpy as np
     import shapely
 
-    from navchat.maps.twin_places import twin_world
+    from navchat.maps.twin.places import twin_world
 
     world = twin_world()
     cells = shapely.union_all([t.cell for t in world.towns])
@@ -191,7 +191,8 @@ def test_same_bytes_across_processes(tmp_path: Path) -> None:
     import sys
 
     code = (
-        "import sys; from pathlib import Path; from navchat.maps.twin import write_twin_pbf; "
+        "import sys; from pathlib import Path; "
+        "from navchat.maps.twin.generate import write_twin_pbf; "
         "write_twin_pbf(Path(sys.argv[1]), radius_km=6, progress=False)"
     )
     shas = set()

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from navchat.maps.names import normalize_name
+from navchat.maps.normalize import normalize_name
 
 __all__ = ["feature_kind", "normalize_name"]
 

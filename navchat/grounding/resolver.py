@@ -18,7 +18,6 @@ namesakes (see :mod:`navchat.grounding.relation`).
 from __future__ import annotations
 
 import difflib
-import weakref
 from typing import Any
 
 import numpy as np
@@ -375,9 +374,6 @@ class Resolver:
         )
 
 
-_RESOLVERS: weakref.WeakKeyDictionary[HierarchicalMap, Resolver] = weakref.WeakKeyDictionary()
-
-
 def ground_expression(
     hmap: HierarchicalMap,
     expression: str,
@@ -388,7 +384,5 @@ def ground_expression(
 
     See :meth:`Resolver.ground` for parameters and errors.
     """
-    resolver = _RESOLVERS.get(hmap)
-    if resolver is None:
-        resolver = _RESOLVERS[hmap] = Resolver(hmap)
+    resolver = hmap.derived.get("grounding.resolver", lambda: Resolver(hmap))
     return resolver.ground(expression, k=k, threshold=threshold)

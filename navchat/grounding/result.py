@@ -75,7 +75,7 @@ class Grounding:
         return [c.feature for c in self.candidates]
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``ground`` record of DESIGN.md section 3 (``relation``, ``anchor`` if placed)."""
+        """The ``ground`` record (docs/contract.md); ``relation``, ``anchor`` if placed."""
         out = {
             "status": "ok",
             "expression": self.expression,

@@ -9,7 +9,7 @@ that ``import navchat.maps`` stays cheap for code that only needs the types.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from navchat.maps.hmap import (
     LEVEL_NAMES,
@@ -20,7 +20,11 @@ from navchat.maps.hmap import (
     haversine_m,
 )
 
-FORMAT_VERSION = 1
+if TYPE_CHECKING:
+    from navchat.maps.build import build_map
+    from navchat.maps.bundle import FORMAT_VERSION, load_bundle, save_bundle
+    from navchat.maps.osm import read_osm
+    from navchat.maps.store import build_bundle, open_map
 
 __all__ = [
     "FORMAT_VERSION",
@@ -41,6 +45,7 @@ __all__ = [
 _LAZY = {
     "build_map": "navchat.maps.build",
     "read_osm": "navchat.maps.osm",
+    "FORMAT_VERSION": "navchat.maps.bundle",
     "load_bundle": "navchat.maps.bundle",
     "save_bundle": "navchat.maps.bundle",
     "open_map": "navchat.maps.store",

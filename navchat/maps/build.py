@@ -25,7 +25,8 @@ from numpy.typing import NDArray
 from scipy.spatial import Delaunay, QhullError
 
 from navchat.errors import MapError
-from navchat.maps.geo import LocalProjection, disc, voronoi_cells
+from navchat.maps.bundle import FORMAT_VERSION
+from navchat.maps.geo import LocalProjection, contained_in, disc, voronoi_cells
 from navchat.maps.hmap import (
     LEVEL_NAMES,
     OSM_TYPES,
@@ -35,7 +36,7 @@ from navchat.maps.hmap import (
     haversine_m,
 )
 
-__all__ = ["NEIGHBOURHOOD_MAX_RADIUS_M", "build_map", "contained_in", "delaunay_edges"]
+__all__ = ["NEIGHBOURHOOD_MAX_RADIUS_M", "build_map", "delaunay_edges"]
 
 NEIGHBOURHOOD_MAX_RADIUS_M = 1500.0
 
@@ -89,27 +90,6 @@ def _unique_edges(pts: NDArray[np.float64]) -> NDArray[np.int64]:
         axis = centred[1] - centred[0]
     order = np.argsort(centred @ axis, kind="stable")
     return np.column_stack([order[:-1], order[1:]]).astype(np.int64)
-
-
-def contained_in(
-    lon: NDArray[np.float64], lat: NDArray[np.float64], geoms: NDArray[np.object_]
-) -> NDArray[np.int32]:
-    """For each point, the index of the smallest geometry containing it, or -1."""
-    out = np.full(np.asarray(lon).shape[0], -1, np.int32)
-    if out.size == 0 or len(geoms) == 0:
-        return out
-    polys = np.asarray(geoms, dtype=object)
-    tree = shapely.STRtree(polys)
-    pi, gi = tree.query(shapely.points(lon, lat), predicate="intersects")
-    if pi.size == 0:
-        return out
-    area = shapely.area(polys)[gi]
-    # Smallest containing area first; ties broken by index for determinism.
-    order = np.lexsort((gi, area, pi))
-    pi, gi = pi[order], gi[order]
-    keep = np.r_[True, pi[1:] != pi[:-1]]
-    out[pi[keep]] = gi[keep]
-    return out
 
 
 def _level(name: str, feats: Sequence[MapFeature]) -> Level:
@@ -187,6 +167,40 @@ def _clip(
     return out
 
 
+def _by_level(features: Sequence[MapFeature]) -> dict[str, list[MapFeature]]:
+    """Features per level, in a canonical order (type, id) that no reader order changes."""
+    by_level: dict[str, list[MapFeature]] = {name: [] for name in LEVEL_NAMES}
+    for f in features:
+        if f.level not in by_level:
+            msg = f"feature osm:{f.osm_type}/{f.osm_id} has unknown level {f.level!r}"
+            raise MapError(msg)
+        by_level[f.level].append(f)
+    for name in LEVEL_NAMES:
+        by_level[name].sort(key=lambda f: (OSM_TYPES.index(f.osm_type), f.osm_id))
+    return by_level
+
+
+def _levels_with_graphs(
+    by_level: dict[str, list[MapFeature]], proj: LocalProjection
+) -> dict[str, Level]:
+    """The levels with their Delaunay graphs (G) and containment links (H)."""
+    levels = {name: _level(name, by_level[name]) for name in LEVEL_NAMES}
+    for lv in levels.values():
+        x, y = proj.forward(lv.lon, lv.lat)
+        lv.edges = delaunay_edges(x, y)
+        e = lv.edges
+        lv.edge_length_m = haversine_m(
+            lv.lat[e[:, 0]], lv.lon[e[:, 0]], lv.lat[e[:, 1]], lv.lon[e[:, 1]]
+        )
+    lm, nb, ct = levels["landmark"], levels["neighbourhood"], levels["city"]
+    lm.parents = {
+        "neighbourhood": contained_in(lm.lon, lm.lat, nb.geometry),
+        "city": contained_in(lm.lon, lm.lat, ct.geometry),
+    }
+    nb.parents = {"city": contained_in(nb.lon, nb.lat, ct.geometry)}
+    return levels
+
+
 def build_map(
     features: Sequence[MapFeature],
     *,
@@ -225,15 +239,7 @@ def build_map(
     if radius_km is not None and not (np.isfinite(radius_km) and radius_km > 0):
         msg = f"--radius-km must be a positive number of kilometres, got {radius_km}"
         raise MapError(msg)
-    by_level: dict[str, list[MapFeature]] = {name: [] for name in LEVEL_NAMES}
-    for f in features:
-        if f.level not in by_level:
-            msg = f"feature osm:{f.osm_type}/{f.osm_id} has unknown level {f.level!r}"
-            raise MapError(msg)
-        by_level[f.level].append(f)
-    for name in LEVEL_NAMES:
-        # A canonical order (type, id) so the map does not depend on reader order.
-        by_level[name].sort(key=lambda f: (OSM_TYPES.index(f.osm_type), f.osm_id))
+    by_level = _by_level(features)
     if center is None:
         # The median, not the bbox middle: a few far-off centroids would drag it away.
         lat = np.asarray([f.lat for f in features]) if features else np.zeros(1)
@@ -250,20 +256,8 @@ def build_map(
         where = f" within {radius_km} km of {center}" if radius_km is not None else ""
         msg = f"no landmark, neighbourhood or city{where}: nothing to build a map from"
         raise MapError(msg)
-    levels = {name: _level(name, by_level[name]) for name in LEVEL_NAMES}
-    for lv in levels.values():
-        x, y = proj.forward(lv.lon, lv.lat)
-        lv.edges = delaunay_edges(x, y)
-        e = lv.edges
-        lv.edge_length_m = haversine_m(
-            lv.lat[e[:, 0]], lv.lon[e[:, 0]], lv.lat[e[:, 1]], lv.lon[e[:, 1]]
-        )
-    lm, nb, ct = levels["landmark"], levels["neighbourhood"], levels["city"]
-    lm.parents = {
-        "neighbourhood": contained_in(lm.lon, lm.lat, nb.geometry),
-        "city": contained_in(lm.lon, lm.lat, ct.geometry),
-    }
-    nb.parents = {"city": contained_in(nb.lon, nb.lat, ct.geometry)}
+    levels = _levels_with_graphs(by_level, proj)
+    nb, ct = levels["neighbourhood"], levels["city"]
     rep: dict[str, Any] = dict(report or {})
     rep["closed"] = int((~ct.approximated).sum())
     rep["approximated"] = int(ct.approximated.sum())
@@ -280,6 +274,7 @@ def build_map(
         center=center,
         radius_km=None if radius_km is None else float(radius_km),
         source=dict(source or {}),
+        format_version=FORMAT_VERSION,
         report=rep,
         warnings=warns,
     )

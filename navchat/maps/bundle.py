@@ -1,6 +1,6 @@
 """Save and load a built map as a versioned, checksummed bundle directory.
 
-Layout (format version :data:`navchat.maps.FORMAT_VERSION`)::
+Layout (format version :data:`FORMAT_VERSION`)::
 
     manifest.json             format_version, per-level counts, source, centre,
                               radius, report, warnings, sha256 + size of every
@@ -40,8 +40,18 @@ from shapely.errors import GEOSException
 from navchat.errors import MapError
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap, Level
 
-__all__ = ["MANIFEST", "MMAP_BYTES", "is_bundle", "load_bundle", "save_bundle", "sha256_file"]
+__all__ = [
+    "FORMAT_VERSION",
+    "MANIFEST",
+    "MMAP_BYTES",
+    "is_bundle",
+    "load_bundle",
+    "save_bundle",
+    "sha256_file",
+]
 
+#: Bumped whenever what a bundle stores changes; older caches are rebuilt.
+FORMAT_VERSION = 1
 MANIFEST = "manifest.json"
 _ARRAYS = ("osm_type", "osm_id", "lat", "lon", "approximated", "edges", "edge_length_m")
 MMAP_BYTES = 16 << 20
@@ -59,12 +69,6 @@ def sha256_file(path: str | os.PathLike[str], chunk: int = 1 << 20) -> str:
 def is_bundle(path: str | os.PathLike[str]) -> bool:
     """True when ``path`` is a directory holding a bundle manifest."""
     return (Path(path) / MANIFEST).is_file()
-
-
-def _format_version() -> int:
-    from navchat.maps import FORMAT_VERSION
-
-    return FORMAT_VERSION
 
 
 def _write_levels(d: Path, levels: dict[str, Level]) -> None:
@@ -117,7 +121,7 @@ def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
         }
         manifest = {
             "format": "nav-chat map bundle",
-            "format_version": _format_version(),
+            "format_version": FORMAT_VERSION,
             "counts": {name: len(hmap.levels[name]) for name in LEVEL_NAMES},
             "edges": {name: int(hmap.levels[name].edges.shape[0]) for name in LEVEL_NAMES},
             "parents": {name: sorted(lv.parents) for name, lv in hmap.levels.items()},
@@ -163,7 +167,7 @@ def _read_manifest(d: Path) -> dict[str, Any]:
     except (OSError, ValueError, KeyError, TypeError) as err:
         msg = f"map bundle {d} has an unreadable manifest ({err}); rebuild it (nav-chat map build)"
         raise MapError(msg) from None
-    supported = _format_version()
+    supported = FORMAT_VERSION
     if version > supported:
         msg = (
             f"map bundle {d} has format version {version}, newer than this nav-chat "
@@ -248,13 +252,16 @@ def _load_levels(r: _Reader, manifest: dict[str, Any]) -> dict[str, Level]:
             pstart += n
         if len(names) != n or len(tags) != n:
             raise ValueError(f"text.json has the wrong number of {name} entries")
+        columns: dict[str, Any] = {
+            a: arrays[a][edge if a.startswith("edge") else node] for a in _ARRAYS
+        }
         levels[name] = Level(
             name=name,
             names=names,
             tags=tags,
             geometry=geometry[node],
             parents=parents,
-            **{a: arrays[a][edge if a.startswith("edge") else node] for a in _ARRAYS},
+            **columns,
         )
         start, estart = start + n, estart + e
     if pstart != parents_all.shape[0]:
@@ -296,6 +303,7 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
         center=(float(center[0]), float(center[1])),
         radius_km=None if radius is None else float(radius),
         source={str(k): str(v) for k, v in dict(manifest.get("source", {})).items()},
+        format_version=FORMAT_VERSION,
         report=dict(manifest.get("report", {})),
         warnings=[str(w) for w in manifest.get("warnings", [])],
     )

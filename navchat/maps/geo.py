@@ -8,6 +8,7 @@ which is accurate to well under 1% over the 80 km maps nav-chat uses.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import shapely
@@ -15,7 +16,15 @@ from numpy.typing import NDArray
 
 from navchat.maps.hmap import EARTH_RADIUS_M
 
-__all__ = ["LocalProjection", "disc", "voronoi_cells"]
+__all__ = [
+    "LocalProjection",
+    "contained_in",
+    "disc",
+    "extract_bbox",
+    "feature_points",
+    "voronoi_cells",
+    "voronoi_fill",
+]
 
 
 @dataclass(frozen=True)
@@ -105,3 +114,74 @@ def voronoi_cells(
         cells = np.asarray(shapely.intersection(cells, clip), dtype=object)
     out[:] = cells[inverse]
     return out
+
+
+def contained_in(
+    lon: NDArray[np.float64], lat: NDArray[np.float64], geoms: NDArray[np.object_]
+) -> NDArray[np.int32]:
+    """For each point, the index of the smallest geometry containing it, or -1."""
+    out = np.full(np.asarray(lon).shape[0], -1, np.int32)
+    if out.size == 0 or len(geoms) == 0:
+        return out
+    polys = np.asarray(geoms, dtype=object)
+    tree = shapely.STRtree(polys)
+    pi, gi = tree.query(shapely.points(lon, lat), predicate="intersects")
+    if pi.size == 0:
+        return out
+    area = shapely.area(polys)[gi]
+    # Smallest containing area first; ties broken by index for determinism.
+    order = np.lexsort((gi, area, pi))
+    pi, gi = pi[order], gi[order]
+    keep = np.r_[True, pi[1:] != pi[:-1]]
+    out[pi[keep]] = gi[keep]
+    return out
+
+
+def feature_points(geoms: NDArray[np.object_]) -> NDArray[np.object_]:
+    """The point of each way/area: centroid, or on the geometry when it falls outside."""
+    cent = shapely.centroid(geoms)
+    out = cent.copy()
+    poly = shapely.get_type_id(geoms) >= 3
+    line = np.isin(shapely.get_type_id(geoms), (1, 2))
+    if poly.any():
+        inside = shapely.contains_xy(
+            geoms[poly], shapely.get_x(cent[poly]), shapely.get_y(cent[poly])
+        )
+        idx = np.flatnonzero(poly)[~inside]
+        out[idx] = shapely.point_on_surface(geoms[idx])
+    if line.any():
+        idx = np.flatnonzero(line)
+        out[idx] = shapely.line_interpolate_point(geoms[idx], 0.5, normalized=True)
+    return np.asarray(out, dtype=object)
+
+
+def voronoi_fill(
+    lon: NDArray[np.float64],
+    lat: NDArray[np.float64],
+    approx: NDArray[np.bool_],
+    closed: list[Any],
+    bbox: tuple[float, float, float, float],
+) -> NDArray[np.object_]:
+    """Areas for the points flagged ``approx``: their Voronoi cells within ``bbox``, less the
+    ``closed`` areas already known (a cell left empty by them stays whole)."""
+    proj = LocalProjection(float(lat.mean()), float(lon.mean()))
+    x, y = proj.forward(lon, lat)
+    box = proj.to_metric(np.asarray([shapely.box(*bbox)], dtype=object))[0]
+    cells = proj.to_lonlat(voronoi_cells(x, y, box))
+    taken = shapely.union_all(closed) if closed else None
+    for i in np.flatnonzero(approx):
+        if taken is not None:
+            rest = shapely.difference(cells[i], taken)
+            cells[i] = rest if not rest.is_empty else cells[i]
+    return cells
+
+
+def extract_bbox(
+    geoms: NDArray[np.object_], header: tuple[float, float, float, float] | None
+) -> tuple[float, float, float, float]:
+    """``(minlon, minlat, maxlon, maxlat)`` over the geometries and the file header's box."""
+    bounds = [shapely.total_bounds(geoms)]
+    if header is not None:
+        bounds.append(np.asarray(header, dtype=float))
+    b = np.vstack([x for x in bounds if np.all(np.isfinite(x))] or [np.zeros(4)])
+    return (float(b[:, 0].min()), float(b[:, 1].min()), float(b[:, 2].max()), float(b[:, 3].max()))

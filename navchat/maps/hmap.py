@@ -20,6 +20,8 @@ import numpy as np
 import shapely
 from numpy.typing import NDArray
 
+from navchat.maps.derived import DerivedState
+
 __all__ = [
     "EARTH_RADIUS_M",
     "LEVEL_NAMES",
@@ -148,6 +150,8 @@ class Level:
     parents : dict of str to ndarray of int32
         For each higher level, the index of the location containing this one
         there, or -1 (H).
+    derived : DerivedState
+        What other parts build from this level once (graphs, edge boxes).
     """
 
     name: str
@@ -162,6 +166,7 @@ class Level:
     edges: NDArray[np.int32]
     edge_length_m: NDArray[np.float64]
     parents: dict[str, NDArray[np.int32]] = field(default_factory=dict)
+    derived: DerivedState = field(default_factory=DerivedState, repr=False, compare=False)
 
     def __len__(self) -> int:
         return int(self.lat.shape[0])
@@ -257,18 +262,24 @@ class HierarchicalMap:
         The clipping radius, or None when the whole source was kept.
     source : dict
         ``{"path": str, "sha256": str}`` of the OSM file it was built from.
+    format_version : int
+        The bundle format it is (or would be) stored as.
     report : dict
         Build facts, e.g. ``{"closed": C, "approximated": A}`` for cities.
     warnings : list of str
         Things a user should know about the build (empty city level, ...).
+    derived : DerivedState
+        What other parts build from this map once (name indexes, the resolver).
     """
 
     levels: dict[str, Level]
     center: tuple[float, float]
     radius_km: float | None
     source: dict[str, str]
+    format_version: int
     report: dict[str, Any] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
+    derived: DerivedState = field(default_factory=DerivedState, repr=False, compare=False)
 
     def level(self, name: str) -> Level:
         """Return the level called ``name``."""
@@ -300,9 +311,7 @@ class HierarchicalMap:
         return np.flatnonzero(np.isin(parent, np.asarray(indices, dtype=np.int64)))
 
     def info(self) -> dict[str, Any]:
-        """The ``map info --json`` record of DESIGN.md section 3."""
-        from navchat.maps import FORMAT_VERSION
-
+        """The ``map info --json`` record (docs/contract.md, section 6)."""
         levels: dict[str, dict[str, int]] = {}
         for name, lv in self.levels.items():
             levels[name] = {"count": len(lv), "edges": int(lv.edges.shape[0])}
@@ -313,7 +322,7 @@ class HierarchicalMap:
             "bbox": list(self.bbox),
             "center": list(self.center),
             "radius_km": self.radius_km,
-            "format_version": FORMAT_VERSION,
+            "format_version": self.format_version,
             "source": dict(self.source),
             "warnings": list(self.warnings),
         }

@@ -30,10 +30,9 @@ from typing import Any
 import numpy as np
 import osmium
 import shapely
-from numpy.typing import NDArray
 
 from navchat.errors import MapError
-from navchat.maps.geo import LocalProjection, voronoi_cells
+from navchat.maps.geo import extract_bbox, feature_points, voronoi_fill
 from navchat.maps.hmap import MapFeature
 
 __all__ = ["OSM_SUFFIXES", "OsmData", "check_osm_path", "read_features", "read_osm"]
@@ -278,24 +277,6 @@ def _read(p: Path, progress: bool) -> OsmData:
     )
 
 
-def _place(geoms: NDArray[np.object_]) -> NDArray[np.object_]:
-    """The point of each way/area: centroid, or on the geometry when it falls outside."""
-    cent = shapely.centroid(geoms)
-    out = cent.copy()
-    poly = shapely.get_type_id(geoms) >= 3
-    line = np.isin(shapely.get_type_id(geoms), (1, 2))
-    if poly.any():
-        inside = shapely.contains_xy(
-            geoms[poly], shapely.get_x(cent[poly]), shapely.get_y(cent[poly])
-        )
-        idx = np.flatnonzero(poly)[~inside]
-        out[idx] = shapely.point_on_surface(geoms[idx])
-    if line.any():
-        idx = np.flatnonzero(line)
-        out[idx] = shapely.line_interpolate_point(geoms[idx], 0.5, normalized=True)
-    return np.asarray(out, dtype=object)
-
-
 def _finish(
     p: Path,
     features: list[MapFeature],
@@ -332,7 +313,7 @@ def _finish(
         bad = ~shapely.is_valid(geoms)
         if bad.any():
             geoms[bad] = shapely.make_valid(geoms[bad])
-        points = _place(geoms)
+        points = feature_points(geoms)
         xs, ys = shapely.get_x(points), shapely.get_y(points)
         for q, g, x, y in zip(pending, geoms, xs, ys, strict=True):
             if not (np.isfinite(x) and np.isfinite(y)):
@@ -341,21 +322,19 @@ def _finish(
             features.append(
                 MapFeature(q.level, q.osm_type, q.osm_id, q.name, q.tags, g, float(y), float(x))
             )
-    bbox = _extract_bbox(features, header_box)
+    box = header_box if header_box is not None and header_box.valid() else None
+    corners = None if box is None else (box.bottom_left, box.top_right)
+    bbox = extract_bbox(
+        np.asarray([f.geometry for f in features], dtype=object),
+        None
+        if corners is None
+        else (corners[0].lon, corners[0].lat, corners[1].lon, corners[1].lat),
+    )
     features.extend(_cities(cities, way_means, bbox, stats, warnings))
     if not features:
         msg = f"OSM file {p.name} has no named place, neighbourhood or city to build a map from"
         raise MapError(msg)
     return OsmData(features, bbox, stats, warnings)
-
-
-def _extract_bbox(features: list[MapFeature], header_box: Any) -> tuple[float, float, float, float]:
-    bounds = [shapely.total_bounds(np.asarray([f.geometry for f in features], dtype=object))]
-    if header_box is not None and header_box.valid():
-        bl, tr = header_box.bottom_left, header_box.top_right
-        bounds.append(np.asarray([bl.lon, bl.lat, tr.lon, tr.lat]))
-    b = np.vstack([x for x in bounds if np.all(np.isfinite(x))] or [np.zeros(4)])
-    return (float(b[:, 0].min()), float(b[:, 1].min()), float(b[:, 2].max()), float(b[:, 3].max()))
 
 
 def _cities(
@@ -373,7 +352,7 @@ def _cities(
             g = rel.geometry if rel.geometry.is_valid else shapely.make_valid(rel.geometry)
             rel.geometry = g
             if centre is None:
-                pt = _place(np.asarray([g], dtype=object))[0]
+                pt = feature_points(np.asarray([g], dtype=object))[0]
                 centre = (pt.x, pt.y)
             seeds.append((rel, centre[0], centre[1], False))
             continue
@@ -391,22 +370,17 @@ def _cities(
         )
     if not seeds:
         return []
-    lon = np.asarray([s[1] for s in seeds])
-    lat = np.asarray([s[2] for s in seeds])
     approx = np.asarray([s[3] for s in seeds])
     if approx.any():
-        proj = LocalProjection(float(lat.mean()), float(lon.mean()))
-        x, y = proj.forward(lon, lat)
-        box = proj.to_metric(np.asarray([shapely.box(*bbox)], dtype=object))[0]
-        cells = proj.to_lonlat(voronoi_cells(x, y, box))
-        closed = [s[0].geometry for s in seeds if not s[3]]
-        taken = shapely.union_all(closed) if closed else None
+        cells = voronoi_fill(
+            np.asarray([s[1] for s in seeds]),
+            np.asarray([s[2] for s in seeds]),
+            approx,
+            [s[0].geometry for s in seeds if not s[3]],
+            bbox,
+        )
         for i in np.flatnonzero(approx):
-            cell = cells[i]
-            if taken is not None:
-                rest = shapely.difference(cell, taken)
-                cell = rest if not rest.is_empty else cell
-            seeds[i][0].geometry = cell
+            seeds[i][0].geometry = cells[i]
     out = []
     for rel, x0, y0, is_approx in seeds:
         stats["approximated" if is_approx else "closed"] += 1

@@ -152,7 +152,7 @@ def _load_cached(d: Path) -> HierarchicalMap | None:
 
 
 def _options_key(sha: str, center: tuple[float, float] | None, radius_km: float | None) -> str:
-    from navchat.maps import FORMAT_VERSION
+    from navchat.maps.bundle import FORMAT_VERSION
 
     opts = json.dumps([sha, center, radius_km, FORMAT_VERSION, BUILD_VERSION])
     return hashlib.sha256(opts.encode()).hexdigest()[:16]
@@ -189,9 +189,11 @@ def _save_quietly(hmap: HierarchicalMap, d: Path) -> None:
 def _twin(name: str, progress: bool) -> HierarchicalMap:
     radius = TWIN_MAPS[name]
     try:
-        twin: Any = importlib.import_module("navchat.maps.twin")
+        twin: Any = importlib.import_module("navchat.maps.twin.generate")
     except ImportError:
-        msg = f"the {name} twin map cannot be generated: navchat.maps.twin is not installed"
+        msg = (
+            f"the {name} twin map cannot be generated: navchat.maps.twin.generate is not installed"
+        )
         raise MapError(msg) from None
     version = getattr(twin, "TWIN_VERSION", 1)
     d = cache_dir() / "twins" / f"{name}-v{version}"

@@ -14,6 +14,7 @@ import unicodedata
 from functools import cache
 
 from navchat.errors import BadInputError
+from navchat.nl.vocabulary import phrases
 
 __all__ = ["MAX_CHARS", "check_english", "check_utterance"]
 
@@ -57,125 +58,25 @@ def check_utterance(text: object) -> str:
     return text
 
 
+#: Everyday words of commands that the phrasing vocabulary may not hold.
+_COMMON_WORDS = frozenset(
+    """
+    a an the to of in on at and or but not no never always go get me my you your i we us is
+    are be been was it its this that there here from for with by via through into onto over
+    under near far then first last after before until till while when if once every each
+    all any some please thanks thank ok okay also just only now later soon again do does
+    did don't dont can could would should must will shall let's lets want need like make
+    sure keep stay avoid visit reach head take bring find way trip route path
+    """.split()  # noqa: SIM905 (a word list reads better as prose)
+)
+
+
 @cache
 def _english_words() -> frozenset[str]:
-    from navchat.nl.datagen import phrases
-
     data = phrases()
     text = json.dumps(data["macros"]) + json.dumps(data["patterns"]) + json.dumps(data)
     words = set(re.findall(r"[a-z']+", text.lower()))
-    words |= set(
-        [
-            "a",
-            "an",
-            "the",
-            "to",
-            "of",
-            "in",
-            "on",
-            "at",
-            "and",
-            "or",
-            "but",
-            "not",
-            "no",
-            "never",
-            "always",
-            "go",
-            "get",
-            "me",
-            "my",
-            "you",
-            "your",
-            "i",
-            "we",
-            "us",
-            "is",
-            "are",
-            "be",
-            "been",
-            "was",
-            "it",
-            "its",
-            "this",
-            "that",
-            "there",
-            "here",
-            "from",
-            "for",
-            "with",
-            "by",
-            "via",
-            "through",
-            "into",
-            "onto",
-            "over",
-            "under",
-            "near",
-            "far",
-            "then",
-            "first",
-            "last",
-            "after",
-            "before",
-            "until",
-            "till",
-            "while",
-            "when",
-            "if",
-            "once",
-            "every",
-            "each",
-            "all",
-            "any",
-            "some",
-            "please",
-            "thanks",
-            "thank",
-            "ok",
-            "okay",
-            "also",
-            "just",
-            "only",
-            "now",
-            "later",
-            "soon",
-            "again",
-            "do",
-            "does",
-            "did",
-            "don't",
-            "dont",
-            "can",
-            "could",
-            "would",
-            "should",
-            "must",
-            "will",
-            "shall",
-            "let's",
-            "lets",
-            "want",
-            "need",
-            "like",
-            "make",
-            "sure",
-            "keep",
-            "stay",
-            "avoid",
-            "visit",
-            "reach",
-            "head",
-            "take",
-            "bring",
-            "find",
-            "way",
-            "way",
-            "trip",
-            "route",
-            "path",
-        ]
-    )
+    words |= _COMMON_WORDS
     return frozenset(words)
 
 

@@ -20,7 +20,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from navchat.errors import BadFormulaError
-from navchat.nl.ltl import (
+from navchat.ltl.formula import (
     Always,
     And,
     Const,
@@ -232,7 +232,7 @@ def assign_letters(f: Formula) -> dict[str, str]:
 
     Examples
     --------
-    >>> from navchat.nl.ltl import parse, to_str
+    >>> from navchat.ltl.formula import parse, to_str
     >>> m = assign_letters(parse("F(p1) & G(!p2)"))
     >>> m == {"p1": "a", "p2": "b"}
     True

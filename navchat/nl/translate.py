@@ -23,6 +23,7 @@ import torch
 from safetensors.torch import load_file
 
 from navchat.errors import BadInputError, InternalError
+from navchat.ltl.formula import parse, substitute, to_str
 from navchat.nl.decode import IncrementalDecoder
 from navchat.nl.features import (
     MAX_PIECES,
@@ -33,7 +34,6 @@ from navchat.nl.features import (
 )
 from navchat.nl.inputs import MAX_CHARS, check_english, check_utterance
 from navchat.nl.lifting import EOS, VOCAB, Grammar, from_tokens, relabel
-from navchat.nl.ltl import parse, substitute, to_str
 from navchat.nl.model import ModelConfig, NLModel, import_minilm_code, load_minilm
 from navchat.nl.spans import tidy_spans
 
@@ -75,7 +75,7 @@ class Translation:
     spans: tuple[tuple[str, int, int], ...] = field(default=())
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``translate`` record of DESIGN.md section 4."""
+        """The ``translate`` record (docs/contract.md, section 4)."""
         return {
             "status": "ok",
             "utterance": self.utterance,

@@ -2,8 +2,10 @@
 
 * :func:`plan_ltl` -- a formula with bound places to a checked :class:`Plan`
   (``exact`` product A*, or the paper's ``na-ns``, ``na-s``, ``a-s``, ``a-ns``);
-* :func:`to_dfa`, :func:`equivalent` -- LTLf automata (ltlf2dfa + MONA);
-* :func:`check_route` -- the independent plan checker of DESIGN.md section 4.
+* :class:`PlanOptions` -- start, planner, accept radius, thinning, time cap;
+* :func:`check_route` -- the independent plan checker (docs/contract.md).
+
+Automata (:func:`navchat.ltl.to_dfa`) are the LTL kernel's.
 
 Names are imported lazily so that importing one submodule stays light.
 """
@@ -12,22 +14,21 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-__all__ = ["PLANNERS", "Plan", "Waypoint", "check_route", "equivalent", "plan_ltl", "to_dfa"]
+__all__ = ["PLANNERS", "Plan", "PlanOptions", "Waypoint", "check_route", "plan_ltl"]
 
 _WHERE = {
-    "PLANNERS": "navchat.planner.core",
+    "PLANNERS": "navchat.planner.options",
+    "PlanOptions": "navchat.planner.options",
     "plan_ltl": "navchat.planner.core",
     "Plan": "navchat.planner.record",
     "Waypoint": "navchat.planner.record",
     "check_route": "navchat.planner.check",
-    "equivalent": "navchat.planner.dfa",
-    "to_dfa": "navchat.planner.dfa",
 }
 
 if TYPE_CHECKING:
     from navchat.planner.check import check_route
-    from navchat.planner.core import PLANNERS, plan_ltl
-    from navchat.planner.dfa import equivalent, to_dfa
+    from navchat.planner.core import plan_ltl
+    from navchat.planner.options import PLANNERS, PlanOptions
     from navchat.planner.record import Plan, Waypoint
 
 

@@ -1,7 +1,7 @@
 """Binding propositions to map features by name or OSM reference (``--bind a=NAME``).
 
 A name matches when it is equal after normalisation
-(:func:`navchat.maps.names.normalize_name`, the key grounding matches by too).
+(:func:`navchat.maps.normalize.normalize_name`, the key grounding matches by too).
 The highest level with a match wins (city, then neighbourhood, then
 landmark), and every feature of that level with the name is bound, so "a" is
 true in any of them.
@@ -11,34 +11,32 @@ from __future__ import annotations
 
 import difflib
 import re
-import weakref
 from collections.abc import Mapping, Sequence
 
 import numpy as np
 
 from navchat.errors import UnknownPlaceError
 from navchat.maps.hmap import LEVEL_NAMES, OSM_TYPES, Feature, HierarchicalMap
-from navchat.maps.names import normalize_name
+from navchat.maps.normalize import normalize_name
 
 __all__ = ["resolve", "resolve_bindings"]
 
 _REF = re.compile(r"^osm:(node|way|relation)/(-?\d+)$")
-_INDEX: weakref.WeakKeyDictionary[HierarchicalMap, dict[int, dict[str, list[int]]]] = (
-    weakref.WeakKeyDictionary()
-)
 
 
 def _index(hmap: HierarchicalMap, rank: int) -> dict[str, list[int]]:
-    """Normalised name → indices at one level (built on first use, per level)."""
-    per_map = _INDEX.setdefault(hmap, {})
-    if rank not in per_map:
-        index: dict[str, list[int]] = {}
-        for i, name in enumerate(hmap.levels[LEVEL_NAMES[rank]].names):
-            if name:
-                key = " ".join(name.casefold().split())
-                index.setdefault(key[4:] if key.startswith("the ") else key, []).append(i)
-        per_map[rank] = index
-    return per_map[rank]
+    """Normalised name → indices at one level (built on first use, kept on the level)."""
+    level = hmap.levels[LEVEL_NAMES[rank]]
+    return level.derived.get("planner.names", lambda: _name_index(level.names))
+
+
+def _name_index(names: list[str]) -> dict[str, list[int]]:
+    index: dict[str, list[int]] = {}
+    for i, name in enumerate(names):
+        if name:
+            key = " ".join(name.casefold().split())
+            index.setdefault(key[4:] if key.startswith("the ") else key, []).append(i)
+    return index
 
 
 def _display(hmap: HierarchicalMap, hit: tuple[int, int]) -> str:

@@ -1,4 +1,4 @@
-"""Plan checking, as DESIGN.md section 4 defines a correct plan.
+"""Plan checking, as docs/contract.md (section 4) defines a correct plan.
 
 The robot flies straight segments (straight in lon/lat) from the start through
 every waypoint. A proposition is true wherever the robot is inside one of its
@@ -23,8 +23,8 @@ import numpy as np
 import shapely
 from numpy.typing import NDArray
 
+from navchat.ltl.formula import Formula, evaluate
 from navchat.maps.hmap import haversine_m
-from navchat.nl.ltl import Formula, evaluate
 
 __all__ = ["Area", "CheckResult", "check_route"]
 

@@ -7,205 +7,30 @@ the route independently (:mod:`navchat.planner.check`) and write the record.
 
 from __future__ import annotations
 
-import re
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from navchat.errors import BadInputError, InternalError, UnreachableError
+from navchat.ltl.formula import Formula, to_str
 from navchat.maps.hmap import Feature, HierarchicalMap, haversine_m
-from navchat.nl.ltl import Formula, parse, propositions, to_str
-from navchat.planner.bind import resolve, resolve_bindings
 from navchat.planner.check import Area, CheckResult, check_route
-from navchat.planner.dfa import DFA, to_dfa
 from navchat.planner.explain import (
     describe_bindings,
     describe_formula,
     describe_route,
     describe_used,
 )
-from navchat.planner.labels import (
-    EdgeLetters,
-    Region,
-    edge_letters,
-    point_mask,
-    region_of,
-    segment_sequences,
-)
+from navchat.planner.options import PLANNERS, PlanOptions
 from navchat.planner.record import Plan, Waypoint
 from navchat.planner.search import product_search
+from navchat.planner.task import Task, parse_start, prepare
 from navchat.planner.thin import thin_route
 
-__all__ = ["PLANNERS", "Task", "parse_start", "plan_ltl"]
-
-PLANNERS: tuple[str, ...] = ("exact", "na-ns", "na-s", "a-s", "a-ns")
-_START_CANDIDATES = 16
-_MAP_MARGIN_DEG = 0.02  # about 2 km beyond the outermost location
-
-
-@dataclass(frozen=True, eq=False)
-class Task:
-    """Everything a planner needs, prepared once.
-
-    Attributes
-    ----------
-    hmap : HierarchicalMap
-    formula : Formula
-    dfa : DFA
-    bound : dict of str to list of Feature
-        In the order of ``dfa.props``.
-    regions : list of list of Region
-        ``regions[i]`` for ``dfa.props[i]``.
-    letters : EdgeLetters
-        Landmark labels and edge sequences.
-    live : ndarray of bool
-        DFA states that can still accept on letters this map produces.
-    start : (lat, lon)
-    start_letter : int
-    q_start : int
-        DFA state after reading the start's letter.
-    cand_node, cand_q, cand_cost : ndarray
-        Landmarks reachable from the start by a straight segment, the DFA
-        state on arrival and the segment's length.
-    """
-
-    hmap: HierarchicalMap
-    formula: Formula
-    dfa: DFA
-    bound: dict[str, list[Feature]]
-    regions: list[list[Region]]
-    letters: EdgeLetters
-    live: np.ndarray
-    start: tuple[float, float]
-    start_letter: int
-    q_start: int
-    cand_node: np.ndarray
-    cand_q: np.ndarray
-    cand_cost: np.ndarray
-    accept_m: float
-    map_letters: frozenset[int] = frozenset()
-    expressions: dict[str, str] | None = None
-
-
-_LATLON = re.compile(r"^\s*(-?\d+(?:\.\d*)?)\s*,\s*(-?\d+(?:\.\d*)?)\s*$")
-
-
-def parse_start(
-    hmap: HierarchicalMap, start: str | tuple[float, float] | None
-) -> tuple[float, float]:
-    """A start point from ``LAT,LON``, a place name, a pair, or the map's centre.
-
-    Raises
-    ------
-    BadInputError
-        When the point is malformed or outside the map.
-    UnknownPlaceError
-        When a name matches nothing.
-    """
-    if start is None:
-        lat, lon = hmap.center
-    elif isinstance(start, str):
-        m = _LATLON.match(start)
-        if m is not None:
-            lat, lon = float(m.group(1)), float(m.group(2))
-        else:
-            feat = resolve(hmap, start)[0]
-            lat, lon = feat.lat, feat.lon
-    else:
-        lat, lon = float(start[0]), float(start[1])
-    if not (-90 <= lat <= 90 and -180 <= lon <= 180):
-        msg = f"start {lat},{lon} is not a latitude,longitude pair"
-        raise BadInputError(msg)
-    x0, y0, x1, y1 = hmap.bbox
-    d = _MAP_MARGIN_DEG
-    if len(hmap.landmarks) == 0 or not (x0 - d <= lon <= x1 + d and y0 - d <= lat <= y1 + d):
-        msg = (
-            f"start {lat:.5f},{lon:.5f} is outside the map "
-            f"(lat {y0:.3f}..{y1:.3f}, lon {x0:.3f}..{x1:.3f}); choose a start on the map"
-        )
-        raise BadInputError(msg)
-    return (lat, lon)
-
-
-def prepare(
-    hmap: HierarchicalMap,
-    formula: str | Formula,
-    bindings: Mapping[str, str | Feature | Sequence[Feature]],
-    start: str | tuple[float, float] | None = None,
-    accept_m: float = 50.0,
-) -> Task:
-    """Parse, bind, translate and label: the shared front of every planner.
-
-    Raises
-    ------
-    BadFormulaError, BadInputError, UnknownPlaceError, UnsatisfiableError, UnreachableError
-    """
-    f = parse(formula) if isinstance(formula, str) else formula
-    props = propositions(f)
-    missing = [p for p in props if p not in bindings]
-    if missing:
-        flags = " ".join(f"--bind {p}=NAME" for p in missing)
-        msg = (
-            f"proposition(s) {', '.join(missing)} of {to_str(f)!r} are not bound to places; "
-            f"add {flags}"
-        )
-        raise BadInputError(msg)
-    if accept_m <= 0:
-        msg = f"the accept radius must be positive, not {accept_m}"
-        raise BadInputError(msg)
-    dfa = to_dfa(f, check_satisfiable=True)
-    bound_all = resolve_bindings(hmap, {p: bindings[p] for p in props})
-    bound = {p: bound_all[p] for p in dfa.props}
-    regions = [
-        [region_of(hmap.levels[ft.level], ft.index, accept_m) for ft in bound[p]] for p in dfa.props
-    ]
-    lat, lon = parse_start(hmap, start)
-    letters = edge_letters(hmap.landmarks, regions)
-    start_letter = int(point_mask(regions, np.array([lat]), np.array([lon]))[0])
-    q_start = dfa.step(dfa.initial, start_letter)
-
-    lm = hmap.landmarks
-    cand, dist = lm.nearest(lat, lon, k=_START_CANDIDATES)
-    seqs = segment_sequences(
-        regions, np.full(len(cand), lat), np.full(len(cand), lon), lm.lat[cand], lm.lon[cand]
-    )
-    cand_q = []
-    seen = set(letters.letters) | {start_letter}
-    for k, seq in enumerate(seqs):
-        seq = [start_letter, *seq[1:-1], int(letters.node[cand[k]])]
-        seen.update(seq)
-        q = q_start
-        prev = start_letter
-        for m in seq[1:]:
-            if m != prev:
-                q = dfa.step(q, m)
-            prev = m
-        cand_q.append(q)
-    live_set = dfa.live_states(seen)
-    live = np.zeros(dfa.n_states, bool)
-    live[list(live_set)] = True
-    if q_start not in live_set:
-        inside = [p for i, p in enumerate(dfa.props) if start_letter >> i & 1]
-        if inside and dfa.initial in live_set:
-            where = ", ".join(f"{p} ({bound[p][0].name})" for p in inside)
-            msg = (
-                f"the start lies inside {where}, which {to_str(f)!r} forbids: no route from here "
-                "satisfies the task; start elsewhere or change the task"
-            )
-        else:
-            msg = f"no route on this map can satisfy {to_str(f)!r} with these places"
-        raise UnreachableError(msg)
-    qs = np.asarray(cand_q, np.int64)
-    ok = live[qs]
-    return Task(
-        hmap=hmap, formula=f, dfa=dfa, bound=bound, regions=regions, letters=letters, live=live,
-        start=(lat, lon), start_letter=start_letter, q_start=q_start, cand_node=cand[ok],
-        cand_q=qs[ok], cand_cost=np.asarray(dist, float)[ok], accept_m=float(accept_m),
-        map_letters=frozenset(seen),
-        expressions={p: v for p, v in bindings.items() if isinstance(v, str)},
-    )  # fmt: skip
+__all__ = ["PLANNERS", "PlanOptions", "Task", "parse_start", "plan_ltl"]
 
 
 @dataclass(frozen=True)
@@ -259,12 +84,8 @@ def plan_ltl(
     hmap: HierarchicalMap,
     formula: str | Formula,
     bindings: Mapping[str, str | Feature | Sequence[Feature]],
-    *,
-    start: str | tuple[float, float] | None = None,
-    planner: str = "exact",
-    accept_m: float = 50.0,
-    time_cap_s: float | None = None,
-    thin: bool = True,
+    options: PlanOptions | None = None,
+    **overrides: Any,
 ) -> Plan:
     """Plan a route satisfying ``formula`` with its propositions bound to places.
 
@@ -275,18 +96,15 @@ def plan_ltl(
         Lifted LTLf (``F(b & F(a)) & G(!c)``).
     bindings : mapping
         Proposition → place name, ``osm:TYPE/ID``, or features.
-    start : str or (lat, lon), optional
-        ``LAT,LON`` text, a place name, or a pair; the map's centre by default.
-    planner : str
-        One of :data:`PLANNERS`.
-    accept_m : float
-        Radius around point features within which their proposition holds.
-    time_cap_s : float, optional
-        Give up (``UnreachableError``) when a paper configuration runs longer.
-    thin : bool
-        Replace runs of waypoints by straight segments that keep the same
-        trace (:mod:`navchat.planner.thin`); ``stats["path_nodes"]`` and
+    options : PlanOptions, optional
+        Start, planner, accept radius, thinning and time cap (defaults when
+        None); ``start`` is ``LAT,LON`` text, a place name, or a pair, the
+        map's centre by default. With ``thin`` (default) runs of waypoints are
+        replaced by straight segments that keep the same trace
+        (:mod:`navchat.planner.thin`); ``stats["path_nodes"]`` and
         ``stats["graph_length_m"]`` keep the graph path's size and length.
+    **overrides
+        Any field of :class:`PlanOptions` by keyword (``planner="a-s"``).
 
     Raises
     ------
@@ -298,15 +116,13 @@ def plan_ltl(
         The route failed the check (a bug).
     """
     t0 = time.perf_counter()
-    if planner not in PLANNERS:
-        msg = f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}"
-        raise BadInputError(msg)
-    task = prepare(hmap, formula, bindings, start, accept_m)
+    opts = PlanOptions.of(options, **overrides)
+    task = prepare(hmap, formula, bindings, opts.start, opts.accept_m)
     if task.q_start in task.dfa.accepting:
         route = Route([], {"states": 1, "expanded": 0, "bellman_backups": 0})
     else:
-        route = run_planner(task, planner, time_cap_s)
-    return finish(task, route, planner, t0, thin=thin)
+        route = run_planner(task, opts.planner, opts.time_cap_s)
+    return finish(task, route, opts.planner, t0, thin=opts.thin)
 
 
 def _check(task: Task, nodes: Sequence[int]) -> CheckResult:
@@ -365,22 +181,7 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
         for p, fs in task.bound.items()
     }
     lifted = to_str(task.formula)
-    km = verdict.length_m / 1000
-    route_text = (
-        describe_route(task.hmap, task.start, nodes, task.bound)
-        + describe_used(task.bound, task.regions, task.dfa.props, _route_points(task, nodes))
-        if nodes
-        else ("The start already satisfies the task; no flight is needed")
-    )
-    trace = " → ".join("{" + ",".join(sorted(s)) + "}" for s in verdict.trace)
-    explanation = (
-        f"Read {lifted} as: {describe_formula(task.formula)}. {_pruning(task)}"
-        f"Places: {describe_bindings(task.bound) or 'none'}. "
-        f"{route_text}; {km:.1f} km over {len(waypoints)} waypoints{_thinned(graph_nodes, nodes)}, "
-        f"planned by {planner}. "
-        f"Checked along the flight: the propositions hold in the order {trace}, "
-        f"which satisfies {lifted}."
-    )
+    explanation = _explanation(task, planner, graph_nodes, nodes, verdict, len(waypoints))
     elapsed = time.perf_counter() - t0
     stats: dict[str, float] = {
         **route.stats,
@@ -406,6 +207,34 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
         },
         explanation=explanation,
         trace=tuple(tuple(sorted(s)) for s in verdict.trace),
+    )
+
+
+def _explanation(
+    task: Task,
+    planner: str,
+    graph_nodes: Sequence[int],
+    nodes: Sequence[int],
+    verdict: CheckResult,
+    n_waypoints: int,
+) -> str:
+    """The plan's explanation: the reading, the places, the route and the check."""
+    lifted = to_str(task.formula)
+    km = verdict.length_m / 1000
+    route_text = (
+        describe_route(task.hmap, task.start, nodes, task.bound)
+        + describe_used(task.bound, task.regions, task.dfa.props, _route_points(task, nodes))
+        if nodes
+        else ("The start already satisfies the task; no flight is needed")
+    )
+    trace = " → ".join("{" + ",".join(sorted(s)) + "}" for s in verdict.trace)
+    return (
+        f"Read {lifted} as: {describe_formula(task.formula)}. {_pruning(task)}"
+        f"Places: {describe_bindings(task.bound) or 'none'}. "
+        f"{route_text}; {km:.1f} km over {n_waypoints} waypoints{_thinned(graph_nodes, nodes)}, "
+        f"planned by {planner}. "
+        f"Checked along the flight: the propositions hold in the order {trace}, "
+        f"which satisfies {lifted}."
     )
 
 

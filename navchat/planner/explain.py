@@ -6,9 +6,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from navchat.maps.build import contained_in
-from navchat.maps.hmap import Feature, HierarchicalMap, haversine_m
-from navchat.nl.ltl import (
+from navchat.ltl.formula import (
     Always,
     And,
     Const,
@@ -21,6 +19,8 @@ from navchat.nl.ltl import (
     Until,
     to_str,
 )
+from navchat.maps.geo import contained_in
+from navchat.maps.hmap import Feature, HierarchicalMap, haversine_m
 from navchat.planner.labels import Region
 
 __all__ = ["describe_bindings", "describe_formula", "describe_route", "describe_used"]
@@ -29,11 +29,11 @@ _NAMES_SHOWN = 4
 
 
 def describe_formula(f: Formula) -> str:
-    """Read a formula in English, following DESIGN.md section 1a.
+    """Read a formula in English, following docs/contract.md, section 3.
 
     Examples
     --------
-    >>> from navchat.nl.ltl import parse
+    >>> from navchat.ltl.formula import parse
     >>> describe_formula(parse("F(b & F(a)) & G(!c)"))
     'go through b, then reach a, and always avoid c'
     """

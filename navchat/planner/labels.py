@@ -17,7 +17,6 @@ plan checker uses.
 from __future__ import annotations
 
 import itertools
-import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -256,20 +255,25 @@ class EdgeLetters:
     letters: frozenset[int]
 
 
-_CROSS_CACHE: weakref.WeakKeyDictionary[Level, dict[tuple[str, int, float], NDArray[np.int64]]] = (
-    weakref.WeakKeyDictionary()
-)
-_BOXES: weakref.WeakKeyDictionary[Level, NDArray[np.float64]] = weakref.WeakKeyDictionary()
+_Crossings = dict[tuple[str, int, float], NDArray[np.int64]]
+
+
+def _crossings_cache(level: Level) -> _Crossings:
+    """Region key → edges meeting its boundary, kept on the level."""
+    cache: _Crossings = level.derived.get("planner.crossings", dict)
+    return cache
 
 
 def _edge_boxes(level: Level) -> NDArray[np.float64]:
     """``(minlon, minlat, maxlon, maxlat)`` of every edge, as an (E, 4) array."""
-    if level not in _BOXES:
+
+    def build() -> NDArray[np.float64]:
         e = level.edges
         lon = np.stack([level.lon[e[:, 0]], level.lon[e[:, 1]]])
         lat = np.stack([level.lat[e[:, 0]], level.lat[e[:, 1]]])
-        _BOXES[level] = np.stack([lon.min(0), lat.min(0), lon.max(0), lat.max(0)], axis=1)
-    return _BOXES[level]
+        return np.stack([lon.min(0), lat.min(0), lon.max(0), lat.max(0)], axis=1)
+
+    return level.derived.get("planner.edge_boxes", build)
 
 
 def _crossing_edges(level: Level, reg: Region) -> NDArray[np.int64]:
@@ -280,7 +284,7 @@ def _crossing_edges(level: Level, reg: Region) -> NDArray[np.int64]:
     an R-tree over every edge of a 250k-landmark map, which must first build
     all 750k segments.
     """
-    cache = _CROSS_CACHE.setdefault(level, {})
+    cache = _crossings_cache(level)
     if reg.key not in cache:
         if level.edges.shape[0] == 0:
             cache[reg.key] = np.zeros(0, np.int64)
@@ -312,7 +316,7 @@ _BULK = 8  # more uncached regions than this: one R-tree query for all of them
 
 def _bulk_crossings(level: Level, regs: Sequence[Region]) -> None:
     """Fill the crossing cache of many regions with one query of the edge R-tree."""
-    cache = _CROSS_CACHE.setdefault(level, {})
+    cache = _crossings_cache(level)
     polys = [r for r in regs if r.polygon is not None]
     disks = [r for r in regs if r.polygon is None]
     found: dict[tuple[str, int, float], list[NDArray[np.int64]]] = {r.key: [] for r in regs}
@@ -344,7 +348,7 @@ def _bulk_crossings(level: Level, regs: Sequence[Region]) -> None:
 def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLetters:
     """Node letters and exact edge letter sequences for ``regions`` on ``level``."""
     node = point_mask(regions, level.lat, level.lon)
-    cache = _CROSS_CACHE.setdefault(level, {})
+    cache = _crossings_cache(level)
     todo = [r for group in regions for r in group if r.key not in cache]
     if len(todo) > _BULK and level.edges.shape[0]:
         _bulk_crossings(level, todo)

@@ -34,17 +34,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from navchat.errors import UnreachableError
+from navchat.errors import TimeCapError
 
-__all__ = ["ALMDP", "TimeCapError", "rewards", "rollout", "value_iteration"]
+__all__ = ["ALMDP", "rewards", "rollout", "value_iteration"]
 
 GOAL_REWARD = 100.0
 STEP_REWARD = -1.0
 VIOLATION_REWARD = -np.inf  # the paper's -100, made prohibitive (see above)
-
-
-class TimeCapError(UnreachableError):
-    """A paper configuration ran past its time cap."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -26,17 +26,17 @@ import shapely
 from numpy.typing import NDArray
 
 from navchat.errors import UnreachableError
+from navchat.ltl.formula import to_str
 from navchat.maps.hmap import LEVEL_NAMES, Level
-from navchat.nl.ltl import to_str
 from navchat.planner.labels import point_mask
-from navchat.planner.mdp import ALMDP, TimeCapError, rewards, rollout, value_iteration
+from navchat.planner.mdp import ALMDP, rewards, rollout, value_iteration
 from navchat.planner.search import Graph, entry_sequences, graph_of, product_search
 from navchat.planner.semantic import filtered_entries
 
 if TYPE_CHECKING:
-    from navchat.planner.core import Task
+    from navchat.planner.task import Task
 
-__all__ = ["TimeCapError", "dfa_chains", "plan_paper"]
+__all__ = ["dfa_chains", "plan_paper"]
 
 _MAX_CHAINS = 6
 

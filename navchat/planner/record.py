@@ -1,11 +1,12 @@
-"""The plan value type and its JSON record (DESIGN.md section 4)."""
+"""The plan value type and its JSON record (docs/contract.md, "The plan record").
+
+Files and pictures made from a plan are :mod:`navchat.output`'s.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from typing import Any
-
-from navchat.exports import geojson_dict, to_qgc_plan
 
 __all__ = ["Plan", "Waypoint"]
 
@@ -79,7 +80,7 @@ class Plan:
     status: str = field(default="ok")
 
     def to_dict(self) -> dict[str, Any]:
-        """The plan record of DESIGN.md section 4."""
+        """The plan record (docs/contract.md)."""
         return {
             "status": self.status,
             "utterance": self.utterance,
@@ -94,11 +95,3 @@ class Plan:
             "timing_s": dict(self.timing_s),
             "explanation": self.explanation,
         }
-
-    def to_geojson(self) -> dict[str, Any]:
-        """The route as a GeoJSON FeatureCollection (see :func:`navchat.exports.geojson_dict`)."""
-        return geojson_dict(self.to_dict())
-
-    def to_qgc_plan(self, altitude_m: float = 50.0) -> str:
-        """A QGroundControl ``.plan`` mission (see :func:`navchat.exports.to_qgc_plan`)."""
-        return to_qgc_plan(self.to_dict(), altitude_m=altitude_m)

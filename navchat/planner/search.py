@@ -17,15 +17,14 @@ one evaluation costs a few dozen great-circle distances.
 from __future__ import annotations
 
 import heapq
-import weakref
 from dataclasses import dataclass
 
 import numba
 import numpy as np
 from numpy.typing import NDArray
 
+from navchat.ltl.dfa import DFA
 from navchat.maps.hmap import Level
-from navchat.planner.dfa import DFA
 from navchat.planner.greatcircle import distance_m, spread_m
 from navchat.planner.labels import EdgeLetters
 
@@ -46,32 +45,31 @@ class Graph:
     lon: NDArray[np.float64]
 
 
-_GRAPHS: weakref.WeakKeyDictionary[Level, Graph] = weakref.WeakKeyDictionary()
-
-
 def graph_of(level: Level) -> Graph:
-    """The directed CSR graph of ``level`` (built once per level)."""
-    if level not in _GRAPHS:
-        n, m = len(level), int(level.edges.shape[0])
-        src = np.concatenate([level.edges[:, 0], level.edges[:, 1]]).astype(np.int64)
-        dst = np.concatenate([level.edges[:, 1], level.edges[:, 0]]).astype(np.int64)
-        eid = np.concatenate([np.arange(m), np.arange(m)]).astype(np.int64)
-        fwd = np.concatenate([np.ones(m, bool), np.zeros(m, bool)])
-        w = np.concatenate([level.edge_length_m, level.edge_length_m]).astype(np.float64)
-        order = np.lexsort((dst, src))
-        indptr = np.zeros(n + 1, np.int64)
-        np.add.at(indptr, src[order] + 1, 1)
-        _GRAPHS[level] = Graph(
-            indptr=np.cumsum(indptr),
-            indices=dst[order],
-            weight=w[order],
-            eid=eid[order],
-            forward=fwd[order],
-            src=src[order],
-            lat=np.radians(np.asarray(level.lat, float)),
-            lon=np.radians(np.asarray(level.lon, float)),
-        )
-    return _GRAPHS[level]
+    """The directed CSR graph of ``level`` (built once per level, kept on it)."""
+    return level.derived.get("planner.graph", lambda: _build_graph(level))
+
+
+def _build_graph(level: Level) -> Graph:
+    n, m = len(level), int(level.edges.shape[0])
+    src = np.concatenate([level.edges[:, 0], level.edges[:, 1]]).astype(np.int64)
+    dst = np.concatenate([level.edges[:, 1], level.edges[:, 0]]).astype(np.int64)
+    eid = np.concatenate([np.arange(m), np.arange(m)]).astype(np.int64)
+    fwd = np.concatenate([np.ones(m, bool), np.zeros(m, bool)])
+    w = np.concatenate([level.edge_length_m, level.edge_length_m]).astype(np.float64)
+    order = np.lexsort((dst, src))
+    indptr = np.zeros(n + 1, np.int64)
+    np.add.at(indptr, src[order] + 1, 1)
+    return Graph(
+        indptr=np.cumsum(indptr),
+        indices=dst[order],
+        weight=w[order],
+        eid=eid[order],
+        forward=fwd[order],
+        src=src[order],
+        lat=np.radians(np.asarray(level.lat, float)),
+        lon=np.radians(np.asarray(level.lon, float)),
+    )
 
 
 def entry_sequences(

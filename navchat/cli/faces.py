@@ -1,0 +1,110 @@
+"""``nav-chat chat`` (the dialogue) and ``nav-chat batch`` (a file of commands)."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+from navchat.cli.options import (
+    K_DEFAULT,
+    PLANNER_DEFAULT,
+    THRESHOLD_DEFAULT,
+    KOption,
+    MapOption,
+    PlannerOption,
+    StartOption,
+    ThresholdOption,
+    read_lines,
+)
+from navchat.planner.options import PlanOptions
+
+__all__ = ["batch", "chat", "register"]
+
+_ERR = Console(stderr=True, soft_wrap=True)
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``batch`` and ``chat`` to ``app``."""
+    app.command("batch")(batch)
+    app.command("chat")(chat)
+
+
+def batch(
+    file: Annotated[
+        Path, typer.Argument(help="One utterance per line, or JSONL with 'utterance', 'start'.")
+    ],
+    out: Annotated[
+        Path | None, typer.Option("-o", "--out", help="Write JSON lines here (default stdout).")
+    ] = None,
+    map_spec: MapOption = None,
+    k: KOption = K_DEFAULT,
+    threshold: ThresholdOption = THRESHOLD_DEFAULT,
+    planner: PlannerOption = PLANNER_DEFAULT,
+) -> int:
+    """Plan every line of a file; one result record per line, errors included."""
+    from navchat.api import Navigator
+    from navchat.faces.batch import run_batch
+
+    options = PlanOptions(planner=planner, k=k, threshold=threshold)
+    lines = read_lines(file)
+    nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
+    total = sum(1 for s in lines if s.strip() and not s.lstrip().startswith("#"))
+    sink = out.open("w", encoding="utf-8") if out is not None else sys.stdout
+    ok = failed = 0
+    columns = (TextColumn("planning"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+    try:
+        with Progress(*columns, console=_ERR, transient=True, disable=out is None) as bar:
+            task = bar.add_task("batch", total=total)
+            for record in run_batch(nav, lines, options):
+                sink.write(json.dumps(record, ensure_ascii=False) + "\n")
+                sink.flush()
+                if record["status"] == "ok":
+                    ok += 1
+                else:
+                    failed += 1
+                    _ERR.print(
+                        f"line {record['line']}: {record['error']['message']}",
+                        markup=False,
+                        highlight=False,
+                    )
+                bar.advance(task)
+    finally:
+        if out is not None:
+            sink.close()
+    _ERR.print(f"{ok} planned, {failed} failed" + (f"; records in {out}" if out else ""))
+    return 0 if failed == 0 else 1
+
+
+def chat(
+    map_spec: MapOption = None,
+    start: StartOption = None,
+    pictures: Annotated[Path, typer.Option("--pictures", help="Folder for plan pictures.")] = Path(
+        "nav-chat-plans"
+    ),
+    planner: PlannerOption = PLANNER_DEFAULT,
+) -> int:
+    """Talk to the planner: type commands, see the reading, the places, the plan."""
+    from navchat.api import Navigator
+    from navchat.faces.chat import ChatSession
+
+    console = Console()
+    console.print("nav-chat: loading the map and the language model …")
+    nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
+    session = ChatSession(nav, start=start, picture_dir=pictures, planner=planner)
+    console.print("Ready. Type a command for the robot, or 'help'.")
+    while not session.done:
+        try:
+            line = input("you> ")
+        except (EOFError, KeyboardInterrupt):
+            console.print("\nBye.")
+            break
+        answer = session.handle(line)
+        if answer:
+            console.print(answer, markup=False, highlight=False)
+    return 0

@@ -1,0 +1,101 @@
+"""The options every command shares, declared once, and the CLI's small readers.
+
+Each option is an ``Annotated`` type (typer's documented style): a command
+writes ``map_spec: MapOption = None`` and gets the same flag, help and default
+as every other command.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from navchat.errors import BadInputError
+from navchat.planner.options import PLANNERS, PlanOptions
+
+__all__ = [
+    "AcceptOption",
+    "JsonOption",
+    "KOption",
+    "MapOption",
+    "NoThinOption",
+    "PlannerOption",
+    "StartOption",
+    "ThresholdOption",
+    "read_lines",
+    "read_record",
+]
+
+_DEFAULTS = PlanOptions()
+
+MapOption = Annotated[
+    str | None,
+    typer.Option(
+        "--map", "-m", help="Bundle directory, OSM file or built-in name (default providence-80km)."
+    ),
+]
+StartOption = Annotated[
+    str | None, typer.Option("--start", help="LAT,LON or a place name (default: the map's centre).")
+]
+PlannerOption = Annotated[str, typer.Option("--planner", help=f"One of {', '.join(PLANNERS)}.")]
+KOption = Annotated[int, typer.Option("--k", help="Ground each place to at most K candidates.")]
+ThresholdOption = Annotated[
+    float, typer.Option("--threshold", help="Minimum grounding similarity in [0, 1].")
+]
+AcceptOption = Annotated[
+    float, typer.Option("--accept-m", help="Acceptance radius around point features (m).")
+]
+JsonOption = Annotated[bool, typer.Option("--json", help="Print the JSON record.")]
+NoThinOption = Annotated[
+    bool, typer.Option("--no-thin", help="Keep every landmark of the graph path.")
+]
+
+#: Defaults of the shared options, taken from :class:`PlanOptions`.
+PLANNER_DEFAULT = _DEFAULTS.planner
+K_DEFAULT = _DEFAULTS.k
+THRESHOLD_DEFAULT = _DEFAULTS.threshold
+ACCEPT_DEFAULT = _DEFAULTS.accept_m
+
+
+def read_lines(file: Path) -> list[str]:
+    """The lines of a UTF-8 text file.
+
+    Raises
+    ------
+    BadInputError
+        When the file is missing or unreadable.
+    """
+    try:
+        return file.read_text(encoding="utf-8").splitlines()
+    except FileNotFoundError:
+        msg = f"no such file: {file}"
+        raise BadInputError(msg) from None
+    except (OSError, UnicodeDecodeError) as err:
+        msg = f"cannot read {file} as UTF-8 text: {err}"
+        raise BadInputError(msg) from err
+
+
+def read_record(file: Path) -> dict[str, Any]:
+    """The plan record in ``file``: one JSON object, or the first line of a JSONL file.
+
+    Raises
+    ------
+    BadInputError
+        When the file holds no JSON object.
+    """
+    lines = [s for s in read_lines(file) if s.strip()]
+    try:
+        try:
+            record = json.loads("\n".join(lines))
+        except json.JSONDecodeError:
+            record = json.loads(lines[0]) if lines else None
+    except (json.JSONDecodeError, IndexError) as err:
+        msg = f"{file} is not a JSON plan record ({err}); write one with 'nav-chat plan --json'"
+        raise BadInputError(msg) from err
+    if not isinstance(record, dict):
+        msg = f"{file} holds JSON but not a plan record object"
+        raise BadInputError(msg)
+    return record

@@ -1,0 +1,312 @@
+"""The terminal dialogue's logic, kept apart from the terminal so it can be tested.
+
+A :class:`ChatSession` takes one line at a time and answers with text. A line
+is either a command to the robot ("go to Boston and go through the state
+forest on the way") or one of the session's own words:
+
+``help``, ``quit``, ``why`` (the last plan's explanation and proof),
+``pick b 2`` (ground proposition b to its 2nd candidate and plan again),
+``always b`` / ``enroute b`` (avoid b the whole time / only on the way),
+``read FORMULA`` (correct the reading),
+``start LAT,LON`` or ``start NAME`` (where the robot is), ``undo`` (back to
+the plan before), ``planner NAME``, ``export FORMAT FILE``.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from navchat.errors import BadInputError, NavChatError
+from navchat.output.exports import export_plan
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from navchat.api import Navigator
+    from navchat.grounding.resolver import Grounding
+    from navchat.ltl.formula import Formula
+    from navchat.nl.translate import Translation
+    from navchat.planner.record import Plan
+
+__all__ = ["ChatSession", "Turn"]
+
+HELP = """Tell the robot where to go, in plain English, e.g.
+  go to Boston and go through the state forest on the way
+  fly to Lincoln but never enter Pawtucket
+Then:
+  why              how the command was read, and the proof that the plan obeys it
+  pick b 2         ground proposition b to its 2nd candidate and plan again
+  always b         avoid b for the whole flight, not only on the way
+  enroute b        avoid b only until the goal is reached
+  read FORMULA     take this reading instead (same letters), e.g. read F(b & F(a)) & G(!c)
+  start 41.8,-71.4 set where the robot is (or: start Providence)
+  planner a-s      use another planner (exact, na-ns, na-s, a-s, a-ns)
+  export gpx FILE  write the last plan (geojson, gpx, kml, qgc)
+  undo             go back to the plan before
+  quit             leave"""
+
+
+# What follows a session word when the line is that word and not a command to
+# the robot: "always b" corrects a reading, "always avoid Pawtucket and go to
+# Lincoln" is a command; "start Providence" sets the start, "start by going to
+# Lincoln" is a command.
+_ARGUMENTS = {
+    "help": r"", "quit": r"", "exit": r"", "why": r"", "undo": r"",
+    "pick": r"[a-z]\s+\d+", "always": r"[a-z]", "enroute": r"[a-z]",
+    "start": r"-?\d+(?:\.\d+)?\s*,\s*-?\d+(?:\.\d+)?|(?!(?:by|at|from|with|going)\b)[^,;]{1,60}",
+    "planner": r"[a-z-]+", "export": r"\w+\s+\S+", "read": r".*[()!&|].*|[a-z]",
+}  # fmt: skip
+_COMMAND_WORDS = re.compile(r"\b(?:go|head|fly|drive|then|via|through|visit|avoid|to)\b", re.I)
+
+
+def _is_session_word(word: str, rest: str) -> bool:
+    pattern = _ARGUMENTS.get(word)
+    if pattern is None or not re.fullmatch(pattern, rest):
+        return False
+    return (
+        word != "start"
+        or re.fullmatch(r"[-\d.,\s]+", rest) is not None
+        or not (_COMMAND_WORDS.search(rest))
+    )
+
+
+@dataclass
+class Turn:
+    """What the robot understood and planned for one command."""
+
+    utterance: str
+    translation: Translation
+    groundings: dict[str, Grounding]
+    plan: Plan
+    picture: Path | None = None
+
+
+@dataclass
+class ChatSession:
+    """One operator's dialogue with the planner over one map.
+
+    Parameters
+    ----------
+    nav : Navigator
+        The facade that translates, grounds and plans.
+    start : str or (lat, lon), optional
+        The robot's position; the map's default start when None.
+    picture_dir : Path, optional
+        Where each plan's picture is written; no pictures when None.
+    """
+
+    nav: Navigator
+    start: str | tuple[float, float] | None = None
+    picture_dir: Path | None = None
+    planner: str = "exact"
+    k: int = 5
+    threshold: float = 0.55
+    history: list[Turn] = field(default_factory=list)
+    done: bool = False
+
+    def handle(self, line: str) -> str:
+        """Answer one line of input (never raises for the user's mistakes)."""
+        text = line.strip()
+        if not text:
+            return ""
+        word, _, rest = text.partition(" ")
+        command = getattr(self, f"_cmd_{word.lower()}", None)
+        rest = rest.strip()
+        try:
+            if command is not None and _is_session_word(word.lower(), rest):
+                return str(command(rest))
+            return self._plan(text)
+        except NavChatError as err:
+            return f"Sorry: {err.message}"
+
+    def _cmd_help(self, _: str) -> str:
+        return HELP
+
+    def _cmd_quit(self, _: str) -> str:
+        self.done = True
+        return "Bye."
+
+    _cmd_exit = _cmd_quit
+
+    def _cmd_why(self, _: str) -> str:
+        turn = self._last()
+        proof = " → ".join("{" + ", ".join(s) + "}" if s else "{}" for s in turn.plan.trace)
+        return f"{turn.plan.explanation}\nProof (labels along the flight): {proof or 'n/a'}"
+
+    def _cmd_undo(self, _: str) -> str:
+        if len(self.history) < 2:
+            self.history.clear()
+            return "Nothing before this; the plan is cleared."
+        self.history.pop()
+        return "Back to the plan before:\n" + self._describe(self.history[-1])
+
+    def _cmd_start(self, rest: str) -> str:
+        m = re.fullmatch(r"(-?\d+(?:\.\d+)?)\s*,\s*(-?\d+(?:\.\d+)?)", rest)
+        self.start = (float(m.group(1)), float(m.group(2))) if m else rest
+        return f"Start set to {rest}."
+
+    def _cmd_planner(self, rest: str) -> str:
+        from navchat.planner.options import PLANNERS
+
+        if rest not in PLANNERS:
+            msg = f"unknown planner {rest!r}; choose one of {', '.join(PLANNERS)}"
+            raise BadInputError(msg)
+        self.planner = rest
+        return f"Planner set to {rest}."
+
+    def _cmd_export(self, rest: str) -> str:
+        fmt, _, target = rest.partition(" ")
+        if not target:
+            msg = "say 'export FORMAT FILE', e.g. 'export gpx route.gpx'"
+            raise BadInputError(msg)
+        text = export_plan(self._last().plan.to_dict(), fmt)
+        Path(target).write_text(text, encoding="utf-8")
+        return f"Wrote {target}."
+
+    def _cmd_pick(self, rest: str) -> str:
+        m = re.fullmatch(r"([a-z])\s+(\d+)", rest)
+        if m is None:
+            msg = "say 'pick LETTER NUMBER', e.g. 'pick b 2'"
+            raise BadInputError(msg)
+        turn = self._last()
+        letter, number = m.group(1), int(m.group(2))
+        grounding = turn.groundings.get(letter)
+        if grounding is None:
+            known = ", ".join(turn.groundings)
+            msg = f"there is no proposition {letter!r}; the last command has {known}"
+            raise BadInputError(msg)
+        if not 1 <= number <= len(grounding.candidates):
+            msg = f"{letter} has candidates 1 to {len(grounding.candidates)}"
+            raise BadInputError(msg)
+        chosen = replace(grounding, candidates=(grounding.candidates[number - 1],), ambiguous=False)
+        groundings = {**turn.groundings, letter: chosen}
+        return self._replan(turn.utterance, turn.translation, groundings)
+
+    def _cmd_always(self, rest: str) -> str:
+        from navchat.ltl.rewrite import avoid_always
+
+        return self._reread(lambda f: avoid_always(f, self._letter(rest)))
+
+    def _cmd_enroute(self, rest: str) -> str:
+        from navchat.ltl.rewrite import avoid_on_the_way
+
+        return self._reread(lambda f: avoid_on_the_way(f, self._letter(rest)))
+
+    def _cmd_read(self, rest: str) -> str:
+        from navchat.ltl.formula import parse, propositions
+
+        formula = parse(rest)
+        turn = self._last()
+        unknown = sorted(set(propositions(formula)) - set(turn.groundings))
+        if unknown:
+            known = ", ".join(turn.groundings)
+            msg = f"{', '.join(unknown)} not in the last command; use its letters ({known})"
+            raise BadInputError(msg)
+        return self._reread(lambda _: formula)
+
+    def _letter(self, rest: str) -> str:
+        turn = self._last()
+        if rest not in turn.groundings:
+            known = ", ".join(turn.groundings)
+            msg = f"say a letter of the last command ({known}), e.g. 'always b'"
+            raise BadInputError(msg)
+        return rest
+
+    def _reread(self, change: Callable[[Formula], Formula]) -> str:
+        """Plan the last command again under a corrected reading."""
+        from navchat.ltl.formula import parse, propositions, to_str
+
+        turn = self._last()
+        formula = change(parse(turn.translation.lifted))
+        used = set(propositions(formula))
+        translation = replace(
+            turn.translation,
+            lifted=to_str(formula),
+            propositions={k: v for k, v in turn.translation.propositions.items() if k in used},
+        )
+        groundings = {k: g for k, g in turn.groundings.items() if k in used}
+        return self._replan(turn.utterance, translation, groundings)
+
+    def _last(self) -> Turn:
+        if not self.history:
+            msg = "there is no plan yet: give a command first"
+            raise BadInputError(msg)
+        return self.history[-1]
+
+    def _plan(self, utterance: str) -> str:
+        translation = self.nav.translate(utterance)
+        groundings = {
+            letter: self.nav.ground(expr, k=self.k, threshold=self.threshold)
+            for letter, expr in translation.propositions.items()
+        }
+        return self._replan(utterance, translation, groundings)
+
+    def _replan(
+        self, utterance: str, translation: Translation, groundings: dict[str, Grounding]
+    ) -> str:
+        plan = self.nav.plan_grounded(
+            translation, groundings, start=self.start, planner=self.planner
+        )
+        picture = None
+        if self.picture_dir is not None:
+            self.picture_dir.mkdir(parents=True, exist_ok=True)
+            picture = self.picture_dir / f"plan-{len(self.history) + 1}.png"
+            self.nav.render(plan, picture)
+        turn = Turn(utterance, translation, groundings, plan, picture)
+        self.history.append(turn)
+        return self._describe(turn)
+
+    def _describe(self, turn: Turn) -> str:
+        lines = [f"I read this as {turn.translation.lifted}, where"]
+        for letter, g in turn.groundings.items():
+            best = g.candidates[0]
+            kind = "" if best.kind == g.level else f", {best.kind}"
+            if len(g.candidates) == 1:
+                lines.append(
+                    f"  {letter} = {g.expression!r} → {best.feature.name} "
+                    f"({g.level}{kind}, similarity {best.score:.2f})"
+                )
+                continue
+            lines.append(f"  {letter} = {g.expression!r} → any of {len(g.candidates)} places:")
+            options = "; ".join(
+                f"{i}. {c.describe()} {c.score:.2f}" for i, c in enumerate(g.candidates, 1)
+            )
+            lines.append(f"    {options}")
+            if g.ambiguous:
+                lines.append(
+                    f"    (they fit about equally well; say 'pick {letter} N' to choose one)"
+                )
+        from navchat.ltl.formula import parse
+        from navchat.ltl.rewrite import avoided_on_the_way
+
+        for letter in avoided_on_the_way(parse(turn.translation.lifted)):
+            lines.append(
+                f"  ({letter} is avoided only on the way; say 'always {letter}' to avoid it "
+                "for the whole flight)"
+            )
+        plan = turn.plan
+        km, n = plan.length_m / 1000, len(plan.waypoints)
+        if n == 0:
+            lines.append(
+                f"Plan ({plan.planner}): nothing to fly, the start already satisfies the formula."
+            )
+        else:
+            lines.append(
+                f"Plan ({plan.planner}): {km:.1f} km, {n} waypoint{'s' if n != 1 else ''}, "
+                "checked against the formula."
+            )
+        marks: list[str] = []
+        seen: tuple[str, ...] = ()
+        for w in plan.waypoints:  # where a proposition starts to hold: the milestones
+            if w.labels and w.labels != seen:
+                marks.append(f"{w.name or '(unnamed)'} ({', '.join(w.labels)})")
+            seen = w.labels
+        if marks:
+            lines.append("Milestones: " + " → ".join(marks))
+        if turn.picture is not None:
+            lines.append(f"Picture: {turn.picture}")
+        lines.append("Ask 'why' for the reasoning.")
+        return "\n".join(lines)

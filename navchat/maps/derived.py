@@ -1,0 +1,50 @@
+"""State derived from one map (graphs, name indexes, resolvers), kept on the map itself.
+
+Parts that build something from a map (the planner's CSR graph, the grounding
+resolver, a name index) store it in the map's :class:`DerivedState` instead of
+a module-level cache, so that it lives and dies with the map and two maps
+never share it.
+
+>>> state = DerivedState()
+>>> state.get("answer", lambda: 42)
+42
+>>> state.get("answer", lambda: 0)   # built once
+42
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+__all__ = ["DerivedState"]
+
+T = TypeVar("T")
+
+
+class DerivedState:
+    """A per-map store of derived values, each built once on first use (thread safe)."""
+
+    def __init__(self) -> None:
+        self._values: dict[str, Any] = {}
+        self._lock = threading.RLock()
+
+    def get(self, key: str, make: Callable[[], T]) -> T:
+        """The value under ``key``, built by ``make()`` the first time it is asked for."""
+        try:
+            value: T = self._values[key]
+            return value
+        except KeyError:
+            pass
+        with self._lock:
+            if key not in self._values:
+                self._values[key] = make()
+            value = self._values[key]
+            return value
+
+    def __contains__(self, key: str) -> bool:
+        return key in self._values
+
+    def __repr__(self) -> str:
+        return f"DerivedState({sorted(self._values)})"

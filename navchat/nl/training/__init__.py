@@ -1,0 +1,1 @@
+"""Training the translator: generated commands, datasets, the training loop, evaluation."""

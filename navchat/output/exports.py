@@ -1,0 +1,228 @@
+"""Exports of a plan record to the formats robot and GIS tools read.
+
+Each function takes the plan record (docs/contract.md, section 4) (``Plan.to_dict()``
+or a line of ``nav-chat batch``) and returns the file's text, so the same code
+serves the API and ``nav-chat export``. The path starts at the record's
+``start`` and visits its ``waypoints`` in order.
+
+Examples
+--------
+>>> record = {"status": "ok", "start": {"lat": 41.8, "lon": -71.4},
+...           "waypoints": [{"lat": 41.9, "lon": -71.3, "name": "Pawtucket"}]}
+>>> route_points(record)
+[(41.8, -71.4, 'start'), (41.9, -71.3, 'Pawtucket')]
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Mapping
+from typing import Any
+from xml.sax.saxutils import escape
+
+from navchat.errors import BadInputError
+
+__all__ = [
+    "EXPORT_FORMATS",
+    "export_plan",
+    "geojson_dict",
+    "route_points",
+    "to_geojson",
+    "to_gpx",
+    "to_kml",
+    "to_qgc_plan",
+]
+
+# QGroundControl mission defaults: a multirotor (MAV_TYPE_QUADROTOR = 2) on a
+# generic autopilot, flying at a fixed height above its home position.
+_QGC_ALTITUDE_M = 50.0
+_MAV_CMD_NAV_WAYPOINT = 16
+_MAV_CMD_NAV_TAKEOFF = 22
+_MAV_FRAME_GLOBAL_RELATIVE_ALT = 3
+
+
+def route_points(record: Mapping[str, Any]) -> list[tuple[float, float, str]]:
+    """``(lat, lon, name)`` of the start and every waypoint, in flying order.
+
+    Raises
+    ------
+    BadInputError
+        When the record is not a successful plan (no ``start`` or waypoints).
+    """
+    if record.get("status") != "ok":
+        msg = "this record is not a successful plan (status is not 'ok'): nothing to draw or export"
+        raise BadInputError(msg)
+    try:
+        start = record["start"]
+        points = [(float(start["lat"]), float(start["lon"]), "start")]
+        for i, wp in enumerate(record["waypoints"]):
+            name = str(wp.get("name") or f"waypoint {i + 1}")
+            points.append((float(wp["lat"]), float(wp["lon"]), name))
+    except (KeyError, TypeError, ValueError) as err:
+        msg = (
+            f"the plan record is malformed ({err!r}): expected 'start' and 'waypoints' with lat/lon"
+        )
+        raise BadInputError(msg) from err
+    return points
+
+
+def geojson_dict(record: Mapping[str, Any]) -> dict[str, Any]:
+    """The plan as a GeoJSON FeatureCollection (lon/lat order).
+
+    The first feature is the route (a LineString from the start through every
+    waypoint); then the start (``role: start``) and each waypoint (``role:
+    waypoint``, ``order`` from 1) with its name, OSM reference, level and labels.
+    """
+    points = route_points(record)
+    features: list[dict[str, Any]] = [
+        {
+            "type": "Feature",
+            "geometry": {
+                "type": "LineString",
+                "coordinates": [[lon, lat] for lat, lon, _ in points],
+            },
+            "properties": {
+                "utterance": record.get("utterance"),
+                "lifted": record.get("lifted"),
+                "length_m": record.get("length_m"),
+                "planner": record.get("planner"),
+            },
+        },
+        {
+            "type": "Feature",
+            "geometry": {"type": "Point", "coordinates": [points[0][1], points[0][0]]},
+            "properties": {"role": "start"},
+        },
+    ]
+    for order, wp in enumerate(record["waypoints"], start=1):
+        _, _, name = points[order]
+        props = {k: v for k, v in wp.items() if k not in {"lat", "lon"}}
+        features.append(
+            {
+                "type": "Feature",
+                "geometry": {"type": "Point", "coordinates": [points[order][1], points[order][0]]},
+                "properties": {"role": "waypoint", "order": order, **props, "name": name},
+            }
+        )
+    return {"type": "FeatureCollection", "features": features}
+
+
+def to_geojson(record: Mapping[str, Any]) -> str:
+    """:func:`geojson_dict` as GeoJSON text."""
+    return json.dumps(geojson_dict(record), ensure_ascii=False, indent=1)
+
+
+def to_gpx(record: Mapping[str, Any]) -> str:
+    """A GPX 1.1 route (``rte``) with one ``rtept`` per point."""
+    name = escape(str(record.get("utterance") or record.get("lifted") or "nav-chat plan"))
+    pts = "\n".join(
+        f'    <rtept lat="{lat:.7f}" lon="{lon:.7f}"><name>{escape(n)}</name></rtept>'
+        for lat, lon, n in route_points(record)
+    )
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        '<gpx version="1.1" creator="nav-chat" xmlns="http://www.topografix.com/GPX/1/1">\n'
+        f"  <rte>\n    <name>{name}</name>\n{pts}\n  </rte>\n</gpx>\n"
+    )
+
+
+def to_kml(record: Mapping[str, Any]) -> str:
+    """A KML document: the route as a LineString placemark plus waypoint placemarks."""
+    points = route_points(record)
+    name = escape(str(record.get("utterance") or record.get("lifted") or "nav-chat plan"))
+    coords = " ".join(f"{lon:.7f},{lat:.7f},0" for lat, lon, _ in points)
+    marks = "\n".join(
+        f"    <Placemark><name>{escape(n)}</name><Point><coordinates>{lon:.7f},{lat:.7f},0"
+        "</coordinates></Point></Placemark>"
+        for lat, lon, n in points
+    )
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        '<kml xmlns="http://www.opengis.net/kml/2.2">\n  <Document>\n'
+        f"    <name>{name}</name>\n"
+        f"    <Placemark><name>route</name><LineString><tessellate>1</tessellate>"
+        f"<coordinates>{coords}</coordinates></LineString></Placemark>\n"
+        f"{marks}\n  </Document>\n</kml>\n"
+    )
+
+
+def to_qgc_plan(record: Mapping[str, Any], altitude_m: float = _QGC_ALTITUDE_M) -> str:
+    """A QGroundControl ``.plan`` mission: take off at the start, then fly the waypoints.
+
+    The acceptance radius of each waypoint is the record's ``accept_radius_m``.
+
+    Raises
+    ------
+    BadInputError
+        When ``altitude_m`` is not positive, or the record is not a plan.
+    """
+    if altitude_m <= 0:
+        msg = f"the mission altitude must be positive, got {altitude_m}"
+        raise BadInputError(msg)
+    points = route_points(record)
+    accept = float(record.get("accept_radius_m", 50))
+    home_lat, home_lon, _ = points[0]
+    items: list[dict[str, Any]] = [
+        _qgc_item(
+            1, _MAV_CMD_NAV_TAKEOFF, [0, 0, 0, None, home_lat, home_lon, altitude_m], altitude_m
+        )
+    ]
+    for jump, (lat, lon, _) in enumerate(points[1:], start=2):
+        params = [0, accept, 0, None, lat, lon, altitude_m]
+        items.append(_qgc_item(jump, _MAV_CMD_NAV_WAYPOINT, params, altitude_m))
+    plan = {
+        "fileType": "Plan",
+        "geoFence": {"circles": [], "polygons": [], "version": 2},
+        "groundStation": "QGroundControl",
+        "mission": {
+            "cruiseSpeed": 15,
+            "firmwareType": 0,
+            "globalPlanAltitudeMode": 1,
+            "hoverSpeed": 5,
+            "items": items,
+            "plannedHomePosition": [home_lat, home_lon, 0],
+            "vehicleType": 2,
+            "version": 2,
+        },
+        "rallyPoints": {"points": [], "version": 2},
+        "version": 1,
+    }
+    return json.dumps(plan, indent=1)
+
+
+def _qgc_item(jump: int, command: int, params: list[Any], altitude_m: float) -> dict[str, Any]:
+    return {
+        "AMSLAltAboveTerrain": None,
+        "Altitude": altitude_m,
+        "AltitudeMode": 1,
+        "autoContinue": True,
+        "command": command,
+        "doJumpId": jump,
+        "frame": _MAV_FRAME_GLOBAL_RELATIVE_ALT,
+        "params": params,
+        "type": "SimpleItem",
+    }
+
+
+EXPORT_FORMATS: dict[str, Callable[[Mapping[str, Any]], str]] = {
+    "geojson": to_geojson,
+    "gpx": to_gpx,
+    "kml": to_kml,
+    "qgc": to_qgc_plan,
+}
+
+
+def export_plan(record: Mapping[str, Any], fmt: str) -> str:
+    """Export ``record`` in format ``fmt`` (one of :data:`EXPORT_FORMATS`).
+
+    Raises
+    ------
+    BadInputError
+        For an unknown format or a record that is not a plan.
+    """
+    try:
+        writer = EXPORT_FORMATS[fmt.lower()]
+    except KeyError:
+        msg = f"unknown export format {fmt!r}: choose one of {', '.join(EXPORT_FORMATS)}"
+        raise BadInputError(msg) from None
+    return writer(record)

@@ -1,0 +1,301 @@
+"""The paper's benchmark: the 112 tasks of ``pvd.csv`` (section IV-B, Figure 6).
+
+Every task is planned from the paper's start point (the Providence twins'
+centre) by each chosen planner. Per template the table gives, for each
+planner: tasks solved (every returned plan is checked), median and largest
+time, median Bellman backups, median path length, and how often the planner
+found the shortest path any planner found on that task -- the paper's
+Figure 6 as a table. Every planner's route gets the same waypoint thinning
+(:mod:`navchat.planner.thin`); the flown (thinned) length and waypoint count
+are reported, while "shortest" and "exact longer" compare the graph paths
+(``stats["graph_length_m"]``), the quantity the planners optimise. Whether
+exact's *thinned* route is ever longer than a paper configuration's is
+counted separately and reported as it is. On the 30 km twin only the 42 tasks whose places exist
+are run, as in the paper.
+"""
+
+from __future__ import annotations
+
+import ast
+import csv
+import json
+import statistics
+import sys
+import time
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from navchat.errors import (
+    BadInputError,
+    NavChatError,
+    TimeCapError,
+    UnknownPlaceError,
+    error_record,
+)
+from navchat.maps.hmap import HierarchicalMap
+from navchat.planner.bind import resolve
+from navchat.planner.core import plan_ltl
+from navchat.planner.options import PLANNERS
+
+__all__ = ["PaperTask", "load_tasks", "run_paper_bench", "run_tasks"]
+
+
+@dataclass(frozen=True)
+class PaperTask:
+    """One row-and-template cell of ``pvd.csv``."""
+
+    template_index: int  # 1-based, in the CSV's column order
+    formula: str
+    bindings: dict[str, str]
+    distance_km: float
+
+    @property
+    def goal(self) -> str:
+        """The goal place (proposition ``a``)."""
+        return self.bindings["a"]
+
+
+def load_tasks() -> list[PaperTask]:
+    """The 112 tasks, template by template."""
+    text = resources.files("navchat.planner").joinpath("data/pvd.csv").read_text(encoding="utf-8")
+    rows = list(csv.reader(text.splitlines()))
+    header, body = rows[0], rows[1:]
+    tasks = []
+    for col in range(1, len(header)):
+        for row in body:
+            formula, binds = ast.literal_eval(row[col])  # literal tuples only: safe
+            tasks.append(PaperTask(col, str(formula), dict(binds), float(row[0])))
+    return tasks
+
+
+def _fits(hmap: HierarchicalMap, task: PaperTask) -> bool:
+    try:
+        for name in task.bindings.values():
+            resolve(hmap, name)
+    except UnknownPlaceError:
+        return False
+    return True
+
+
+def run_tasks(
+    hmap: HierarchicalMap,
+    tasks: list[PaperTask],
+    planners: list[str],
+    *,
+    time_cap_s: float = 60.0,
+    records: Any = None,
+    progress: bool = False,
+) -> list[dict[str, Any]]:
+    """Plan every task with every planner; one result dict per (task, planner)."""
+    from rich.progress import Progress
+
+    results = []
+    with Progress(disable=not progress, transient=True, console=_stderr_console()) as bar:
+        job = bar.add_task("paper benchmark", total=len(tasks) * len(planners))
+        for task in tasks:
+            for planner in planners:
+                t0 = time.perf_counter()
+                info = {"template": task.template_index, "formula": task.formula,
+                        "goal": task.goal, "distance_km": task.distance_km}  # fmt: skip
+                try:
+                    plan = plan_ltl(hmap, task.formula, task.bindings, planner=planner,
+                                    time_cap_s=time_cap_s)  # fmt: skip
+                    rec = plan.to_dict()
+                    res: dict[str, Any] = {"ok": True, "length_m": plan.length_m, **plan.stats,
+                                           "waypoints": len(plan.waypoints)}  # fmt: skip
+                except NavChatError as err:
+                    rec = error_record(err, lifted=task.formula)
+                    code = "time_cap" if isinstance(err, TimeCapError) else err.code
+                    res = {"ok": False, "error": code, "message": err.message}
+                res.update(task=task, planner=planner, time_s=time.perf_counter() - t0)
+                results.append(res)
+                if records is not None:
+                    records.write(json.dumps({**rec, "task": info, "planner": planner}) + "\n")
+                bar.advance(job)
+    return results
+
+
+def _stderr_console() -> Any:
+    from rich.console import Console
+
+    return Console(file=sys.stderr)
+
+
+def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, Any]:
+    """Per template and planner: solved, times, backups, lengths, shortest counts.
+
+    ``shortest`` counts the tasks where the planner's graph path is the
+    shortest that any of the paper's configurations found (the paper's
+    Figure 6, lower right); ``length_vs_exact`` is the median ratio of its
+    flown (thinned) length to the exact planner's on the same task.
+    ``exact_longer_than_a_paper_planner`` compares graph paths,
+    ``exact_flown_longer_than_a_paper_planner`` the thinned routes.
+    """
+    lengths: dict[tuple[int, str], dict[str, float]] = {}
+    flown: dict[tuple[int, str], dict[str, float]] = {}
+    for r in results:
+        if r["ok"]:
+            key = (r["task"].template_index, r["task"].goal)
+            lengths.setdefault(key, {})[r["planner"]] = _graph_m(r)
+            flown.setdefault(key, {})[r["planner"]] = r["length_m"]
+    paper_best = {
+        k: min((v for p, v in d.items() if p != "exact"), default=float("inf"))
+        for k, d in lengths.items()
+    }
+    longer = sum(
+        1
+        for d in lengths.values()
+        if "exact" in d and any(d["exact"] > v + 1e-6 for v in d.values())
+    )
+    flown_longer = sum(
+        1 for d in flown.values() if "exact" in d and any(d["exact"] > v + 1e-6 for v in d.values())
+    )
+    out: dict[str, Any] = {
+        "templates": {},
+        "exact_longer_than_a_paper_planner": longer,
+        "exact_flown_longer_than_a_paper_planner": flown_longer,
+    }
+    for t in sorted({r["task"].template_index for r in results}):
+        row: dict[str, Any] = {}
+        for p in planners:
+            rs = [r for r in results if r["task"].template_index == t and r["planner"] == p]
+            ok = [r for r in rs if r["ok"]]
+            times = [r["time_s"] for r in rs]
+            keys = [(t, r["task"].goal) for r in ok]
+            ratios = [
+                r["length_m"] / flown[k]["exact"]
+                for r, k in zip(ok, keys, strict=True)
+                if flown[k].get("exact")
+            ]
+            row[p] = {
+                "tasks": len(rs),
+                "solved": len(ok),
+                "verified": len(ok),
+                "errors": sorted({r["error"] for r in rs if not r["ok"]}),
+                "median_time_s": statistics.median(times) if times else None,
+                "max_time_s": max(times) if times else None,
+                "median_backups": statistics.median([r["bellman_backups"] for r in ok])
+                if ok
+                else None,
+                "median_length_km": statistics.median([r["length_m"] for r in ok]) / 1000
+                if ok
+                else None,
+                "median_graph_km": statistics.median([_graph_m(r) for r in ok]) / 1000
+                if ok
+                else None,
+                "median_waypoints": _median(ok, "waypoints"),
+                "median_path_nodes": _median(ok, "path_nodes"),
+                "length_vs_exact": statistics.median(ratios) if ratios else None,
+                "shortest": sum(
+                    _graph_m(r) <= paper_best[k] + 1e-6 for r, k in zip(ok, keys, strict=True)
+                ),
+            }
+        formula = next(r["task"].formula for r in results if r["task"].template_index == t)
+        out["templates"][formula] = row
+    return out
+
+
+def _median(rs: list[dict[str, Any]], key: str) -> float | None:
+    vals = [r[key] for r in rs if key in r]
+    return statistics.median(vals) if vals else None
+
+
+def _graph_m(r: dict[str, Any]) -> float:
+    """The graph path's length (before thinning) of one result."""
+    return float(r.get("graph_length_m", r["length_m"]))
+
+
+def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s: float) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"paper benchmark on {map_name} (pvd.csv)", show_lines=False)
+    cols = ("template", "planner", "solved", "median s", "max s", "backups", "length km",
+            "graph km", "× exact", "waypoints", "nodes", "shortest")  # fmt: skip
+    for col in cols:
+        table.add_column(col, justify="left" if col in ("template", "planner") else "right")
+    totals = {p: [0, 0] for p in planners}
+    for formula, row in summary["templates"].items():
+        for i, p in enumerate(planners):
+            c = row[p]
+            totals[p][0] += c["solved"]
+            totals[p][1] += c["tasks"]
+            fmt = lambda x, spec: "-" if x is None else format(x, spec)  # noqa: E731
+            table.add_row(formula if i == 0 else "", p, f"{c['solved']}/{c['tasks']}",
+                          fmt(c["median_time_s"], ".3f"), fmt(c["max_time_s"], ".3f"),
+                          fmt(c["median_backups"], ",.0f"), fmt(c["median_length_km"], ".2f"),
+                          fmt(c["median_graph_km"], ".2f"), fmt(c["length_vs_exact"], ".3f"),
+                          fmt(c["median_waypoints"], ".0f"), fmt(c["median_path_nodes"], ".0f"),
+                          f"{c['shortest']}/{c['tasks']}")  # fmt: skip
+        table.add_section()
+    console = Console(width=max(Console().width, 110))
+    console.print(table)
+    console.print(
+        "length: flown after waypoint thinning (same for every planner); graph: the graph path "
+        "before thinning; × exact: flown length over exact's; waypoints / nodes: after / before "
+        "thinning; shortest: the graph path is the shortest any paper configuration found"
+    )
+    for p, (solved, n) in totals.items():
+        console.print(f"{p}: {solved}/{n} planned and verified")
+    longer = summary["exact_longer_than_a_paper_planner"]
+    flown_longer = summary["exact_flown_longer_than_a_paper_planner"]
+    console.print(
+        f"exact's graph path longer than some paper configuration's on {longer} tasks; "
+        f"exact's thinned route longer on {flown_longer} tasks; "
+        f"one-off warm-up (indexes, compiled search) {warmup_s:.1f} s, not in the times"
+    )
+
+
+def run_paper_bench(
+    *,
+    map_spec: str = "providence-80km",
+    planners: list[str],
+    templates: str | None = None,
+    records: Path | None = None,
+    time_cap_s: float = 60.0,
+    as_json: bool = False,
+) -> int:
+    """The ``nav-chat bench paper`` command.
+
+    Raises
+    ------
+    BadInputError
+        For an unknown planner or template number.
+    """
+    from navchat.maps.store import open_map
+
+    for p in planners:
+        if p not in PLANNERS:
+            msg = f"unknown planner {p!r}; choose from {', '.join(PLANNERS)}"
+            raise BadInputError(msg)
+    hmap = open_map(map_spec, progress=sys.stderr.isatty())
+    tasks = [t for t in load_tasks() if _fits(hmap, t)]
+    if templates:
+        try:
+            wanted = {int(x) for x in templates.split(",") if x.strip()}
+        except ValueError:
+            msg = f"--templates takes template numbers 1-7 separated by commas, not {templates!r}"
+            raise BadInputError(msg) from None
+        tasks = [t for t in tasks if t.template_index in wanted]
+    if not tasks:
+        msg = f"no task of pvd.csv fits the map {map_spec!r} (its places are not on it)"
+        raise BadInputError(msg)
+    t0 = time.perf_counter()  # warm up the map's indexes and the compiled search
+    plan_ltl(hmap, tasks[0].formula, tasks[0].bindings)
+    warmup = time.perf_counter() - t0
+    out = records.open("w", encoding="utf-8") if records else None
+    try:
+        results = run_tasks(hmap, tasks, planners, time_cap_s=time_cap_s, records=out,
+                            progress=sys.stderr.isatty())  # fmt: skip
+    finally:
+        if out is not None:
+            out.close()
+    summary = summarise(results, planners)
+    summary.update(map=map_spec, tasks=len(tasks), warmup_s=warmup)
+    if as_json:
+        print(json.dumps(summary))
+    else:
+        _print(summary, planners, map_spec, warmup)
+    return 0

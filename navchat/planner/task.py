@@ -1,0 +1,196 @@
+"""``Task``: a formula, its bound places and the labelled map, prepared once for any planner.
+
+:func:`prepare` is the shared front of every planner (exact and the paper's):
+parse and check the formula, resolve the bindings, build the DFA, label the
+map's landmarks and edges, and find the landmarks reachable from the start.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from navchat.errors import BadInputError, UnreachableError
+from navchat.ltl.dfa import DFA, to_dfa
+from navchat.ltl.formula import Formula, parse, propositions, to_str
+from navchat.maps.hmap import Feature, HierarchicalMap
+from navchat.planner.bind import resolve, resolve_bindings
+from navchat.planner.labels import (
+    EdgeLetters,
+    Region,
+    edge_letters,
+    point_mask,
+    region_of,
+    segment_sequences,
+)
+
+__all__ = ["Task", "parse_start", "prepare"]
+
+_START_CANDIDATES = 16
+_MAP_MARGIN_DEG = 0.02  # about 2 km beyond the outermost location
+
+
+@dataclass(frozen=True, eq=False)
+class Task:
+    """Everything a planner needs, prepared once.
+
+    Attributes
+    ----------
+    hmap : HierarchicalMap
+    formula : Formula
+    dfa : DFA
+    bound : dict of str to list of Feature
+        In the order of ``dfa.props``.
+    regions : list of list of Region
+        ``regions[i]`` for ``dfa.props[i]``.
+    letters : EdgeLetters
+        Landmark labels and edge sequences.
+    live : ndarray of bool
+        DFA states that can still accept on letters this map produces.
+    start : (lat, lon)
+    start_letter : int
+    q_start : int
+        DFA state after reading the start's letter.
+    cand_node, cand_q, cand_cost : ndarray
+        Landmarks reachable from the start by a straight segment, the DFA
+        state on arrival and the segment's length.
+    """
+
+    hmap: HierarchicalMap
+    formula: Formula
+    dfa: DFA
+    bound: dict[str, list[Feature]]
+    regions: list[list[Region]]
+    letters: EdgeLetters
+    live: np.ndarray
+    start: tuple[float, float]
+    start_letter: int
+    q_start: int
+    cand_node: np.ndarray
+    cand_q: np.ndarray
+    cand_cost: np.ndarray
+    accept_m: float
+    map_letters: frozenset[int] = frozenset()
+    expressions: dict[str, str] | None = None
+
+
+_LATLON = re.compile(r"^\s*(-?\d+(?:\.\d*)?)\s*,\s*(-?\d+(?:\.\d*)?)\s*$")
+
+
+def parse_start(
+    hmap: HierarchicalMap, start: str | tuple[float, float] | None
+) -> tuple[float, float]:
+    """A start point from ``LAT,LON``, a place name, a pair, or the map's centre.
+
+    Raises
+    ------
+    BadInputError
+        When the point is malformed or outside the map.
+    UnknownPlaceError
+        When a name matches nothing.
+    """
+    if start is None:
+        lat, lon = hmap.center
+    elif isinstance(start, str):
+        m = _LATLON.match(start)
+        if m is not None:
+            lat, lon = float(m.group(1)), float(m.group(2))
+        else:
+            feat = resolve(hmap, start)[0]
+            lat, lon = feat.lat, feat.lon
+    else:
+        lat, lon = float(start[0]), float(start[1])
+    if not (-90 <= lat <= 90 and -180 <= lon <= 180):
+        msg = f"start {lat},{lon} is not a latitude,longitude pair"
+        raise BadInputError(msg)
+    x0, y0, x1, y1 = hmap.bbox
+    d = _MAP_MARGIN_DEG
+    if len(hmap.landmarks) == 0 or not (x0 - d <= lon <= x1 + d and y0 - d <= lat <= y1 + d):
+        msg = (
+            f"start {lat:.5f},{lon:.5f} is outside the map "
+            f"(lat {y0:.3f}..{y1:.3f}, lon {x0:.3f}..{x1:.3f}); choose a start on the map"
+        )
+        raise BadInputError(msg)
+    return (lat, lon)
+
+
+def prepare(
+    hmap: HierarchicalMap,
+    formula: str | Formula,
+    bindings: Mapping[str, str | Feature | Sequence[Feature]],
+    start: str | tuple[float, float] | None = None,
+    accept_m: float = 50.0,
+) -> Task:
+    """Parse, bind, translate and label: the shared front of every planner.
+
+    Raises
+    ------
+    BadFormulaError, BadInputError, UnknownPlaceError, UnsatisfiableError, UnreachableError
+    """
+    f = parse(formula) if isinstance(formula, str) else formula
+    props = propositions(f)
+    missing = [p for p in props if p not in bindings]
+    if missing:
+        flags = " ".join(f"--bind {p}=NAME" for p in missing)
+        msg = (
+            f"proposition(s) {', '.join(missing)} of {to_str(f)!r} are not bound to places; "
+            f"add {flags}"
+        )
+        raise BadInputError(msg)
+    if accept_m <= 0:
+        msg = f"the accept radius must be positive, not {accept_m}"
+        raise BadInputError(msg)
+    dfa = to_dfa(f, check_satisfiable=True)
+    bound_all = resolve_bindings(hmap, {p: bindings[p] for p in props})
+    bound = {p: bound_all[p] for p in dfa.props}
+    regions = [
+        [region_of(hmap.levels[ft.level], ft.index, accept_m) for ft in bound[p]] for p in dfa.props
+    ]
+    lat, lon = parse_start(hmap, start)
+    letters = edge_letters(hmap.landmarks, regions)
+    start_letter = int(point_mask(regions, np.array([lat]), np.array([lon]))[0])
+    q_start = dfa.step(dfa.initial, start_letter)
+
+    lm = hmap.landmarks
+    cand, dist = lm.nearest(lat, lon, k=_START_CANDIDATES)
+    seqs = segment_sequences(
+        regions, np.full(len(cand), lat), np.full(len(cand), lon), lm.lat[cand], lm.lon[cand]
+    )
+    cand_q = []
+    seen = set(letters.letters) | {start_letter}
+    for k, seq in enumerate(seqs):
+        seq = [start_letter, *seq[1:-1], int(letters.node[cand[k]])]
+        seen.update(seq)
+        q = q_start
+        prev = start_letter
+        for m in seq[1:]:
+            if m != prev:
+                q = dfa.step(q, m)
+            prev = m
+        cand_q.append(q)
+    live_set = dfa.live_states(seen)
+    live = np.zeros(dfa.n_states, bool)
+    live[list(live_set)] = True
+    if q_start not in live_set:
+        inside = [p for i, p in enumerate(dfa.props) if start_letter >> i & 1]
+        if inside and dfa.initial in live_set:
+            where = ", ".join(f"{p} ({bound[p][0].name})" for p in inside)
+            msg = (
+                f"the start lies inside {where}, which {to_str(f)!r} forbids: no route from here "
+                "satisfies the task; start elsewhere or change the task"
+            )
+        else:
+            msg = f"no route on this map can satisfy {to_str(f)!r} with these places"
+        raise UnreachableError(msg)
+    qs = np.asarray(cand_q, np.int64)
+    ok = live[qs]
+    return Task(
+        hmap=hmap, formula=f, dfa=dfa, bound=bound, regions=regions, letters=letters, live=live,
+        start=(lat, lon), start_letter=start_letter, q_start=q_start, cand_node=cand[ok],
+        cand_q=qs[ok], cand_cost=np.asarray(dist, float)[ok], accept_m=float(accept_m),
+        map_letters=frozenset(seen),
+        expressions={p: v for p, v in bindings.items() if isinstance(v, str)},
+    )  # fmt: skip
