@@ -230,11 +230,14 @@ class Navigator:
         Raises
         ------
         BadInputError
-            For another file type, or a record that is not a successful plan.
+            For another file type, a record that is not a successful plan, or a
+            plan made on another map.
         """
+        from navchat.output.records import check_on_map, check_plan_record
         from navchat.output.render import render_plan
 
-        record = plan.to_dict() if isinstance(plan, Plan) else plan
+        record = check_plan_record(plan.to_dict() if isinstance(plan, Plan) else plan)
+        check_on_map(record, self._map.bbox, self._name)
         return render_plan(record, self._map, Path(path))
 
 

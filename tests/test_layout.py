@@ -27,7 +27,7 @@ FORBIDDEN: dict[str, set[str]] = {
     "faces": {"cli"},
     "api": {"cli", "faces"},
 }
-KERNELS = {"errors", "ltl", "minilm"}
+KERNELS = {"errors", "ltl", "minilm", "textcheck"}
 
 
 def _modules() -> dict[str, Path]:
@@ -98,6 +98,7 @@ def test_kernels_sit_at_the_bottom() -> None:
     )
     assert wrong == []
     assert not [d for d in GRAPH["navchat.errors"] if d in MODULES]
+    assert {d for d in GRAPH["navchat.textcheck"] if d in MODULES} <= {"navchat.errors"}
 
 
 def test_no_import_circle_anywhere() -> None:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import sys
+from typing import Any
 
 import click
 import typer
@@ -31,24 +32,67 @@ for module in (plan, faces, output, ground, nl, evaluate, map, bench):
     module.register(app)
 
 
+def _click_families() -> tuple[tuple[type[BaseException], ...], ...]:
+    """(usage errors, interruptions, exits) of click and of typer's own copy of click.
+
+    typer 0.15+ vendors click (``typer._click``) with exceptions that are not
+    click's; both are caught so that a usage error is always exit 2, never "a bug".
+    """
+    modules: list[Any] = [click.exceptions, typer]
+    try:
+        import typer._click.exceptions as vendored  # type: ignore[import-not-found,unused-ignore]
+
+        modules.append(vendored)
+    except ImportError:
+        pass
+
+    def family(name: str) -> list[type[BaseException]]:
+        return [getattr(m, name) for m in modules if isinstance(getattr(m, name, None), type)]
+
+    usage = tuple(family("ClickException"))
+    interrupts: tuple[type[BaseException], ...] = (KeyboardInterrupt, *family("Abort"))
+    exits = tuple(family("Exit"))
+    return usage, interrupts, exits
+
+
+_USAGE, _ABORT, _EXIT = _click_families()
+
+
+def _commands() -> set[str]:
+    names = {c.name for c in app.registered_commands} | {g.name for g in app.registered_groups}
+    return {n for n in names if n}
+
+
+def _with_command(args: list[str]) -> list[str]:
+    """No arguments, or options only (``nav-chat --map porto``), opens the chat."""
+    if not args:
+        return ["chat"]
+    if args[0].startswith("-") and args[0] not in ("--help", "-h"):
+        return ["chat", *args]
+    return args
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI and return (and exit with) its exit code."""
-    args = sys.argv[1:] if argv is None else argv
-    if not args:  # no arguments opens the chat on the default map
-        args = ["chat"]
+    args = _with_command(list(sys.argv[1:] if argv is None else argv))
     try:
         result = app(args=args, prog_name="nav-chat", standalone_mode=False)
         code = result if isinstance(result, int) else 0
     except NavChatError as err:
         typer.echo(f"nav-chat: error: {err.message}", err=True)
         code = err.exit_code
-    except click.exceptions.Abort:
-        typer.echo("nav-chat: aborted", err=True)
+    except _ABORT:
+        typer.echo("nav-chat: interrupted", err=True)
         code = 130
-    except click.exceptions.Exit as ex:
-        code = ex.exit_code
-    except click.ClickException as err:
-        typer.echo(f"nav-chat: error: {err.format_message()}", err=True)
+    except _EXIT as ex:
+        code = int(getattr(ex, "exit_code", 0) or 0)
+    except _USAGE as err:
+        if type(err).__name__ == "NoArgsIsHelpError":  # a command group named alone
+            typer.echo(str(err.format_message()))  # type: ignore[attr-defined]
+            return _finish(2, argv)
+        where = f"nav-chat {args[0]} --help" if args[0] in _commands() else "nav-chat --help"
+        message = " ".join(str(err.format_message()).split())  # type: ignore[attr-defined]
+        typer.echo(f"nav-chat: error: {message} (see '{where}')", err=True)
         code = 2
     except Exception as err:
         if os.environ.get("NAVCHAT_DEBUG") == "1":
@@ -59,6 +103,10 @@ def main(argv: list[str] | None = None) -> int:
             err=True,
         )
         code = 3
+    return _finish(code, argv)
+
+
+def _finish(code: int, argv: list[str] | None) -> int:
     if argv is None:
         sys.exit(code)
     return code

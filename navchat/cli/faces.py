@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -20,7 +19,7 @@ from navchat.cli.options import (
     PlannerOption,
     StartOption,
     ThresholdOption,
-    read_lines,
+    check_output_path,
 )
 from navchat.planner.options import PlanOptions
 
@@ -50,35 +49,43 @@ def batch(
     """Plan every line of a file; one result record per line, errors included."""
     from navchat.api import Navigator
     from navchat.faces.batch import run_batch
+    from navchat.faces.lines import iter_lines, open_lines
+    from navchat.faces.sink import RecordSink
 
-    options = PlanOptions(planner=planner, k=k, threshold=threshold)
-    lines = read_lines(file)
+    options = PlanOptions(planner=planner, k=k, threshold=threshold)  # checked before any line
+    if out is not None:
+        check_output_path(out, "records")
+    total = _count_lines(file)
     nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
-    total = sum(1 for s in lines if s.strip() and not s.lstrip().startswith("#"))
-    sink = out.open("w", encoding="utf-8") if out is not None else sys.stdout
     ok = failed = 0
     columns = (TextColumn("planning"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
-    try:
-        with Progress(*columns, console=_ERR, transient=True, disable=out is None) as bar:
-            task = bar.add_task("batch", total=total)
-            for record in run_batch(nav, lines, options):
-                sink.write(json.dumps(record, ensure_ascii=False) + "\n")
-                sink.flush()
-                if record["status"] == "ok":
-                    ok += 1
-                else:
-                    failed += 1
-                    _ERR.print(
-                        f"line {record['line']}: {record['error']['message']}",
-                        markup=False,
-                        highlight=False,
-                    )
-                bar.advance(task)
-    finally:
-        if out is not None:
-            sink.close()
+    with (
+        open_lines(file) as stream,
+        RecordSink(out, sys.stdout) as sink,
+        Progress(*columns, console=_ERR, transient=True, disable=out is None) as bar,
+    ):
+        task = bar.add_task("batch", total=total)
+        for record in run_batch(nav, iter_lines(stream), options):
+            sink.write(record)
+            if record["status"] == "ok":
+                ok += 1
+            else:
+                failed += 1
+                message = record["error"]["message"]
+                _ERR.print(f"line {record['line']}: {message}", markup=False, highlight=False)
+            bar.advance(task)
     _ERR.print(f"{ok} planned, {failed} failed" + (f"; records in {out}" if out else ""))
     return 0 if failed == 0 else 1
+
+
+def _count_lines(file: Path) -> int | None:
+    """Lines of a regular file that hold a command (for the progress bar), else None."""
+    from navchat.faces.lines import iter_lines, open_lines
+
+    if not file.is_file():
+        return None
+    with open_lines(file) as stream:
+        return sum(1 for x in iter_lines(stream) if x.error or x.text.strip()[:1] not in ("", "#"))
 
 
 def chat(

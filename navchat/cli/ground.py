@@ -18,7 +18,6 @@ from navchat.cli.options import (
     KOption,
     MapOption,
     ThresholdOption,
-    read_lines,
 )
 from navchat.errors import BadInputError, NavChatError, error_record
 
@@ -73,12 +72,18 @@ def ground(
 
 
 def _ground_file(nav: Navigator, file: Path, k: int, threshold: float) -> None:
-    for line in read_lines(file):
-        text = line.strip()
-        if not text:
-            continue
-        try:
-            record = nav.ground(text, k=k, threshold=threshold).to_dict()
-        except NavChatError as err:
-            record = error_record(err, expression=text)
-        typer.echo(json.dumps(record, ensure_ascii=False))
+    from navchat.faces.lines import iter_lines, open_lines
+
+    with open_lines(file) as stream:
+        for line in iter_lines(stream):
+            text = line.text.strip()
+            if line.error is None and not text:
+                continue
+            try:
+                if line.error is not None:
+                    raise BadInputError(line.error)
+                record = nav.ground(text, k=k, threshold=threshold).to_dict()
+            except NavChatError as err:
+                record = error_record(err, expression=text)
+            record["line"] = line.number
+            typer.echo(json.dumps(record, ensure_ascii=False))

@@ -35,25 +35,24 @@ def _print_translation(t: Any) -> None:
 
 
 def _translate_file(path: Path, model: Path | None) -> int:
+    from navchat.faces.lines import iter_lines, open_lines
     from navchat.nl.translate import check_utterance
 
-    try:
-        lines = path.read_text("utf-8", errors="replace").splitlines()
-    except OSError as ex:
-        msg = f"cannot read {path}: {ex.strerror or ex}"
-        raise BadInputError(msg) from ex
-    tr = translator(model)
-    for number, line in enumerate(lines, 1):
-        if not line.strip():
-            continue  # blank lines separate nothing; they are not commands
-        record: dict[str, Any]
-        try:
-            check_utterance(line)
-            record = tr.translate(line).to_dict()
-        except NavChatError as err:
-            record = error_record(err, utterance=line)
-        record["line"] = number
-        sys.stdout.write(json.dumps(record, ensure_ascii=False) + "\n")
+    with open_lines(path) as stream:
+        tr = translator(model)
+        for line in iter_lines(stream):
+            if line.error is None and not line.text.strip():
+                continue  # blank lines separate nothing; they are not commands
+            record: dict[str, Any]
+            try:
+                if line.error is not None:
+                    raise BadInputError(line.error)
+                check_utterance(line.text)
+                record = tr.translate(line.text).to_dict()
+            except NavChatError as err:
+                record = error_record(err, utterance=line.text)
+            record["line"] = line.number
+            sys.stdout.write(json.dumps(record, ensure_ascii=False) + "\n")
     sys.stdout.flush()
     return 0
 

@@ -8,6 +8,7 @@ as every other command.
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -25,8 +26,10 @@ __all__ = [
     "PlannerOption",
     "StartOption",
     "ThresholdOption",
+    "check_output_path",
     "read_lines",
     "read_record",
+    "write_text",
 ]
 
 _DEFAULTS = PlanOptions()
@@ -99,3 +102,41 @@ def read_record(file: Path) -> dict[str, Any]:
         msg = f"{file} holds JSON but not a plan record object"
         raise BadInputError(msg)
     return record
+
+
+def check_output_path(path: Path, what: str = "output") -> Path:
+    """``path`` if a file can be written there; checked before any work is done.
+
+    Raises
+    ------
+    BadInputError
+        When ``path`` is a folder, its folder does not exist, or it is not writable.
+    """
+    if path.is_dir():
+        msg = f"{path} is a folder: give a file name for the {what} (e.g. {path / 'plan.json'})"
+        raise BadInputError(msg)
+    folder = path.parent
+    if not folder.is_dir():
+        msg = f"cannot write the {what} to {path}: the folder {folder} does not exist; create it"
+        raise BadInputError(msg)
+    writable = os.access(path, os.W_OK) if path.exists() else os.access(folder, os.W_OK)
+    if not writable:
+        msg = f"cannot write the {what} to {path}: permission denied; choose another path"
+        raise BadInputError(msg)
+    return path
+
+
+def write_text(path: Path, text: str, what: str = "output") -> None:
+    """Write ``text`` to ``path``.
+
+    Raises
+    ------
+    BadInputError
+        When the file cannot be written (a full disk, a vanished folder), with the reason.
+    """
+    try:
+        with path.open("w", encoding="utf-8") as fh:
+            fh.write(text)
+    except OSError as err:
+        msg = f"cannot write the {what} to {path}: {err.strerror or err}"
+        raise BadInputError(msg) from None

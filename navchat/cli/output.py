@@ -8,8 +8,9 @@ from typing import Annotated
 
 import typer
 
-from navchat.cli.options import read_record
+from navchat.cli.options import check_output_path, read_record, write_text
 from navchat.errors import BadInputError
+from navchat.output.records import check_plan_record
 
 __all__ = ["export", "register", "render"]
 
@@ -35,8 +36,13 @@ def render(
     """Draw a plan on its map."""
     from navchat.api import Navigator
 
-    record = read_record(plan_file)
-    nav = Navigator.open(map_spec or record.get("map"), progress=sys.stderr.isatty())
+    check_output_path(out, "picture")
+    record = check_plan_record(read_record(plan_file))
+    planned_on = record.get("map")
+    if map_spec is None and not isinstance(planned_on, str | None):
+        msg = f"the record's 'map' is {planned_on!r}, not a map name: give --map"
+        raise BadInputError(msg)
+    nav = Navigator.open(map_spec or planned_on, progress=sys.stderr.isatty())
     nav.render(record, out)
     typer.echo(f"wrote {out}")
     return 0
@@ -52,11 +58,7 @@ def export(
     """Export a plan for GIS tools or a ground station."""
     from navchat.output.exports import export_plan
 
-    try:
-        text = export_plan(read_record(plan_file), fmt)
-        out.write_text(text, encoding="utf-8")
-    except OSError as err:
-        msg = f"cannot write {out}: {err}"
-        raise BadInputError(msg) from err
+    check_output_path(out, "export")
+    write_text(out, export_plan(read_record(plan_file), fmt), "export")
     typer.echo(f"wrote {out}")
     return 0

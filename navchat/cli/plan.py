@@ -24,6 +24,7 @@ from navchat.cli.options import (
     PlannerOption,
     StartOption,
     ThresholdOption,
+    check_output_path,
 )
 from navchat.errors import BadInputError, NavChatError, error_record, exit_code_of
 
@@ -57,6 +58,8 @@ def plan(
     """Plan one plain-English command."""
     from navchat.api import Navigator
 
+    if picture is not None:  # before the work: a finished plan is never lost to a bad path
+        check_output_path(picture, "picture")
     nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
     record = nav.plan_record(
         utterance,
@@ -68,7 +71,11 @@ def plan(
         thin=not no_thin,
     )
     if record["status"] == "ok" and picture is not None:
-        nav.render(record, picture)
+        try:
+            nav.render(record, picture)
+        except NavChatError as err:  # the plan still prints; the picture's failure is said
+            _ERR.print(f"nav-chat: warning: no picture: {err.message}", markup=False)
+            picture = None
     if as_json:
         typer.echo(json.dumps(record, ensure_ascii=False))
     elif record["status"] == "ok":

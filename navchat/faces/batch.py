@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from navchat.errors import BadInputError, error_record
+from navchat.faces.lines import InputLine
 from navchat.planner.options import PlanOptions
 
 if TYPE_CHECKING:
@@ -43,8 +44,11 @@ def _start_of(value: Any) -> str | tuple[float, float] | None:
     raise BadInputError(msg)
 
 
-def parse_batch_lines(lines: Iterable[str]) -> Iterator[BatchItem]:
+def parse_batch_lines(lines: Iterable[str | InputLine]) -> Iterator[BatchItem]:
     """Read batch input lines into items; malformed lines become items with ``error``.
+
+    ``lines`` are texts (numbered from 1) or :class:`InputLine` values from
+    :func:`navchat.faces.lines.iter_lines`, whose own errors are kept.
 
     Examples
     --------
@@ -52,8 +56,12 @@ def parse_batch_lines(lines: Iterable[str]) -> Iterator[BatchItem]:
     >>> [(i.utterance, i.start) for i in parse_batch_lines(lines)]
     [('go to Lincoln', None), ('go to Warren', (41.8, -71.4))]
     """
-    for number, raw in enumerate(lines, start=1):
-        text = raw.strip()
+    for count, line in enumerate(lines, start=1):
+        number = line.number if isinstance(line, InputLine) else count
+        if isinstance(line, InputLine) and line.error is not None:
+            yield BatchItem(number, line.text, error=line.error)
+            continue
+        text = (line.text if isinstance(line, InputLine) else line).strip()
         if not text or text.startswith("#"):
             continue
         if not text.startswith("{"):
@@ -77,7 +85,7 @@ def parse_batch_lines(lines: Iterable[str]) -> Iterator[BatchItem]:
 
 def run_batch(
     nav: Navigator,
-    lines: Iterable[str],
+    lines: Iterable[str | InputLine],
     options: PlanOptions | None = None,
     **overrides: Any,
 ) -> Iterator[dict[str, Any]]:

@@ -34,6 +34,7 @@ from navchat.grounding.relation import (
 )
 from navchat.grounding.result import Candidate, Grounding
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap, haversine_m
+from navchat.textcheck import check_text
 
 __all__ = ["Candidate", "Grounding", "Resolver", "ground_expression"]
 
@@ -94,7 +95,7 @@ class Resolver:
             When nothing on the map scores at least ``threshold``; the message
             suggests close names.
         """
-        text = " ".join(expression.split())
+        text = " ".join(check_text(expression, "place expression", 300).split())
         if not normalize_name(text):
             msg = "the place expression is empty: name a place, e.g. 'Boston' or 'the state forest'"
             raise BadInputError(msg)

@@ -26,7 +26,12 @@ from navchat.ltl.ast import (
     flat,
 )
 
-__all__ = ["parse", "parse_prefix"]
+__all__ = ["MAX_FORMULA_CHARS", "MAX_FORMULA_DEPTH", "parse", "parse_prefix"]
+
+#: Longer or deeper formulas are refused before any work: no robot task needs them, and
+#: recursion (here, in printing, in MONA) would fail on them slowly or not at all.
+MAX_FORMULA_CHARS = 2000
+MAX_FORMULA_DEPTH = 100
 
 _UNARY: dict[str, Callable[[Formula], Formula]] = {
     "!": Not,
@@ -178,7 +183,46 @@ def parse(text: str) -> Formula:
     >>> parse("(!c U b) & F(b & F(a))") == parse("(~c U b) && F (b && F a)")
     True
     """
-    return _Parser(text).parse()
+    return _guarded(text, lambda: _Parser(text).parse())
+
+
+def _children(f: Formula) -> tuple[Formula, ...]:
+    kids = getattr(f, "args", None)
+    if kids is not None:
+        return tuple(kids)
+    if hasattr(f, "arg"):
+        return (getattr(f, "arg"),)  # noqa: B009 (the union has no common attribute)
+    if hasattr(f, "left"):
+        return (getattr(f, "left"), getattr(f, "right"))  # noqa: B009
+    return ()
+
+
+def _depth(f: Formula) -> int:
+    """Nesting depth, without recursion (the tree may be deep)."""
+    deepest, todo = 0, [(f, 1)]
+    while todo:
+        g, d = todo.pop()
+        deepest = max(deepest, d)
+        todo.extend((c, d + 1) for c in _children(g))
+    return deepest
+
+
+def _guarded(text: str, read: Callable[[], Formula]) -> Formula:
+    """Run a parser on ``text`` within the size and depth limits."""
+    if len(text) > MAX_FORMULA_CHARS:
+        msg = (
+            f"the formula is {len(text):,} characters long; at most {MAX_FORMULA_CHARS:,} "
+            "are accepted: split the task"
+        )
+        raise BadFormulaError(msg)
+    try:
+        f = read()
+    except RecursionError:
+        f = None
+    if f is None or _depth(f) > MAX_FORMULA_DEPTH:
+        msg = f"the formula nests too deeply (at most {MAX_FORMULA_DEPTH} levels): simplify it"
+        raise BadFormulaError(msg)
+    return f
 
 
 _PREFIX_UNARY: dict[str, Callable[[Formula], Formula]] = {
@@ -230,8 +274,11 @@ def parse_prefix(text: str) -> Formula:
             raise BadFormulaError(msg)
         return _atom(tok.lower())
 
-    f = rec()
-    if pos != len(tokens):
-        msg = f"prefix formula {text!r} has tokens left over after position {pos}"
-        raise BadFormulaError(msg)
-    return f
+    def whole() -> Formula:
+        f = rec()
+        if pos != len(tokens):
+            msg = f"prefix formula {text!r} has tokens left over after position {pos}"
+            raise BadFormulaError(msg)
+        return f
+
+    return _guarded(text, whole)

@@ -188,7 +188,7 @@ def read_osm(path: str | os.PathLike[str], *, progress: bool = True) -> OsmData:
         return _read(p, progress)
     except MapError:
         raise
-    except (RuntimeError, ValueError, OSError) as err:
+    except (RuntimeError, ValueError, OSError, osmium.InvalidLocationError) as err:
         first = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
         msg = f"cannot read OSM file {p.name}: {first} (is it a complete .osm/.osm.pbf file?)"
         raise MapError(msg) from None

@@ -15,6 +15,7 @@ from functools import cache
 
 from navchat.errors import BadInputError
 from navchat.nl.vocabulary import phrases
+from navchat.textcheck import check_text
 
 __all__ = ["MAX_CHARS", "check_english", "check_utterance"]
 
@@ -30,23 +31,7 @@ def check_utterance(text: object) -> str:
         For an empty utterance, one without words, one longer than
         ``MAX_CHARS``, one with control characters, or one not in Latin script.
     """
-    if not isinstance(text, str):
-        msg = f"the utterance must be text, not {type(text).__name__}"
-        raise BadInputError(msg)
-    text = text.replace("\t", " ").strip()
-    if not text:
-        msg = "the utterance is empty: type a command such as 'go to Boston'"
-        raise BadInputError(msg)
-    if len(text) > MAX_CHARS:
-        msg = f"the utterance is {len(text)} characters long: keep a command under {MAX_CHARS}"
-        raise BadInputError(msg)
-    for ch in text:
-        if unicodedata.category(ch) in ("Cc", "Cf", "Cs", "Co", "Cn"):
-            msg = (
-                f"the utterance contains the control character U+{ord(ch):04X}: "
-                "remove it and type plain text"
-            )
-            raise BadInputError(msg)
+    text = check_text(text, "utterance", MAX_CHARS)
     letters = [ch for ch in text if ch.isalpha()]
     if not letters:
         msg = "the utterance has no words: type a command such as 'go to Boston'"

@@ -21,6 +21,7 @@ from typing import Any
 from xml.sax.saxutils import escape
 
 from navchat.errors import BadInputError
+from navchat.output.records import check_plan_record, printable
 
 __all__ = [
     "EXPORT_FORMATS",
@@ -49,20 +50,11 @@ def route_points(record: Mapping[str, Any]) -> list[tuple[float, float, str]]:
     BadInputError
         When the record is not a successful plan (no ``start`` or waypoints).
     """
-    if record.get("status") != "ok":
-        msg = "this record is not a successful plan (status is not 'ok'): nothing to draw or export"
-        raise BadInputError(msg)
-    try:
-        start = record["start"]
-        points = [(float(start["lat"]), float(start["lon"]), "start")]
-        for i, wp in enumerate(record["waypoints"]):
-            name = str(wp.get("name") or f"waypoint {i + 1}")
-            points.append((float(wp["lat"]), float(wp["lon"]), name))
-    except (KeyError, TypeError, ValueError) as err:
-        msg = (
-            f"the plan record is malformed ({err!r}): expected 'start' and 'waypoints' with lat/lon"
-        )
-        raise BadInputError(msg) from err
+    checked = check_plan_record(record)
+    start = checked["start"]
+    points = [(start["lat"], start["lon"], "start")]
+    for i, wp in enumerate(checked["waypoints"]):
+        points.append((wp["lat"], wp["lon"], wp["name"] or f"waypoint {i + 1}"))
     return points
 
 
@@ -70,17 +62,22 @@ def geojson_dict(record: Mapping[str, Any]) -> dict[str, Any]:
     """The plan as a GeoJSON FeatureCollection (lon/lat order).
 
     The first feature is the route (a LineString from the start through every
-    waypoint); then the start (``role: start``) and each waypoint (``role:
-    waypoint``, ``order`` from 1) with its name, OSM reference, level and labels.
+    waypoint, or a Point when the start already satisfies the task); then the
+    start (``role: start``) and each waypoint (``role: waypoint``, ``order`` from
+    1) with its name, OSM reference, level and labels.
     """
     points = route_points(record)
+    record = check_plan_record(record)
+    coords = [[lon, lat] for lat, lon, _ in points]
+    route = (
+        {"type": "LineString", "coordinates": coords}
+        if len(coords) > 1
+        else {"type": "Point", "coordinates": coords[0]}
+    )
     features: list[dict[str, Any]] = [
         {
             "type": "Feature",
-            "geometry": {
-                "type": "LineString",
-                "coordinates": [[lon, lat] for lat, lon, _ in points],
-            },
+            "geometry": route,
             "properties": {
                 "utterance": record.get("utterance"),
                 "lifted": record.get("lifted"),
@@ -114,7 +111,7 @@ def to_geojson(record: Mapping[str, Any]) -> str:
 
 def to_gpx(record: Mapping[str, Any]) -> str:
     """A GPX 1.1 route (``rte``) with one ``rtept`` per point."""
-    name = escape(str(record.get("utterance") or record.get("lifted") or "nav-chat plan"))
+    name = escape(printable(record.get("utterance") or record.get("lifted") or "nav-chat plan"))
     pts = "\n".join(
         f'    <rtept lat="{lat:.7f}" lon="{lon:.7f}"><name>{escape(n)}</name></rtept>'
         for lat, lon, n in route_points(record)
@@ -129,8 +126,14 @@ def to_gpx(record: Mapping[str, Any]) -> str:
 def to_kml(record: Mapping[str, Any]) -> str:
     """A KML document: the route as a LineString placemark plus waypoint placemarks."""
     points = route_points(record)
-    name = escape(str(record.get("utterance") or record.get("lifted") or "nav-chat plan"))
+    name = escape(printable(record.get("utterance") or record.get("lifted") or "nav-chat plan"))
     coords = " ".join(f"{lon:.7f},{lat:.7f},0" for lat, lon, _ in points)
+    # A route of one position (the start satisfies the task) is a Point, not a line.
+    shape = (
+        f"<LineString><tessellate>1</tessellate><coordinates>{coords}</coordinates></LineString>"
+        if len(points) > 1
+        else f"<Point><coordinates>{coords}</coordinates></Point>"
+    )
     marks = "\n".join(
         f"    <Placemark><name>{escape(n)}</name><Point><coordinates>{lon:.7f},{lat:.7f},0"
         "</coordinates></Point></Placemark>"
@@ -140,8 +143,7 @@ def to_kml(record: Mapping[str, Any]) -> str:
         '<?xml version="1.0" encoding="UTF-8"?>\n'
         '<kml xmlns="http://www.opengis.net/kml/2.2">\n  <Document>\n'
         f"    <name>{name}</name>\n"
-        f"    <Placemark><name>route</name><LineString><tessellate>1</tessellate>"
-        f"<coordinates>{coords}</coordinates></LineString></Placemark>\n"
+        f"    <Placemark><name>route</name>{shape}</Placemark>\n"
         f"{marks}\n  </Document>\n</kml>\n"
     )
 
@@ -160,7 +162,7 @@ def to_qgc_plan(record: Mapping[str, Any], altitude_m: float = _QGC_ALTITUDE_M) 
         msg = f"the mission altitude must be positive, got {altitude_m}"
         raise BadInputError(msg)
     points = route_points(record)
-    accept = float(record.get("accept_radius_m", 50))
+    accept = float(check_plan_record(record).get("accept_radius_m", 50))
     home_lat, home_lon, _ = points[0]
     items: list[dict[str, Any]] = [
         _qgc_item(

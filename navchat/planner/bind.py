@@ -18,6 +18,7 @@ import numpy as np
 from navchat.errors import UnknownPlaceError
 from navchat.maps.hmap import LEVEL_NAMES, OSM_TYPES, Feature, HierarchicalMap
 from navchat.maps.normalize import normalize_name
+from navchat.textcheck import check_text
 
 __all__ = ["resolve", "resolve_bindings"]
 
@@ -48,10 +49,13 @@ def resolve(hmap: HierarchicalMap, text: str) -> list[Feature]:
 
     Raises
     ------
+    BadInputError
+        When the name is empty, too long or holds control characters.
     UnknownPlaceError
         When nothing matches; the message suggests close names.
     """
-    m = _REF.match(text.strip())
+    text = check_text(text, "place name", 300)
+    m = _REF.match(text)
     if m is not None:
         code, osm_id = OSM_TYPES.index(m.group(1)), int(m.group(2))
         found: list[Feature] = []
