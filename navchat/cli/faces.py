@@ -91,9 +91,12 @@ def _count_lines(file: Path) -> int | None:
 def chat(
     map_spec: MapOption = None,
     start: StartOption = None,
-    pictures: Annotated[Path, typer.Option("--pictures", help="Folder for plan pictures.")] = Path(
-        "nav-chat-plans"
-    ),
+    pictures: Annotated[
+        Path | None,
+        typer.Option(
+            "--pictures", help="Folder for plan pictures (default: nav-chat's state folder)."
+        ),
+    ] = None,
     planner: PlannerOption = PLANNER_DEFAULT,
 ) -> int:
     """Talk to the planner: type commands, see the reading, the places, the plan."""
@@ -103,15 +106,54 @@ def chat(
     console = Console()
     console.print("nav-chat: loading the map and the language model …")
     nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
-    session = ChatSession(nav, start=start, picture_dir=pictures, planner=planner)
-    console.print("Ready. Type a command for the robot, or 'help'.")
+    folder = pictures if pictures is not None else _state_dir() / "plans"
+    session = ChatSession(nav, start=start, picture_dir=folder, planner=planner)
+    _line_editing(_state_dir() / "chat-history")
+    console.print("Ready. Type a command for the robot, or 'help' (Ctrl-D or 'quit' to leave).")
     while not session.done:
         try:
             line = input("you> ")
-        except (EOFError, KeyboardInterrupt):
+        except EOFError:
             console.print("\nBye.")
             break
-        answer = session.handle(line)
+        except KeyboardInterrupt:  # at the prompt: a fresh line, as in a shell
+            console.print("\n(Ctrl-D or 'quit' to leave)")
+            continue
+        try:
+            answer = session.handle(line)
+        except KeyboardInterrupt:  # while planning: that command is cancelled, nothing else
+            answer = "Cancelled. Your earlier plans are kept."
         if answer:
             console.print(answer, markup=False, highlight=False)
     return 0
+
+
+def _state_dir() -> Path:
+    import platformdirs
+
+    return Path(platformdirs.user_state_dir("nav-chat"))
+
+
+def _line_editing(history: Path) -> None:
+    """Arrow keys, editing and the Up-arrow history in the prompt (where readline exists)."""
+    try:
+        import atexit
+        import readline
+    except ImportError:  # not on every platform; the chat works without it
+        return
+    try:
+        history.parent.mkdir(parents=True, exist_ok=True)
+        if history.is_file():
+            readline.read_history_file(history)
+        readline.set_history_length(1000)
+        atexit.register(_save_history, history)
+    except OSError:
+        pass
+
+
+def _save_history(history: Path) -> None:
+    import contextlib
+    import readline
+
+    with contextlib.suppress(OSError):
+        readline.write_history_file(history)

@@ -124,6 +124,7 @@ def plan_ltl(
 
     try:
         bindings = parse_binds(bind or [])
+        _warn_unused(formula, bindings)
         nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
         result = nav.plan_ltl(
             formula, bindings, start=start, planner=planner, accept_m=accept_m, thin=not no_thin
@@ -140,6 +141,23 @@ def plan_ltl(
 
 
 _BIND = re.compile(r"^\s*([a-z_][a-z0-9_]*)\s*=\s*(.+?)\s*$")
+
+
+def _warn_unused(formula: str, bindings: dict[str, str]) -> None:
+    """Say which ``--bind`` letters the formula never uses (a typo, most likely)."""
+    from navchat.ltl import parse, propositions
+
+    try:
+        used = set(propositions(parse(formula)))
+    except NavChatError:
+        return  # the planner reports the formula's own problem
+    for letter in sorted(set(bindings) - used):
+        _ERR.print(
+            f"nav-chat: warning: --bind {letter}={bindings[letter]} is not used: "
+            f"the formula has no proposition {letter!r}",
+            markup=False,
+            highlight=False,
+        )
 
 
 def parse_binds(binds: list[str]) -> dict[str, str]:

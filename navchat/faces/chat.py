@@ -121,6 +121,13 @@ class ChatSession:
             return self._plan(text)
         except NavChatError as err:
             return f"Sorry: {err.message}"
+        except OSError as err:  # a file the user named (export) could not be written
+            return f"Sorry: {err.filename or 'a file'}: {err.strerror or err}"
+        except Exception as err:  # a bug must not end the session or lose its history
+            return (
+                f"Sorry: something went wrong inside nav-chat ({type(err).__name__}: {err}); "
+                "this is a bug, please report it. Your earlier plans are kept."
+            )
 
     def _cmd_help(self, _: str) -> str:
         return HELP
@@ -163,7 +170,15 @@ class ChatSession:
             msg = "say 'export FORMAT FILE', e.g. 'export gpx route.gpx'"
             raise BadInputError(msg)
         text = export_plan(self._last().plan.to_dict(), fmt)
-        Path(target).write_text(text, encoding="utf-8")
+        path = Path(target).expanduser()
+        if path.is_dir():
+            msg = f"{path} is a folder: say 'export {fmt} FILE' with a file name"
+            raise BadInputError(msg)
+        try:
+            path.write_text(text, encoding="utf-8")
+        except OSError as err:
+            msg = f"cannot write {path}: {err.strerror or err}"
+            raise BadInputError(msg) from None
         return f"Wrote {target}."
 
     def _cmd_pick(self, rest: str) -> str:
@@ -250,14 +265,23 @@ class ChatSession:
         plan = self.nav.plan_grounded(
             translation, groundings, start=self.start, planner=self.planner
         )
-        picture = None
-        if self.picture_dir is not None:
-            self.picture_dir.mkdir(parents=True, exist_ok=True)
-            picture = self.picture_dir / f"plan-{len(self.history) + 1}.png"
-            self.nav.render(plan, picture)
+        picture, warning = self._picture(plan)
         turn = Turn(utterance, translation, groundings, plan, picture)
         self.history.append(turn)
-        return self._describe(turn)
+        return self._describe(turn) + warning
+
+    def _picture(self, plan: Plan) -> tuple[Path | None, str]:
+        """Draw the plan; a folder that cannot be written costs the picture, not the plan."""
+        if self.picture_dir is None:
+            return None, ""
+        picture = self.picture_dir / f"plan-{len(self.history) + 1}.png"
+        try:
+            self.picture_dir.mkdir(parents=True, exist_ok=True)
+            self.nav.render(plan, picture)
+        except (OSError, NavChatError) as err:
+            why = err.message if isinstance(err, NavChatError) else (err.strerror or str(err))
+            return None, f"\n(No picture: cannot write to {self.picture_dir}: {why}.)"
+        return picture, ""
 
     def _describe(self, turn: Turn) -> str:
         lines = [f"I read this as {turn.translation.lifted}, where"]

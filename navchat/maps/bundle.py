@@ -30,6 +30,7 @@ import json
 import os
 import shutil
 import tempfile
+import time
 from pathlib import Path
 from typing import Any
 
@@ -51,7 +52,7 @@ __all__ = [
 ]
 
 #: Bumped whenever what a bundle stores changes; older caches are rebuilt.
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: the manifest carries its own checksum
 MANIFEST = "manifest.json"
 _ARRAYS = ("osm_type", "osm_id", "lat", "lon", "approximated", "edges", "edge_length_m")
 MMAP_BYTES = 16 << 20
@@ -108,6 +109,7 @@ def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
         raise MapError(msg)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
+        _remove_stale(out)
         tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent))
         tmp.chmod(0o755)  # mkdtemp makes it private; a bundle is an ordinary directory
     except OSError as err:
@@ -132,6 +134,7 @@ def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
             "warnings": list(hmap.warnings),
             "files": files,
         }
+        manifest["manifest_sha256"] = _manifest_digest(manifest)
         with open(tmp / MANIFEST, "w", encoding="utf-8") as fh:
             json.dump(manifest, fh, ensure_ascii=False, indent=1)
         old = None
@@ -174,10 +177,38 @@ def _read_manifest(d: Path) -> dict[str, Any]:
             f"supports ({supported}); upgrade nav-chat or rebuild the bundle"
         )
         raise MapError(msg)
-    if version < 1:
-        msg = f"map bundle {d} has an invalid format version {version}; rebuild it"
+    if version < supported:
+        msg = f"map bundle {d} has the old format version {version}; rebuild it"
+        raise MapError(msg)
+    if manifest.get("manifest_sha256") != _manifest_digest(manifest):
+        msg = (
+            f"map bundle {d}: its {MANIFEST} was changed after the bundle was built "
+            "(checksum mismatch); rebuild it (nav-chat map build)"
+        )
         raise MapError(msg)
     return manifest
+
+
+def _manifest_digest(manifest: dict[str, Any]) -> str:
+    """sha256 of the manifest without its own checksum, in a canonical JSON form."""
+    body = {k: v for k, v in manifest.items() if k != "manifest_sha256"}
+    text = json.dumps(body, ensure_ascii=False, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+_STALE_S = 3600.0  # a save takes seconds; an hour-old temporary is from a killed run
+
+
+def _remove_stale(out: Path) -> None:
+    """Delete temporaries of earlier saves of ``out`` that a killed run left behind."""
+    now = time.time()
+    for pattern in (f".{out.name}.*.tmp", f".{out.name}.old-*"):
+        for p in out.parent.glob(pattern):
+            try:
+                if now - p.stat().st_mtime > _STALE_S:
+                    shutil.rmtree(p, ignore_errors=True)
+            except OSError:
+                continue
 
 
 class _Reader:

@@ -107,6 +107,9 @@ class Feature:
     lat: float
     lon: float
     tags: Mapping[str, str] = field(default_factory=dict)
+    #: The area the map uses, when it approximated it (a point neighbourhood's cell, a city
+    #: whose boundary the extract cut); None when the feature's own geometry is used.
+    approximated_area: Any = field(default=None, compare=False, repr=False)
 
     @property
     def ref(self) -> str:
@@ -114,8 +117,13 @@ class Feature:
         return f"osm:{self.osm_type}/{self.osm_id}"
 
     def to_dict(self) -> dict[str, Any]:
-        """Return the feature object of the JSON plan record."""
-        return {
+        """Return the feature object of the JSON plan record.
+
+        An approximated feature also carries ``"approximated": true`` and the
+        ``"geometry"`` the map used (GeoJSON, simplified to about 10 m), so that
+        anyone can check what a plan reached.
+        """
+        out: dict[str, Any] = {
             "osm_type": self.osm_type,
             "osm_id": self.osm_id,
             "name": self.name,
@@ -123,6 +131,11 @@ class Feature:
             "lat": self.lat,
             "lon": self.lon,
         }
+        if self.approximated_area is not None:
+            area = shapely.simplify(self.approximated_area, 1e-4, preserve_topology=True)
+            out["approximated"] = True
+            out["geometry"] = shapely.geometry.mapping(area)
+        return out
 
 
 @dataclass(eq=False)
@@ -183,6 +196,7 @@ class Level:
             lat=float(self.lat[i]),
             lon=float(self.lon[i]),
             tags=self.tags[i],
+            approximated_area=self.geometry[i] if bool(self.approximated[i]) else None,
         )
 
     @cached_property

@@ -203,20 +203,43 @@ def _twin(name: str, progress: bool) -> HierarchicalMap:
     if cached is not None and Path(cached.source.get("path", "")) == pbf.resolve():
         return cached
     d.mkdir(parents=True, exist_ok=True)
-    if not pbf.is_file():
-        # Generate next to the target and rename, so a killed run leaves no half file.
-        fd, tmp_name = tempfile.mkstemp(prefix=f".{name}.", suffix=".osm.pbf", dir=d)
-        os.close(fd)
-        tmp = Path(tmp_name)
-        tmp.unlink()
-        try:
-            written = twin.write_twin_pbf(tmp, radius_km=radius, seed=0, progress=progress)
-            os.replace(written, pbf)
-        finally:
-            tmp.unlink(missing_ok=True)
-    hmap = build_osm(pbf, center=TWIN_CENTER, radius_km=radius, progress=progress)
+    _ensure_twin_pbf(twin, pbf, radius, progress)
+    try:
+        hmap = build_osm(pbf, center=TWIN_CENTER, radius_km=radius, progress=progress)
+    except MapError as err:
+        msg = f"the cached twin {pbf} cannot be built ({err.message}); delete {d} to regenerate it"
+        raise MapError(msg) from None
     _save_quietly(hmap, bundle)
     return hmap
+
+
+def _ensure_twin_pbf(twin: Any, pbf: Path, radius: float, progress: bool) -> None:
+    """Generate the twin's ``.osm.pbf`` unless a copy whose checksum still holds is cached.
+
+    The checksum is written beside the file when it is generated, so a damaged
+    or edited cached file is regenerated instead of failing every later run.
+    """
+    digest = pbf.with_name(pbf.name + ".sha256")
+    if pbf.is_file() and digest.is_file():
+        try:
+            if digest.read_text(encoding="utf-8").strip() == sha256_file(pbf):
+                return
+        except OSError:
+            pass
+    # Generate next to the target and rename, so a killed run leaves no half file.
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{pbf.stem}.", suffix=".osm.pbf", dir=pbf.parent)
+    os.close(fd)
+    tmp = Path(tmp_name)
+    tmp.unlink()
+    try:
+        written = twin.write_twin_pbf(tmp, radius_km=radius, seed=0, progress=progress)
+        digest.write_text(sha256_file(written) + "\n", encoding="utf-8")
+        os.replace(written, pbf)
+    except OSError as err:
+        msg = f"cannot write the twin map to {pbf.parent}: {err.strerror or err}"
+        raise MapError(msg) from None
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def open_map(

@@ -102,7 +102,12 @@ def describe_bindings(bound: Mapping[str, Sequence[Feature]]) -> str:
                 shown += f", ... {len(names) - _NAMES_SHOWN} more names"
             word = "candidate" if len(rest) == 1 else "candidates"
             more = f" and {len(rest)} more {word} ({shown})"
-        parts.append(f"{prop} = {first.name} ({first.level}, {first.ref}){more}")
+        approx = (
+            ", its area approximated by the map (the record carries it)"
+            if first.approximated_area is not None
+            else ""
+        )
+        parts.append(f"{prop} = {first.name} ({first.level}, {first.ref}{approx}){more}")
     return "; ".join(parts)
 
 
