@@ -23,6 +23,7 @@ from navchat.maps.hmap import Feature, HierarchicalMap
 from navchat.nl.ltl import Formula
 from navchat.planner.core import plan_ltl
 from navchat.planner.record import Plan
+from navchat.task_areas import plan_areas
 
 if TYPE_CHECKING:  # the translation model (torch) loads only when used
     from navchat.grounding.resolver import Grounding
@@ -120,7 +121,7 @@ class Navigator:
         UnsatisfiableError, UnreachableError
             No plan exists.
         """
-        return plan_ltl(
+        plan = plan_ltl(
             self._map,
             formula,
             bindings,
@@ -130,6 +131,9 @@ class Navigator:
             time_cap_s=time_cap_s,
             thin=thin,
         )
+        # The whole-task areas' shapes go into the record: exports make geofences of them.
+        areas = plan_areas(self._map, plan.lifted, plan.propositions, plan.accept_radius_m)
+        return replace(plan, areas=tuple(areas))
 
     def ground(self, expression: str, k: int = 5, threshold: float = 0.55) -> Grounding:
         """Ground a referring expression to ranked features across the three levels.

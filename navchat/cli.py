@@ -13,7 +13,7 @@ import sys
 import click
 import typer
 
-from navchat import cli_faces, cli_ground, cli_map, cli_nl, cli_plan
+from navchat import cli_export, cli_faces, cli_ground, cli_map, cli_nl, cli_plan
 from navchat.errors import NavChatError
 
 __all__ = ["app", "main"]
@@ -25,7 +25,7 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-for module in (cli_faces, cli_plan, cli_ground, cli_nl, cli_map):
+for module in (cli_faces, cli_export, cli_plan, cli_ground, cli_nl, cli_map):
     module.register(app)
 
 

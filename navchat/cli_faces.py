@@ -1,4 +1,4 @@
-"""The product's faces on the command line: plan, batch, chat, render and export."""
+"""The product's faces on the command line: plan, batch, chat and render (export: cli_export)."""
 
 from __future__ import annotations
 
@@ -28,7 +28,6 @@ def register(app: typer.Typer) -> None:
     app.command("batch")(batch)
     app.command("chat")(chat)
     app.command("render")(render)
-    app.command("export")(export)
 
 
 def plan(
@@ -207,22 +206,3 @@ def render(
     typer.echo(f"wrote {out}")
     return 0
 
-
-def export(
-    plan_file: Path = typer.Argument(..., help="A plan record (nav-chat plan --json > plan.json)."),
-    fmt: str = typer.Option(
-        ..., "--format", help="geojson, gpx, kml or qgc (QGroundControl .plan)."
-    ),
-    out: Path = typer.Option(..., "-o", "--out", help="The file to write."),
-) -> int:
-    """Export a plan for GIS tools or a ground station."""
-    from navchat.exports import export_plan
-
-    try:
-        text = export_plan(_read_record(plan_file), fmt)
-        out.write_text(text, encoding="utf-8")
-    except OSError as err:
-        msg = f"cannot write {out}: {err}"
-        raise BadInputError(msg) from err
-    typer.echo(f"wrote {out}")
-    return 0

@@ -24,6 +24,7 @@ from navchat.errors import BadInputError
 
 __all__ = [
     "EXPORT_FORMATS",
+    "MISSION_FORMATS",
     "export_plan",
     "geojson_dict",
     "route_points",
@@ -31,14 +32,8 @@ __all__ = [
     "to_gpx",
     "to_kml",
     "to_qgc_plan",
+    "to_waypoints",
 ]
-
-# QGroundControl mission defaults: a multirotor (MAV_TYPE_QUADROTOR = 2) on a
-# generic autopilot, flying at a fixed height above its home position.
-_QGC_ALTITUDE_M = 50.0
-_MAV_CMD_NAV_WAYPOINT = 16
-_MAV_CMD_NAV_TAKEOFF = 22
-_MAV_FRAME_GLOBAL_RELATIVE_ALT = 3
 
 
 def route_points(record: Mapping[str, Any]) -> list[tuple[float, float, str]]:
@@ -146,74 +141,54 @@ def to_kml(record: Mapping[str, Any]) -> str:
     )
 
 
-def to_qgc_plan(record: Mapping[str, Any], altitude_m: float = _QGC_ALTITUDE_M) -> str:
-    """A QGroundControl ``.plan`` mission: take off at the start, then fly the waypoints.
+def to_qgc_plan(record: Mapping[str, Any], altitude_m: float = 50.0, **options: Any) -> str:
+    """A QGroundControl ``.plan`` mission with its geofence (see :mod:`navchat.missions`).
 
-    The acceptance radius of each waypoint is the record's ``accept_radius_m``.
+    ``options`` are the other fields of :class:`navchat.missions.MissionOptions`
+    (``firmware``, ``vehicle``, ``speed_ms``, ``end``, ``fence``, ``fence_vertices``).
 
     Raises
     ------
     BadInputError
-        When ``altitude_m`` is not positive, or the record is not a plan.
+        When an option is bad, or the record is not a plan.
     """
-    if altitude_m <= 0:
-        msg = f"the mission altitude must be positive, got {altitude_m}"
-        raise BadInputError(msg)
-    points = route_points(record)
-    accept = float(record.get("accept_radius_m", 50))
-    home_lat, home_lon, _ = points[0]
-    items: list[dict[str, Any]] = [
-        _qgc_item(
-            1, _MAV_CMD_NAV_TAKEOFF, [0, 0, 0, None, home_lat, home_lon, altitude_m], altitude_m
-        )
-    ]
-    for jump, (lat, lon, _) in enumerate(points[1:], start=2):
-        params = [0, accept, 0, None, lat, lon, altitude_m]
-        items.append(_qgc_item(jump, _MAV_CMD_NAV_WAYPOINT, params, altitude_m))
-    plan = {
-        "fileType": "Plan",
-        "geoFence": {"circles": [], "polygons": [], "version": 2},
-        "groundStation": "QGroundControl",
-        "mission": {
-            "cruiseSpeed": 15,
-            "firmwareType": 0,
-            "globalPlanAltitudeMode": 1,
-            "hoverSpeed": 5,
-            "items": items,
-            "plannedHomePosition": [home_lat, home_lon, 0],
-            "vehicleType": 2,
-            "version": 2,
-        },
-        "rallyPoints": {"points": [], "version": 2},
-        "version": 1,
-    }
-    return json.dumps(plan, indent=1)
+    from navchat.missions import MissionOptions
+    from navchat.missions import to_qgc_plan as qgc
+
+    return qgc(record, MissionOptions(altitude_m=altitude_m, **options))
 
 
-def _qgc_item(jump: int, command: int, params: list[Any], altitude_m: float) -> dict[str, Any]:
-    return {
-        "AMSLAltAboveTerrain": None,
-        "Altitude": altitude_m,
-        "AltitudeMode": 1,
-        "autoContinue": True,
-        "command": command,
-        "doJumpId": jump,
-        "frame": _MAV_FRAME_GLOBAL_RELATIVE_ALT,
-        "params": params,
-        "type": "SimpleItem",
-    }
+def to_waypoints(record: Mapping[str, Any], altitude_m: float = 50.0, **options: Any) -> str:
+    """An ArduPilot ``.waypoints`` mission (QGC WPL 110, see :mod:`navchat.missions`).
+
+    Raises
+    ------
+    BadInputError
+        When an option is bad, or the record is not a plan.
+    """
+    from navchat.missions import MissionOptions
+    from navchat.missions import to_waypoints as wpl
+
+    options.setdefault("firmware", "ardupilot")
+    return wpl(record, MissionOptions(altitude_m=altitude_m, **options))
 
 
-EXPORT_FORMATS: dict[str, Callable[[Mapping[str, Any]], str]] = {
+EXPORT_FORMATS: dict[str, Callable[..., str]] = {
     "geojson": to_geojson,
     "gpx": to_gpx,
     "kml": to_kml,
     "qgc": to_qgc_plan,
+    "waypoints": to_waypoints,
 }
+# The formats that take mission options (firmware, vehicle, altitude, ...).
+MISSION_FORMATS = ("qgc", "waypoints")
 
 
-def export_plan(record: Mapping[str, Any], fmt: str) -> str:
+def export_plan(record: Mapping[str, Any], fmt: str, **options: Any) -> str:
     """Export ``record`` in format ``fmt`` (one of :data:`EXPORT_FORMATS`).
+
+    ``options`` (mission options, :class:`navchat.missions.MissionOptions`)
+    apply to the mission formats (:data:`MISSION_FORMATS`) only.
 
     Raises
     ------
@@ -225,4 +200,6 @@ def export_plan(record: Mapping[str, Any], fmt: str) -> str:
     except KeyError:
         msg = f"unknown export format {fmt!r}: choose one of {', '.join(EXPORT_FORMATS)}"
         raise BadInputError(msg) from None
+    if fmt.lower() in MISSION_FORMATS:
+        return writer(record, **options)
     return writer(record)

@@ -62,6 +62,10 @@ class Plan:
     trace : tuple of tuple of str
         The checked trace (label sets along the flight, collapsed): the proof.
     utterance : str or None
+    areas : tuple of dict
+        The places to keep out of (``role: avoid``) or stay within
+        (``role: stay_within``) for the whole task, with their shapes
+        (:mod:`navchat.task_areas`); what a geofence is made of.
     """
 
     lifted: str
@@ -77,6 +81,7 @@ class Plan:
     trace: tuple[tuple[str, ...], ...] = ()
     utterance: str | None = None
     status: str = field(default="ok")
+    areas: tuple[dict[str, Any], ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         """The plan record of DESIGN.md section 4."""
@@ -93,12 +98,13 @@ class Plan:
             "stats": dict(self.stats),
             "timing_s": dict(self.timing_s),
             "explanation": self.explanation,
+            "areas": list(self.areas),
         }
 
     def to_geojson(self) -> dict[str, Any]:
         """The route as a GeoJSON FeatureCollection (see :func:`navchat.exports.geojson_dict`)."""
         return geojson_dict(self.to_dict())
 
-    def to_qgc_plan(self, altitude_m: float = 50.0) -> str:
+    def to_qgc_plan(self, **options: Any) -> str:
         """A QGroundControl ``.plan`` mission (see :func:`navchat.exports.to_qgc_plan`)."""
-        return to_qgc_plan(self.to_dict(), altitude_m=altitude_m)
+        return to_qgc_plan(self.to_dict(), **options)
