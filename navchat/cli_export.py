@@ -81,6 +81,18 @@ def _export_one(record: dict[str, Any], fmt: str, out: Path, options: dict[str, 
 
         fence = to_waypoints_fence(record, MissionOptions(**{"firmware": "ardupilot", **options}))
     _write(out, text)
+    if options.get("end") == "rtl":
+        from navchat.missions import return_crossings
+
+        crossed = return_crossings(record)
+        if crossed:
+            _ERR.print(
+                f"nav-chat: warning: {out.name}: return to launch flies straight home across "
+                f"{', '.join(crossed)}, which the plan avoids; the fence will stop it there "
+                "(use --end land or none)",
+                markup=False,
+                highlight=False,
+            )
     if fence is not None:
         fence_path = out.with_name(out.name.removesuffix(out.suffix) + ".fence" + out.suffix)
         _write(fence_path, fence)

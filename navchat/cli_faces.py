@@ -174,20 +174,17 @@ def chat(
 
 
 def _read_record(file: Path) -> dict[str, Any]:
-    """The plan record in ``file``: one JSON object, or the first line of a JSONL file."""
-    lines = [s for s in _read_lines(file) if s.strip()]
-    try:
-        try:
-            record = json.loads("\n".join(lines))
-        except json.JSONDecodeError:
-            record = json.loads(lines[0]) if lines else None
-    except (json.JSONDecodeError, IndexError) as err:
-        msg = f"{file} is not a JSON plan record ({err}); write one with 'nav-chat plan --json'"
-        raise BadInputError(msg) from err
-    if not isinstance(record, dict):
-        msg = f"{file} holds JSON but not a plan record object"
+    """The one plan record in ``file`` (a batch output of several is refused, not cut)."""
+    from navchat.cli_export import read_records
+
+    records = read_records(file)
+    if len(records) > 1:
+        msg = (
+            f"{file} holds {len(records)} plan records; render takes one "
+            "(export takes a batch: 'nav-chat export FILE --format qgc -o DIR')"
+        )
         raise BadInputError(msg)
-    return record
+    return records[0]
 
 
 def render(
@@ -205,4 +202,3 @@ def render(
     nav.render(record, out)
     typer.echo(f"wrote {out}")
     return 0
-

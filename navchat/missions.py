@@ -29,6 +29,7 @@ __all__ = [
     "VEHICLES",
     "MissionOptions",
     "mission_items",
+    "return_crossings",
     "to_qgc_plan",
     "to_waypoints",
     "to_waypoints_fence",
@@ -283,3 +284,29 @@ def to_waypoints_fence(
             params = [f.radius_m, 0, 0, 0, lat, lon, 0]
             lines.append(_wpl_line(len(lines) - 1, 0, _FRAME_GLOBAL, cmd, params))
     return "\n".join(lines) + "\n"
+
+
+def return_crossings(record: Mapping[str, Any]) -> list[str]:
+    """Names of the avoided areas that the straight flight home from the last waypoint crosses.
+
+    Return to launch flies straight home: the plan was checked up to its last
+    waypoint, not back, so an operator must know when the way home is not clear.
+    """
+    import shapely
+    import shapely.geometry
+
+    points = route_points(record)
+    if len(points) < 2:
+        return []
+    home = shapely.LineString([(points[-1][1], points[-1][0]), (points[0][1], points[0][0])])
+    names = []
+    for area in record.get("areas") or []:
+        if area.get("role") != "avoid":
+            continue
+        geom = shapely.geometry.shape(area["geometry"])
+        if geom.geom_type == "Point":
+            # Degrees to metres is close enough for a warning.
+            geom = geom.buffer(float(area.get("radius_m", 50)) / 111_195.0)
+        if geom.intersects(home) and area.get("name") not in names:
+            names.append(str(area.get("name")))
+    return names

@@ -26,6 +26,7 @@ def test_export_every_format(
         ("gpx", "p.gpx"),
         ("kml", "p.kml"),
         ("qgc", "p.plan"),
+        ("waypoints", "p.waypoints"),
     ]:
         assert main(["export", str(plan_file), "--format", fmt, "-o", str(tmp_path / name)]) == 0
     qgc = json.loads((tmp_path / "p.plan").read_text())
@@ -69,3 +70,28 @@ def test_bad_input_is_one_line_and_exit_2(
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert needle in err and len(err.splitlines()) == 1 and "Traceback" not in err
+
+
+def test_batch_output_exports_one_file_per_record_and_lists_errors(
+    plan_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    plan = json.loads(plan_file.read_text())
+    failed = {"status": "error", "line": 7, "error": {"code": "unknown_place", "message": "no X"}}
+    lines = [{**plan, "line": n} for n in range(1, 7)] + [failed]
+    lines += [{**plan, "line": n} for n in range(8, 11)]
+    batch = tmp_path / "plans.jsonl"
+    batch.write_text("".join(json.dumps(r) + "\n" for r in lines), encoding="utf-8")
+    out = tmp_path / "missions"
+    assert main(["export", str(batch), "--format", "qgc", "--end", "rtl", "-o", str(out)]) == 1
+    names = sorted(p.name for p in out.iterdir())
+    assert names == [f"plans-{n:03d}.plan" for n in range(1, 11) if n != 7]
+    assert json.loads((out / "plans-010.plan").read_text())["mission"]["items"][-1]["command"] == 20
+    captured = capsys.readouterr()
+    assert "record 7 (line 7): not exported: no X" in captured.err
+    assert "wrote 9 of 10 records" in captured.out
+    # All ten fine: ten files, exit 0; a batch never goes to one file.
+    batch.write_text("".join(json.dumps({**plan, "line": n}) + "\n" for n in range(10)))
+    assert main(["export", str(batch), "--format", "waypoints", "-o", str(tmp_path / "w")]) == 0
+    assert len(list((tmp_path / "w").glob("plans-*.waypoints"))) == 10
+    assert main(["export", str(batch), "--format", "gpx", "-o", str(plan_file)]) == 2
+    assert "give a directory" in capsys.readouterr().err

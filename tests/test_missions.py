@@ -224,3 +224,13 @@ def test_plan_record_carries_the_always_avoided_town(tmp_path: Path) -> None:
     # Avoided only on the way: no whole-task area, so no fence.
     on_the_way = nav.plan_ltl("!b U a", {"a": "Schaan", "b": "Vaduz"}, start=(47.06, 9.52))
     assert on_the_way.to_dict()["areas"] == []
+
+
+def test_straight_way_home_across_an_avoided_town_is_reported() -> None:
+    from navchat.missions import return_crossings
+
+    # Start south-west of the town, goal north-east of it: home lies across it.
+    record = {**_record([TOWN]), "waypoints": [{"lat": 41.90, "lon": -71.30, "name": "Far"}]}
+    record["start"] = {"lat": 41.80, "lon": -71.42}
+    assert return_crossings(record) == ["Town"]
+    assert return_crossings(_record([TOWN])) == []
