@@ -1,9 +1,9 @@
 """Pictures of a plan on its map: a PNG (matplotlib) or a self-contained HTML page.
 
-The picture shows what an operator checks before flying: the city
-boundaries around the route, the features each proposition was grounded to
-(coloured by proposition), the route from the start through the waypoints,
-and the numbered waypoints.
+The picture shows what an operator checks before flying: water and city
+boundaries from the map's own data, the goals (green) and the areas to avoid
+(red, hatched) the propositions were grounded to, the route from the start
+with numbered waypoints and direction arrows, a scale bar and a north arrow.
 """
 
 from __future__ import annotations
@@ -16,37 +16,66 @@ from typing import Any
 
 import numpy as np
 import shapely
+import shapely.affinity
 
 from navchat.errors import BadInputError
 from navchat.exports import route_points
-from navchat.maps.hmap import OSM_TYPES, HierarchicalMap
+from navchat.maps.hmap import HierarchicalMap
+from navchat.plan_picture import (
+    legend_label,
+    metres_to_degrees,
+    nice_length_m,
+    roles_of,
+    view_box,
+    water_geometries,
+)
+from navchat.task_areas import feature_geometry
 
 __all__ = ["render_plan", "render_plan_html", "render_plan_png"]
 
-_COLOURS = ["#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b"]
+_GOAL = ["#1a9641", "#66bd63", "#006837", "#a6d96a"]  # greens, one per goal letter
+_AVOID = "#d7191c"
+_WATER = "#a6cee3"
+_ROUTE = "#1f4e9c"
 
 
-def _feature_geometry(hmap: HierarchicalMap, feature: Mapping[str, Any]) -> Any | None:
-    level = hmap.levels.get(str(feature.get("level")))
-    if level is None or feature.get("osm_type") not in OSM_TYPES:
-        return None
-    code = OSM_TYPES.index(str(feature["osm_type"]))
-    hits = np.flatnonzero((level.osm_id == int(feature["osm_id"])) & (level.osm_type == code))
-    return level.geometry[int(hits[0])] if hits.size else None
+def _goal_geometries(record: Mapping[str, Any], hmap: HierarchicalMap) -> list[Any]:
+    """The areas of the goal features to keep in frame.
+
+    An ambiguous goal ("the state forest", five forests) frames only the
+    features the route actually reaches, so the picture does not zoom out to
+    every candidate.
+    """
+    roles = roles_of(str(record.get("lifted") or "true"))
+    out = []
+    for letter, prop in dict(record.get("propositions", {})).items():
+        feats = [f for f in prop.get("features", []) if isinstance(f, Mapping)]
+        if roles.get(letter) != "goal":
+            continue
+        for feat in feats:
+            geom = feature_geometry(hmap, feat)
+            if geom is None:
+                continue
+            if len(feats) == 1 or _touches_route(geom, record):
+                out.append(geom)
+    return out
 
 
-def _view_box(points: list[tuple[float, float, str]]) -> tuple[float, float, float, float]:
-    lats = [p[0] for p in points]
-    lons = [p[1] for p in points]
-    pad_lat = max(0.01, 0.12 * (max(lats) - min(lats)))
-    pad_lon = max(0.01, 0.12 * (max(lons) - min(lons)))
-    return min(lons) - pad_lon, min(lats) - pad_lat, max(lons) + pad_lon, max(lats) + pad_lat
+def _touches_route(geom: Any, record: Mapping[str, Any]) -> bool:
+    pts = route_points(record)
+    line = shapely.LineString([(lon, lat) for lat, lon, _ in pts]) if len(pts) > 1 else None
+    return line is not None and bool(geom.buffer(0.002).intersects(line))
 
 
 def render_plan_png(
     record: Mapping[str, Any], hmap: HierarchicalMap, path: Path | io.BytesIO
 ) -> None:
-    """Draw the plan over its map as a PNG into a file or buffer.
+    """Draw the plan over its map as a PNG an operator reads, into a file or buffer.
+
+    Water from the map, city boundaries, goals green, avoided areas hatched
+    red (with the record's ``clearance_m`` band when it has one), the route
+    with numbered waypoints and direction arrows, a scale bar, a north arrow,
+    and the legend below the map, so it never hides the start or the goal.
 
     Raises
     ------
@@ -57,63 +86,148 @@ def render_plan_png(
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.ticker import MaxNLocator
 
     points = route_points(record)
-    box = _view_box(points)
+    box = view_box(points, _goal_geometries(record, hmap))
     view = shapely.box(*box)
-    fig, ax = plt.subplots(figsize=(9, 9), dpi=110)
+    fig, ax = plt.subplots(figsize=(9, 10), dpi=110)
+    ax.set_facecolor("#f7f5f0")
+    for geom in water_geometries(hmap, view):
+        _draw(ax, geom, edge=_WATER, face=_WATER, width=0.5, z=0.5)
+    ax.fill([], [], color=_WATER, label="water (map data)")
     cities = hmap.level("city")
     for i in np.flatnonzero(shapely.intersects(cities.geometry, view)) if len(cities) else []:
-        _draw(ax, cities.geometry[i], edge="#888888", face="none", width=0.6)
-        ax.annotate(cities.names[i], (cities.lon[i], cities.lat[i]), fontsize=7, color="#555555")
-    lm = hmap.landmarks
-    inside = shapely.contains_xy(view, lm.lon, lm.lat) if len(lm) else np.zeros(0, bool)
-    ax.scatter(lm.lon[inside], lm.lat[inside], s=0.3, c="#bbbbbb", zorder=1)
-    for n, (letter, prop) in enumerate(sorted(dict(record.get("propositions", {})).items())):
-        colour = _COLOURS[n % len(_COLOURS)]
-        for feat in prop.get("features", []):
-            geom = _feature_geometry(hmap, feat) if isinstance(feat, Mapping) else None
-            if geom is not None:
-                _draw(ax, geom, edge=colour, face=colour, width=1.5, alpha=0.25)
-        ax.plot(
-            [], [], color=colour, lw=6, alpha=0.5, label=f"{letter}: {prop.get('expression', '')}"
-        )
-    lons = [p[1] for p in points]
-    lats = [p[0] for p in points]
-    ax.plot(lons, lats, "-", color="#1f77b4", lw=2, zorder=3, label="route")
-    ax.scatter(lons[1:], lats[1:], s=14, c="#1f77b4", zorder=4)
-    ax.scatter(lons[:1], lats[:1], s=90, marker="*", c="black", zorder=5, label="start")
+        _draw(ax, cities.geometry[i], edge="#8a8a8a", face="none", width=0.6, z=1)
+        if view.contains(shapely.Point(cities.lon[i], cities.lat[i])):
+            ax.annotate(cities.names[i], (cities.lon[i], cities.lat[i]), fontsize=7,
+                        color="#555555", ha="center", zorder=1.5)  # fmt: skip
+    _draw_propositions(ax, record, hmap)
+    _draw_route(ax, points)
     ax.set_xlim(box[0], box[2])
     ax.set_ylim(box[1], box[3])
     ax.set_aspect(1 / np.cos(np.radians((box[1] + box[3]) / 2)))
+    _scale_and_north(ax, box, points)
     title = str(record.get("utterance") or record.get("lifted") or "plan")
     length = float(record.get("length_m") or 0.0)
     ax.set_title(f"{title}\n{record.get('lifted', '')} · {length / 1000:.1f} km", fontsize=10)
-    ax.legend(loc="lower left", fontsize=8)
-    ax.set_xlabel("longitude")
-    ax.set_ylabel("latitude")
-    # A tall route leaves a narrow plot: fewer longitude ticks keep them legible.
-    ax.xaxis.set_major_locator(MaxNLocator(5))
-    fig.text(0.99, 0.005, "© OpenStreetMap contributors", ha="right", fontsize=6)
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.01), fontsize=8, ncol=2, frameon=False)
+    fig.text(0.99, 0.005, "Map data © OpenStreetMap contributors (ODbL)", ha="right", fontsize=7)
     fig.tight_layout()
     fig.savefig(path, format="png")
     plt.close(fig)
 
 
-def _draw(ax: Any, geom: Any, *, edge: str, face: str, width: float, alpha: float = 1.0) -> None:
+def _draw_propositions(ax: Any, record: Mapping[str, Any], hmap: HierarchicalMap) -> None:
+    """Goals green, avoided areas hatched red (with a clearance band), labelled by letter."""
+    roles = roles_of(str(record.get("lifted") or "true"))
+    clearance = float(record.get("clearance_m") or 0.0)
+    n_goal = 0
+    for letter, prop in sorted(dict(record.get("propositions", {})).items()):
+        role = roles.get(letter, "goal")
+        colour = _AVOID if role == "avoid" else _GOAL[n_goal % len(_GOAL)]
+        n_goal += role == "goal"
+        hatch = "////" if role == "avoid" else None
+        used: list[str] = []
+        for feat in prop.get("features", []):
+            geom = feature_geometry(hmap, feat) if isinstance(feat, Mapping) else None
+            if geom is None:
+                continue
+            if _touches_route(geom, record):
+                used.append(str(feat.get("name")))
+            if role == "avoid" and clearance > 0:
+                _draw(ax, _grown(geom, clearance), edge=colour, face="none", width=0.9, z=1.8,
+                      style="--")  # fmt: skip
+            _draw(ax, geom, edge=colour, face=colour, width=1.4, alpha=0.22, z=2, hatch=hatch)
+            p = geom.representative_point()
+            ax.annotate(letter, (p.x, p.y), fontsize=11, weight="bold", color=colour, zorder=6,
+                        ha="center", va="center")  # fmt: skip
+        ax.fill([], [], facecolor=colour, edgecolor=colour, alpha=0.4, hatch=hatch,
+                label=legend_label(letter, role, prop, tuple(used)))  # fmt: skip
+    if clearance > 0:
+        ax.plot([], [], "--", color=_AVOID, lw=0.9, label=f"clearance band, {clearance:g} m")
+
+
+def _grown(geom: Any, metres: float) -> Any:
+    """``geom`` (lon/lat) grown by ``metres``, buffered in a local metric frame."""
+    c = geom.centroid
+    dx, dy = metres_to_degrees(c.y)
+    local = shapely.affinity.scale(geom, 1 / dx, 1 / dy, origin=(c.x, c.y))
+    return shapely.affinity.scale(local.buffer(metres), dx, dy, origin=(c.x, c.y))
+
+
+def _draw_route(ax: Any, points: list[tuple[float, float, str]]) -> None:
+    lons = [p[1] for p in points]
+    lats = [p[0] for p in points]
+    ax.plot(lons, lats, "-", color=_ROUTE, lw=2.2, zorder=3, label="route")
+    arrow = {"arrowstyle": "-|>", "color": _ROUTE, "lw": 2, "mutation_scale": 18}
+    for i in range(len(points) - 1):
+        # An arrowhead at each leg's middle shows the direction of flight.
+        mx, my = (lons[i] + lons[i + 1]) / 2, (lats[i] + lats[i + 1]) / 2
+        tip = (mx + (lons[i + 1] - lons[i]) * 0.02, my + (lats[i + 1] - lats[i]) * 0.02)
+        ax.annotate("", xy=tip, xytext=(mx, my), zorder=4, arrowprops=arrow)
+    for n, (lat, lon, _) in enumerate(points[1:], start=1):
+        ax.scatter([lon], [lat], s=170, c="white", edgecolors=_ROUTE, linewidths=1.5, zorder=5)
+        ax.annotate(str(n), (lon, lat), fontsize=7, weight="bold", color=_ROUTE,
+                    ha="center", va="center", zorder=6)  # fmt: skip
+    ax.scatter(lons[:1], lats[:1], s=200, marker="*", c="black", zorder=6, label="start")
+    ax.scatter([], [], s=60, c="white", edgecolors=_ROUTE, label="waypoint N, in flying order")
+
+
+def _scale_and_north(
+    ax: Any, box: tuple[float, float, float, float], points: list[tuple[float, float, str]]
+) -> None:
+    """A scale bar and a north arrow, in the lower and upper corners farthest from the route."""
+    dx, _ = metres_to_degrees((box[1] + box[3]) / 2)
+    w, h = box[2] - box[0], box[3] - box[1]
+    bar_m = nice_length_m(w / dx / 4)
+    bar_w = bar_m * dx / w  # in fractions of the frame
+
+    def clear(fx: float, fy: float) -> float:
+        # The distance, in frame fractions, from a corner spot to the nearest route point.
+        return min(np.hypot((p[1] - box[0]) / w - fx, (p[0] - box[1]) / h - fy) for p in points)
+
+    left = clear(0.04 + bar_w / 2, 0.04) >= clear(0.96 - bar_w / 2, 0.04)
+    x0 = box[0] + (0.04 * w if left else 0.96 * w - bar_m * dx)
+    y0 = box[1] + 0.03 * h
+    ax.plot([x0, x0 + bar_m * dx], [y0, y0], color="black", lw=4, solid_capstyle="butt", zorder=7)
+    text = f"{bar_m / 1000:g} km" if bar_m >= 1000 else f"{bar_m:g} m"
+    ax.annotate(text, (x0 + bar_m * dx / 2, y0), xytext=(0, 5), textcoords="offset points",
+                ha="center", fontsize=8, zorder=7)  # fmt: skip
+    north_right = clear(0.95, 0.92) >= clear(0.05, 0.92)
+    xn, yn = box[0] + (0.95 if north_right else 0.05) * w, box[3] - 0.11 * h
+    ax.annotate("N", xy=(xn, yn + 0.07 * h), xytext=(xn, yn), ha="center", va="top",
+                fontsize=11, weight="bold", zorder=7,
+                arrowprops={"arrowstyle": "-|>", "color": "black", "lw": 1.5})  # fmt: skip
+
+
+def _draw(
+    ax: Any,
+    geom: Any,
+    *,
+    edge: str,
+    face: str,
+    width: float,
+    alpha: float = 1.0,
+    z: float = 2,
+    hatch: str | None = None,
+    style: str = "-",
+) -> None:
     if isinstance(geom, shapely.Point):
-        ax.scatter([geom.x], [geom.y], s=40, c=edge, alpha=min(1.0, alpha * 3), zorder=2)
+        ax.scatter([geom.x], [geom.y], s=40, c=edge, alpha=min(1.0, alpha * 3), zorder=z)
         return
     for part in getattr(geom, "geoms", [geom]):
         if isinstance(part, shapely.Polygon):
             x, y = part.exterior.xy
-            ax.fill(
-                x, y, facecolor=face, edgecolor=edge, lw=width, alpha=alpha if face != "none" else 1
-            )
+            if face != "none":
+                ax.fill(x, y, facecolor=face, edgecolor="none", alpha=alpha, zorder=z)
+            if hatch:
+                ax.fill(x, y, facecolor="none", edgecolor=edge, hatch=hatch, lw=0, zorder=z)
+            ax.plot(x, y, style, color=edge, lw=width, zorder=z)
         elif isinstance(part, shapely.LineString):
             x, y = part.xy
-            ax.plot(x, y, color=edge, lw=width)
+            ax.plot(x, y, style, color=edge, lw=width, zorder=z)
 
 
 def render_plan_html(record: Mapping[str, Any], hmap: HierarchicalMap, path: Path) -> None:

@@ -57,3 +57,41 @@ def test_unknown_extension_and_failed_plan_are_bad_input(
         render_plan(_record(liechtenstein), liechtenstein, tmp_path / "plan.svg")
     with pytest.raises(BadInputError):
         render_plan({"status": "error"}, liechtenstein, tmp_path / "plan.png")
+
+
+def _pixels_near(png: Path, hex_colour: str, tol: float = 0.06) -> int:
+    import matplotlib.image
+    import numpy as np
+
+    img = matplotlib.image.imread(png)[..., :3]
+    rgb = np.array([int(hex_colour[i : i + 2], 16) / 255 for i in (1, 3, 5)])
+    return int((np.abs(img - rgb).max(axis=2) < tol).sum())
+
+
+def test_goal_is_green_avoided_area_red_and_goal_area_in_frame(
+    liechtenstein: HierarchicalMap, tmp_path: Path
+) -> None:
+    from navchat.plan_picture import roles_of, view_box
+    from navchat.plan_render import _AVOID, _GOAL, _goal_geometries
+
+    record = _record(liechtenstein)
+    assert roles_of(record["lifted"]) == {"a": "goal", "b": "avoid"}
+    out = render_plan(record, liechtenstein, tmp_path / "plan.png")
+    assert _pixels_near(out, _GOAL[0]) > 200  # Schaan's outline, green
+    assert _pixels_near(out, _AVOID) > 200  # Vaduz's outline and hatching, red
+    (schaan,) = _goal_geometries(record, liechtenstein)
+    box = view_box([(47.12, 9.52, "start")], [schaan])
+    assert box[0] < schaan.bounds[0] and box[2] > schaan.bounds[2]  # the whole goal area
+    assert box[1] < schaan.bounds[1] and box[3] > schaan.bounds[3]
+
+
+def test_legend_names_the_chosen_feature_and_quotes_the_user() -> None:
+    from navchat.plan_picture import legend_label, nice_length_m
+
+    prop = {
+        "expression": "the big town",
+        "level": "city",
+        "features": [{"name": "Vaduz", "level": "city"}],
+    }
+    assert legend_label("b", "avoid", prop) == 'b  avoid: Vaduz (city) — "the big town"'
+    assert [nice_length_m(m) for m in (7.0, 480.0, 12_000.0)] == [5.0, 200.0, 10_000.0]

@@ -1,0 +1,123 @@
+"""What a plan picture needs beyond the route: roles, names, water, scale and north.
+
+The drawing itself is :mod:`navchat.plan_render`; this module decides what
+each proposition means to an operator (a goal, green, or an area to avoid,
+red and hatched), how the legend names it (the chosen features first, the
+user's words in quotes), which map features are water, and the frame that
+keeps the goal's whole area in view.
+
+Examples
+--------
+>>> roles_of("F(a) & G(!b)"), roles_of("(!c U b) & F(b & F(a))")
+({'a': 'goal', 'b': 'avoid'}, {'a': 'goal', 'b': 'goal', 'c': 'avoid'})
+>>> nice_length_m(2600.0), nice_length_m(180.0)
+(2000.0, 100.0)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import shapely
+
+from navchat.maps.hmap import HierarchicalMap
+from navchat.nl.ltl import parse, propositions
+from navchat.nl.rewrite import avoided_on_the_way
+from navchat.task_areas import whole_task_letters
+
+__all__ = [
+    "legend_label",
+    "metres_to_degrees",
+    "nice_length_m",
+    "roles_of",
+    "view_box",
+    "water_geometries",
+]
+
+# OSM tags of water: lakes, ponds, reservoirs, bays, the sea, river areas.
+_WATER = {
+    "natural": {"water", "bay", "coastline", "strait", "sea"},
+    "waterway": {"riverbank", "dock"},
+    "landuse": {"reservoir", "basin"},
+    "place": {"sea", "ocean"},
+}
+_M_PER_DEG = 111_194.93
+
+
+def roles_of(lifted: str) -> dict[str, str]:
+    """``{letter: "goal" | "avoid"}``: avoided for the whole task or on the way, else a goal."""
+    f = parse(lifted)
+    avoid = set(whole_task_letters(f)[0]) | set(avoided_on_the_way(f))
+    return {p: ("avoid" if p in avoid else "goal") for p in sorted(propositions(f))}
+
+
+def legend_label(
+    letter: str, role: str, prop: Mapping[str, Any], used: tuple[str, ...] = ()
+) -> str:
+    """``a  goal: Lincoln (city) — "Lincoln"``: the chosen features, then the user's words.
+
+    ``used`` names the features the route reaches; they are named first.
+
+    >>> prop = {"expression": "the state forest", "level": "landmark", "features": [
+    ...     {"name": "Douglas"}, {"name": "Nipmuck"}, {"name": "Foxborough"}]}
+    >>> legend_label("b", "goal", prop, used=("Foxborough",))
+    'b  goal: Foxborough, Douglas +1 more (landmark) — "the state forest"'
+    """
+    feats = [f for f in prop.get("features", []) if isinstance(f, Mapping)]
+    names = [str(f.get("name") or "?") for f in feats]
+    names = [n for n in names if n in used] + [n for n in names if n not in used]
+    shown = ", ".join(names[:2]) + (f" +{len(names) - 2} more" if len(names) > 2 else "")
+    level = prop.get("level") or (feats[0].get("level") if feats else "")
+    words = str(prop.get("expression") or "").strip()
+    said = f' — "{words}"' if words else ""
+    verb = "goal" if role == "goal" else "avoid"
+    return f"{letter}  {verb}: {shown or words} ({level}){said}"
+
+
+def nice_length_m(span_m: float) -> float:
+    """A round scale-bar length (1, 2 or 5 × 10^k metres) at most ``span_m``."""
+    k = 10.0 ** np.floor(np.log10(max(span_m, 1.0)))
+    for step in (5.0, 2.0, 1.0):
+        if step * k <= span_m:
+            return float(step * k)
+    return float(k)
+
+
+def view_box(
+    points: list[tuple[float, float, str]], goal_geoms: list[Any]
+) -> tuple[float, float, float, float]:
+    """``(minlon, minlat, maxlon, maxlat)`` around the route and every goal area, padded."""
+    lons = [p[1] for p in points]
+    lats = [p[0] for p in points]
+    for g in goal_geoms:
+        b = g.bounds
+        lons += [b[0], b[2]]
+        lats += [b[1], b[3]]
+    pad_lat = max(0.01, 0.08 * (max(lats) - min(lats)))
+    pad_lon = max(0.01, 0.08 * (max(lons) - min(lons)))
+    return min(lons) - pad_lon, min(lats) - pad_lat, max(lons) + pad_lon, max(lats) + pad_lat
+
+
+def _is_water(tags: Mapping[str, str]) -> bool:
+    return any(tags.get(k) in values for k, values in _WATER.items()) or "water" in tags
+
+
+def water_geometries(hmap: HierarchicalMap, view: Any) -> list[Any]:
+    """The map's own water areas (lakes, bays, the sea) that show in ``view``."""
+    out: list[Any] = []
+    for level in hmap.levels.values():
+        if not len(level):
+            continue
+        hits = level.geometry_tree.query(view, predicate="intersects")
+        for i in np.sort(hits):
+            geom = level.geometry[int(i)]
+            if shapely.get_dimensions(geom) == 2 and _is_water(level.tags[int(i)]):
+                out.append(geom)
+    return out
+
+
+def metres_to_degrees(lat: float) -> tuple[float, float]:
+    """Degrees of longitude and latitude per metre at ``lat``."""
+    return 1.0 / (_M_PER_DEG * max(np.cos(np.radians(lat)), 1e-6)), 1.0 / _M_PER_DEG
