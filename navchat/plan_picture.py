@@ -23,6 +23,7 @@ import numpy as np
 import shapely
 
 from navchat.maps.hmap import HierarchicalMap
+from navchat.maps.water import is_water
 from navchat.nl.ltl import parse, propositions
 from navchat.nl.rewrite import avoided_on_the_way
 from navchat.task_areas import whole_task_letters
@@ -36,13 +37,6 @@ __all__ = [
     "water_geometries",
 ]
 
-# OSM tags of water: lakes, ponds, reservoirs, bays, the sea, river areas.
-_WATER = {
-    "natural": {"water", "bay", "coastline", "strait", "sea"},
-    "waterway": {"riverbank", "dock"},
-    "landuse": {"reservoir", "basin"},
-    "place": {"sea", "ocean"},
-}
 _M_PER_DEG = 111_194.93
 
 
@@ -100,20 +94,22 @@ def view_box(
     return min(lons) - pad_lon, min(lats) - pad_lat, max(lons) + pad_lon, max(lats) + pad_lat
 
 
-def _is_water(tags: Mapping[str, str]) -> bool:
-    return any(tags.get(k) in values for k, values in _WATER.items()) or "water" in tags
-
-
 def water_geometries(hmap: HierarchicalMap, view: Any) -> list[Any]:
-    """The map's own water areas (lakes, bays, the sea) that show in ``view``."""
+    """The map's own water areas (lakes, bays, the sea) that show in ``view``.
+
+    A map built before water was kept (bundle format 1) falls back to its
+    landmarks tagged as water (named lakes and ponds).
+    """
+    if hmap.water:
+        geoms = np.asarray(hmap.water, dtype=object)
+        return list(geoms[shapely.intersects(geoms, view)])
     out: list[Any] = []
     for level in hmap.levels.values():
         if not len(level):
             continue
-        hits = level.geometry_tree.query(view, predicate="intersects")
-        for i in np.sort(hits):
+        for i in np.sort(level.geometry_tree.query(view, predicate="intersects")):
             geom = level.geometry[int(i)]
-            if shapely.get_dimensions(geom) == 2 and _is_water(level.tags[int(i)]):
+            if shapely.get_dimensions(geom) == 2 and is_water(level.tags[int(i)]):
                 out.append(geom)
     return out
 

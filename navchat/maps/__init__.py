@@ -20,7 +20,8 @@ from navchat.maps.hmap import (
     haversine_m,
 )
 
-FORMAT_VERSION = 1
+# 2: water areas (water.wkb) beside the levels.
+FORMAT_VERSION = 2
 
 __all__ = [
     "FORMAT_VERSION",

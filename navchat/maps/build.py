@@ -34,6 +34,7 @@ from navchat.maps.hmap import (
     MapFeature,
     haversine_m,
 )
+from navchat.maps.water import clip_water
 
 __all__ = ["NEIGHBOURHOOD_MAX_RADIUS_M", "build_map", "contained_in", "delaunay_edges"]
 
@@ -195,6 +196,7 @@ def build_map(
     source: dict[str, str] | None = None,
     report: Mapping[str, Any] | None = None,
     warnings: Sequence[str] = (),
+    water: Sequence[Any] = (),
 ) -> HierarchicalMap:
     """Build the hierarchical map (G, H, T) from features.
 
@@ -211,6 +213,8 @@ def build_map(
         ``{"path": ..., "sha256": ...}`` of the OSM file.
     report, warnings : optional
         Reader facts and warnings to carry into the map.
+    water : sequence of shapely geometry, optional
+        Water areas, clipped to the map's extent (:mod:`navchat.maps.water`).
 
     Returns
     -------
@@ -275,7 +279,7 @@ def build_map(
             + (" within the radius" if radius_km is not None else " in the source")
             + "): the city level is empty; landmarks and neighbourhoods still work"
         )
-    return HierarchicalMap(
+    hmap = HierarchicalMap(
         levels=levels,
         center=center,
         radius_km=None if radius_km is None else float(radius_km),
@@ -283,3 +287,7 @@ def build_map(
         report=rep,
         warnings=warns,
     )
+    if water:
+        b = hmap.bbox  # a margin: a plan's picture is padded beyond its points
+        hmap.water = tuple(clip_water(water, (b[0] - 0.1, b[1] - 0.1, b[2] + 0.1, b[3] + 0.1)))
+    return hmap

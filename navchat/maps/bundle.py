@@ -39,6 +39,7 @@ from shapely.errors import GEOSException
 
 from navchat.errors import MapError
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap, Level
+from navchat.maps.water import WATER_FILE, water_from_wkb, water_to_wkb
 
 __all__ = ["MANIFEST", "MMAP_BYTES", "is_bundle", "load_bundle", "save_bundle", "sha256_file"]
 
@@ -111,6 +112,8 @@ def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
         raise MapError(msg) from None
     try:
         _write_levels(tmp, hmap.levels)
+        if hmap.water:
+            (tmp / WATER_FILE).write_bytes(water_to_wkb(hmap.water))
         files = {
             p.name: {"sha256": sha256_file(p), "bytes": p.stat().st_size}
             for p in sorted(tmp.iterdir())
@@ -284,6 +287,8 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
     reader.check_all()
     try:
         levels = _load_levels(reader, manifest)
+        has_water = WATER_FILE in manifest["files"]
+        water = water_from_wkb(reader.read(WATER_FILE)) if has_water else ()
     except MapError:
         raise
     except (OSError, ValueError, KeyError, TypeError, GEOSException) as err:
@@ -298,4 +303,5 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
         source={str(k): str(v) for k, v in dict(manifest.get("source", {})).items()},
         report=dict(manifest.get("report", {})),
         warnings=[str(w) for w in manifest.get("warnings", [])],
+        water=water,
     )

@@ -261,6 +261,8 @@ class HierarchicalMap:
         Build facts, e.g. ``{"closed": C, "approximated": A}`` for cities.
     warnings : list of str
         Things a user should know about the build (empty city level, ...).
+    water : tuple of shapely Polygon
+        The map's water areas (lakes, bays, the sea), for pictures only.
     """
 
     levels: dict[str, Level]
@@ -269,6 +271,7 @@ class HierarchicalMap:
     source: dict[str, str]
     report: dict[str, Any] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
+    water: tuple[Any, ...] = ()
 
     def level(self, name: str) -> Level:
         """Return the level called ``name``."""

@@ -35,6 +35,7 @@ from numpy.typing import NDArray
 from navchat.errors import MapError
 from navchat.maps.geo import LocalProjection, voronoi_cells
 from navchat.maps.hmap import MapFeature
+from navchat.maps.water import is_water
 
 __all__ = ["OSM_SUFFIXES", "OsmData", "check_osm_path", "read_features", "read_osm"]
 
@@ -60,12 +61,15 @@ class OsmData:
         Counts: ``closed`` / ``approximated`` / ``dropped`` admin boundaries,
         features dropped for missing geometry, objects read.
     warnings : list of str
+    water : list of shapely geometry
+        Water areas (lakes, bays, the sea), named or not (:mod:`navchat.maps.water`).
     """
 
     features: list[MapFeature]
     bbox: tuple[float, float, float, float]
     stats: dict[str, int] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
+    water: list[Any] = field(default_factory=list)
 
 
 def check_osm_path(path: str | os.PathLike[str]) -> Path:
@@ -208,6 +212,8 @@ def _read(p: Path, progress: bool) -> OsmData:
     relations: dict[int, _Pending] = {}
     areas: dict[int, str] = {}
     way_means: dict[int, tuple[float, float]] = {}
+    water: list[Any] = []
+    water_relations: set[int] = set()
     stats = {"dropped_features": 0, "objects": 0}
     fp = _processor(p)
     with _progress(p, progress) as bar:
@@ -235,9 +241,12 @@ def _read(p: Path, progress: bool) -> OsmData:
                 )
             elif obj.is_way():
                 level = _level_of(obj.tags, "way")
-                if level is None and obj.id not in member_ways:
+                wet = is_water(obj.tags)
+                if level is None and obj.id not in member_ways and not wet:
                     continue
                 coords = [(n.lon, n.lat) for n in obj.nodes if n.location.valid()]
+                if wet and len(coords) >= 4 and obj.nodes[0].ref == obj.nodes[-1].ref:
+                    water.append(shapely.Polygon(coords))
                 if obj.id in member_ways and coords:
                     c = np.asarray(coords)
                     way_means[obj.id] = (float(c[:, 0].mean()), float(c[:, 1].mean()))
@@ -257,6 +266,8 @@ def _read(p: Path, progress: bool) -> OsmData:
                 pending.append(_Pending(level, "way", obj.id, tags.get("name", ""), tags, geom))
             elif obj.is_relation():
                 level = _level_of(obj.tags, "relation")
+                if is_water(obj.tags) and obj.tags.get("type") == "multipolygon":
+                    water_relations.add(obj.id)
                 if level is None:
                     continue
                 tags = _keep_tags(obj.tags)
@@ -273,9 +284,13 @@ def _read(p: Path, progress: bool) -> OsmData:
         msg = f"OSM file {p.name} contains no OSM objects (empty or not an OSM file)"
         raise MapError(msg)
     header_box = fp.header.box() if fp is not None else None
-    return _finish(
+    data = _finish(
         p, features, pending, relations, areas, way_means, centre_ids, fp, header_box, stats
     )
+    data.water = water + [
+        shapely.from_wkb(areas[r]) for r in sorted(water_relations & areas.keys())
+    ]
+    return data
 
 
 def _place(geoms: NDArray[np.object_]) -> NDArray[np.object_]:

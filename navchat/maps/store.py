@@ -138,6 +138,7 @@ def build_osm(
             source={"path": str(p), "sha256": sha256_file(p)},
             report=data.stats,
             warnings=data.warnings,
+            water=data.water,
         )
 
 

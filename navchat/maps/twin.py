@@ -47,7 +47,7 @@ from navchat.maps.twin_places import TWIN_CENTER, Town, TwinWorld, twin_world
 __all__ = ["TWIN_CENTER", "TWIN_RADII", "TWIN_VERSION", "TwinPlan", "plan_twin", "write_twin_pbf"]
 
 #: Bumped whenever the generated file changes, so cached twins are rebuilt.
-TWIN_VERSION = 3
+TWIN_VERSION = 4  # 4: the sea and Narragansett Bay written as water
 #: The built-in twins and their radii in km.
 TWIN_RADII: dict[str, float] = {"providence-30km": 30.0, "providence-80km": 80.0}
 
@@ -312,7 +312,40 @@ def plan_twin(radius_km: float, *, seed: int = 0, progress: bool = False) -> Twi
         for t in towns:
             plan.counts["landmark"] += _town_landmarks(b, t, quarters[t.key], r_m)
             bar.advance(task)
+    _water(b, world, disc)  # last, so every element before it keeps its id
     return plan
+
+
+# Narragansett and Mount Hope Bays, with the Providence and Sakonnet Rivers (lon, lat box).
+_BAY_BOX = (-71.48, 41.45, -71.15, 41.83)
+
+
+def _water(b: _Builder, world: TwinWorld, disc: Any) -> None:
+    """The sea as unnamed water multipolygons: the bays ``natural=bay``, the rest the sea.
+
+    Unnamed, so they are no landmark: the levels (and every plan) are what
+    they were; the map reader keeps them as water for pictures.
+    """
+    if world.sea is None:
+        return
+    sea = shapely.intersection(world.sea, disc)
+    lon, lat = _BAY_BOX[0::2], _BAY_BOX[1::2]
+    x, y = world.proj.forward(np.asarray(lon), np.asarray(lat))
+    bay_box = shapely.box(float(x[0]), float(y[0]), float(x[1]), float(y[1]))
+    pieces = (
+        (shapely.intersection(sea, bay_box), {"natural": "bay"}),
+        (shapely.difference(sea, bay_box), {"natural": "water", "water": "sea"}),
+    )
+    for geom, tags in pieces:
+        members: list[tuple[str, int, str]] = []
+        for poly in shapely.get_parts(geom):
+            if poly.geom_type != "Polygon" or poly.is_empty:
+                continue
+            members.append(("w", b.way(np.asarray(poly.exterior.coords)[:-1], None, True), "outer"))
+            for hole in poly.interiors:
+                members.append(("w", b.way(np.asarray(hole.coords)[:-1], None, True), "inner"))
+        if members:
+            b.plan.relations.append((members, {"type": "multipolygon", **tags}))
 
 
 def _real_landmarks(b: _Builder, world: TwinWorld, r_m: float) -> int:

@@ -26,6 +26,7 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
+from typing import Any
 
 import numpy as np
 import shapely
@@ -148,6 +149,8 @@ class TwinWorld:
     protected: tuple[ProtectedArea, ...]
     #: Real named landmarks that are not towns (name, kind, lat, lon).
     extras: tuple[tuple[str, str, float, float], ...]
+    #: The sea the towns stop at (metres), written as water so pictures show the coast.
+    sea: Any = None
 
     def town_named(self, name: str) -> Town:
         """The town with this name (case-insensitive).
@@ -323,4 +326,4 @@ def twin_world() -> TwinWorld:
         for r in _table("providence_extras.csv")
         if r["kind"] != "town"
     )
-    return TwinWorld(proj, tuple(towns), tuple(parts), _protected_areas(proj), extras)
+    return TwinWorld(proj, tuple(towns), tuple(parts), _protected_areas(proj), extras, sea)
