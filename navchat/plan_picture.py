@@ -22,17 +22,20 @@ from typing import Any
 import numpy as np
 import shapely
 
+from navchat.exports import route_points
 from navchat.maps.hmap import HierarchicalMap
 from navchat.maps.water import is_water
 from navchat.nl.ltl import parse, propositions
 from navchat.nl.rewrite import avoided_on_the_way
-from navchat.task_areas import whole_task_letters
+from navchat.task_areas import feature_geometry, whole_task_letters
 
 __all__ = [
+    "goal_geometries",
     "legend_label",
     "metres_to_degrees",
     "nice_length_m",
     "roles_of",
+    "touches_route",
     "view_box",
     "water_geometries",
 ]
@@ -117,3 +120,31 @@ def water_geometries(hmap: HierarchicalMap, view: Any) -> list[Any]:
 def metres_to_degrees(lat: float) -> tuple[float, float]:
     """Degrees of longitude and latitude per metre at ``lat``."""
     return 1.0 / (_M_PER_DEG * max(np.cos(np.radians(lat)), 1e-6)), 1.0 / _M_PER_DEG
+
+
+def goal_geometries(record: Mapping[str, Any], hmap: HierarchicalMap) -> list[Any]:
+    """The areas of the goal features to keep in frame.
+
+    An ambiguous goal ("the state forest", five forests) frames only the
+    features the route actually reaches, so the picture does not zoom out to
+    every candidate.
+    """
+    roles = roles_of(str(record.get("lifted") or "true"))
+    out = []
+    for letter, prop in dict(record.get("propositions", {})).items():
+        feats = [f for f in prop.get("features", []) if isinstance(f, Mapping)]
+        if roles.get(letter) != "goal":
+            continue
+        for feat in feats:
+            geom = feature_geometry(hmap, feat)
+            if geom is None:
+                continue
+            if len(feats) == 1 or touches_route(geom, record):
+                out.append(geom)
+    return out
+
+
+def touches_route(geom: Any, record: Mapping[str, Any]) -> bool:
+    pts = route_points(record)
+    line = shapely.LineString([(lon, lat) for lat, lon, _ in pts]) if len(pts) > 1 else None
+    return line is not None and bool(geom.buffer(0.002).intersects(line))

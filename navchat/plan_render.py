@@ -8,7 +8,6 @@ with numbered waypoints and direction arrows, a scale bar and a north arrow.
 
 from __future__ import annotations
 
-import html
 import io
 from collections.abc import Mapping
 from pathlib import Path
@@ -22,10 +21,12 @@ from navchat.errors import BadInputError
 from navchat.exports import route_points
 from navchat.maps.hmap import HierarchicalMap
 from navchat.plan_picture import (
+    goal_geometries,
     legend_label,
     metres_to_degrees,
     nice_length_m,
     roles_of,
+    touches_route,
     view_box,
     water_geometries,
 )
@@ -37,34 +38,6 @@ _GOAL = ["#1a9641", "#66bd63", "#006837", "#a6d96a"]  # greens, one per goal let
 _AVOID = "#d7191c"
 _WATER = "#a6cee3"
 _ROUTE = "#1f4e9c"
-
-
-def _goal_geometries(record: Mapping[str, Any], hmap: HierarchicalMap) -> list[Any]:
-    """The areas of the goal features to keep in frame.
-
-    An ambiguous goal ("the state forest", five forests) frames only the
-    features the route actually reaches, so the picture does not zoom out to
-    every candidate.
-    """
-    roles = roles_of(str(record.get("lifted") or "true"))
-    out = []
-    for letter, prop in dict(record.get("propositions", {})).items():
-        feats = [f for f in prop.get("features", []) if isinstance(f, Mapping)]
-        if roles.get(letter) != "goal":
-            continue
-        for feat in feats:
-            geom = feature_geometry(hmap, feat)
-            if geom is None:
-                continue
-            if len(feats) == 1 or _touches_route(geom, record):
-                out.append(geom)
-    return out
-
-
-def _touches_route(geom: Any, record: Mapping[str, Any]) -> bool:
-    pts = route_points(record)
-    line = shapely.LineString([(lon, lat) for lat, lon, _ in pts]) if len(pts) > 1 else None
-    return line is not None and bool(geom.buffer(0.002).intersects(line))
 
 
 def render_plan_png(
@@ -88,7 +61,7 @@ def render_plan_png(
     import matplotlib.pyplot as plt
 
     points = route_points(record)
-    box = view_box(points, _goal_geometries(record, hmap))
+    box = view_box(points, goal_geometries(record, hmap))
     view = shapely.box(*box)
     fig, ax = plt.subplots(figsize=(9, 10), dpi=110)
     ax.set_facecolor("#f7f5f0")
@@ -134,7 +107,7 @@ def _draw_propositions(ax: Any, record: Mapping[str, Any], hmap: HierarchicalMap
             geom = feature_geometry(hmap, feat) if isinstance(feat, Mapping) else None
             if geom is None:
                 continue
-            if _touches_route(geom, record):
+            if touches_route(geom, record):
                 used.append(str(feat.get("name")))
             if role == "avoid" and clearance > 0:
                 _draw(ax, _grown(geom, clearance), edge=colour, face="none", width=0.9, z=1.8,
@@ -231,26 +204,10 @@ def _draw(
 
 
 def render_plan_html(record: Mapping[str, Any], hmap: HierarchicalMap, path: Path) -> None:
-    """Write a self-contained HTML page: the picture inline, the explanation, the waypoints."""
-    import base64
+    """Write a self-contained HTML page with a pan-and-zoom map (:mod:`navchat.plan_html`)."""
+    from navchat.plan_html import plan_page
 
-    buf = io.BytesIO()
-    render_plan_png(record, hmap, buf)
-    img = base64.b64encode(buf.getvalue()).decode("ascii")
-    rows = "\n".join(
-        f"<tr><td>{i}</td><td>{html.escape(name)}</td><td>{lat:.6f}</td><td>{lon:.6f}</td></tr>"
-        for i, (lat, lon, name) in enumerate(route_points(record))
-    )
-    title = html.escape(str(record.get("utterance") or record.get("lifted") or "plan"))
-    explanation = html.escape(str(record.get("explanation", "")))
-    page = (
-        f"<!doctype html><html><head><meta charset='utf-8'><title>{title}</title></head><body>"
-        f"<h1>{title}</h1><p><code>{html.escape(str(record.get('lifted', '')))}</code></p>"
-        f"<p>{explanation}</p><img alt='plan' src='data:image/png;base64,{img}'>"
-        f"<table border='1'><tr><th>#</th><th>name</th><th>lat</th><th>lon</th></tr>{rows}</table>"
-        "<p><small>Map data © OpenStreetMap contributors (ODbL).</small></p></body></html>"
-    )
-    path.write_text(page, encoding="utf-8")
+    path.write_text(plan_page(record, hmap), encoding="utf-8")
 
 
 def render_plan(record: Mapping[str, Any], hmap: HierarchicalMap, path: str | Path) -> Path:

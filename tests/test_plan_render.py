@@ -40,14 +40,22 @@ def test_png_is_a_real_picture(liechtenstein: HierarchicalMap, tmp_path: Path) -
     assert len(data) > 20_000  # a drawn map, not an empty canvas
 
 
-def test_html_embeds_picture_and_escapes_text(
+def test_html_is_an_offline_pan_and_zoom_map_with_escaped_text(
     liechtenstein: HierarchicalMap, tmp_path: Path
 ) -> None:
+    import re
+
     out = render_plan(_record(liechtenstein), liechtenstein, tmp_path / "plan.html")
     page = out.read_text(encoding="utf-8")
-    assert "data:image/png;base64," in page
+    assert "<svg id='map'" in page and "viewBox='0 0 " in page
+    assert "addEventListener('wheel'" in page and "pointermove" in page  # zoom and pan
+    # Nothing is fetched: no script, style, image or tile from anywhere.
+    assert not re.search(r"(src|href)\s*=\s*['\"]?(https?:)?//", page)
+    assert 'fill="url(#hatch)"' in page  # Vaduz, avoided, hatched
     assert "Schaan &amp; Co" in page and "&lt;Vaduz&gt;" in page
-    assert "OpenStreetMap contributors" in page
+    assert "b  avoid: Vaduz" in page and "— &quot;Vaduz&quot;" in page
+    assert ">1</text>" in page  # the numbered waypoint
+    assert "OpenStreetMap contributors" in page and " km</text>" in page  # attribution, scale
 
 
 def test_unknown_extension_and_failed_plan_are_bad_input(
@@ -71,15 +79,15 @@ def _pixels_near(png: Path, hex_colour: str, tol: float = 0.06) -> int:
 def test_goal_is_green_avoided_area_red_and_goal_area_in_frame(
     liechtenstein: HierarchicalMap, tmp_path: Path
 ) -> None:
-    from navchat.plan_picture import roles_of, view_box
-    from navchat.plan_render import _AVOID, _GOAL, _goal_geometries
+    from navchat.plan_picture import goal_geometries, roles_of, view_box
+    from navchat.plan_render import _AVOID, _GOAL
 
     record = _record(liechtenstein)
     assert roles_of(record["lifted"]) == {"a": "goal", "b": "avoid"}
     out = render_plan(record, liechtenstein, tmp_path / "plan.png")
     assert _pixels_near(out, _GOAL[0]) > 200  # Schaan's outline, green
     assert _pixels_near(out, _AVOID) > 200  # Vaduz's outline and hatching, red
-    (schaan,) = _goal_geometries(record, liechtenstein)
+    (schaan,) = goal_geometries(record, liechtenstein)
     box = view_box([(47.12, 9.52, "start")], [schaan])
     assert box[0] < schaan.bounds[0] and box[2] > schaan.bounds[2]  # the whole goal area
     assert box[1] < schaan.bounds[1] and box[3] > schaan.bounds[3]
