@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING
 
 from navchat.errors import BadInputError, NavChatError
 from navchat.exports import export_plan
+from navchat.milestones import place_name
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -44,7 +45,7 @@ Then:
   read FORMULA     take this reading instead (same letters), e.g. read F(b & F(a)) & G(!c)
   start 41.8,-71.4 set where the robot is (or: start Providence)
   planner a-s      use another planner (exact, na-ns, na-s, a-s, a-ns)
-  export gpx FILE  write the last plan (geojson, gpx, kml, qgc)
+  export gpx FILE  write the last plan (geojson, gpx, kml, qgc, waypoints)
   undo             go back to the plan before
   quit             leave"""
 
@@ -302,7 +303,8 @@ class ChatSession:
         seen: tuple[str, ...] = ()
         for w in plan.waypoints:  # where a proposition starts to hold: the milestones
             if w.labels and w.labels != seen:
-                marks.append(f"{w.name or '(unnamed)'} ({', '.join(w.labels)})")
+                where = place_name(self.nav.map, w.lat, w.lon, w.name)
+                marks.append(f"{where}: {', '.join(w.labels)}")
             seen = w.labels
         if marks:
             lines.append("Milestones: " + " → ".join(marks))

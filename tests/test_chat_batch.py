@@ -23,6 +23,8 @@ def test_chat_reads_grounds_plans_and_explains(nav: Navigator, tmp_path: Path) -
     assert "F(a) & G(!b)" in answer
     assert "a = 'Vaduz' → Vaduz (city" in answer and "b = 'Triesen' → Triesen (city" in answer
     assert "checked against the formula" in answer
+    # The milestone says where the robot is: the town first, its landmark in brackets.
+    assert "Milestones: Vaduz (" in answer
     assert (tmp_path / "plan-1.png").read_bytes()[:4] == b"\x89PNG"
     why = chat.handle("why")
     assert "Proof" in why and "F(a) & G(!b)" in why
@@ -117,3 +119,12 @@ def test_plan_cli_json_and_errors(tmp_path: Path, capsys: pytest.CaptureFixture[
     assert json.loads(captured.out)["error"]["code"] == "unknown_place"
     assert len(captured.err.strip().splitlines()) == 1
     assert main(["plan", "", "--map", "liechtenstein"]) == 2
+
+
+def test_milestone_names_town_then_landmark(nav: Navigator) -> None:
+    from navchat.milestones import place_name
+
+    assert place_name(nav.map, 47.1415, 9.5215, "Rathaus") == "Vaduz (Rathaus)"
+    assert place_name(nav.map, 47.1415, 9.5215, "Vaduz") == "Vaduz"  # no "Vaduz (Vaduz)"
+    # West of the Rhine, in Switzerland: outside every town of the map.
+    assert place_name(nav.map, 47.14, 9.40, "Buchs").startswith("near ")
