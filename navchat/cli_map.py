@@ -109,10 +109,12 @@ def info_cmd(
 
     console = Console()
     console.print(_info_table(info))
-    b = info["bbox"]
+    b = info["bbox"]  # (minlon, minlat, maxlon, maxlat) in the JSON, as GeoJSON has it
     radius = "whole source" if info["radius_km"] is None else f"{info['radius_km']:g} km"
-    console.print(f"bbox     {b[0]:.5f}, {b[1]:.5f} .. {b[2]:.5f}, {b[3]:.5f} (lon, lat)")
+    # On screen one order for every coordinate, the order of --center and --start: lat, lon.
+    console.print("coordinates in degrees, latitude first (lat, lon)")
     console.print(f"centre   {info['center'][0]:.6f}, {info['center'][1]:.6f}   radius {radius}")
+    console.print(f"bbox     south-west {b[1]:.5f}, {b[0]:.5f}   north-east {b[3]:.5f}, {b[2]:.5f}")
     console.print(f"source   {info['source'].get('path', '?')}")
     console.print(f"sha256   {info['source'].get('sha256', '?')}")
     console.print(f"format   {info['format_version']}")

@@ -156,3 +156,15 @@ def test_damaged_bundle(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> N
 def test_render_needs_png(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     code, _, err = _run(capsys, "map", "render", "--map", "melun", "-o", str(tmp_path / "x.jpg"))
     _assert_bad_input(code, err, "PNG")
+
+
+def test_info_text_has_one_coordinate_order_and_names_it(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    code, out, _ = _run(capsys, "map", "info", "--map", "liechtenstein")
+    assert code == 0 and "latitude first (lat, lon)" in out
+    centre = out.split("centre", 1)[1].split()[0:2]
+    south_west = out.split("south-west", 1)[1].split()[0:2]
+    # Liechtenstein: latitude ~47, longitude ~9.5, in that order on both lines.
+    for lat, lon in (centre, south_west):
+        assert 46.9 < float(lat.rstrip(",")) < 47.4 and 9.4 < float(lon) < 9.7
