@@ -88,8 +88,8 @@ def _export_one(record: dict[str, Any], fmt: str, out: Path, options: dict[str, 
         if crossed:
             _ERR.print(
                 f"nav-chat: warning: {out.name}: return to launch flies straight home across "
-                f"{', '.join(crossed)}, which the plan avoids; the fence will stop it there "
-                "(use --end land or none)",
+                f"{', '.join(crossed)}, which the plan avoids and fences; the autopilot's fence "
+                "breach action will interrupt the return (use --end land or none)",
                 markup=False,
                 highlight=False,
             )
