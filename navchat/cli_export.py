@@ -75,6 +75,18 @@ def _export_one(record: dict[str, Any], fmt: str, out: Path, options: dict[str, 
 
     text = export_plan(record, fmt, **options)
     written = [out]
+    if options.get("fence") and "areas" not in record:
+        from navchat.nl.ltl import parse
+        from navchat.task_areas import whole_task_letters
+
+        avoid, stay = whole_task_letters(parse(str(record.get("lifted") or "true")))
+        if avoid or stay:
+            _ERR.print(
+                f"nav-chat: warning: {out.name}: no geofence, the record was made before plans "
+                f"carried their areas ({', '.join(avoid + stay)}); plan it again to fence them",
+                markup=False,
+                highlight=False,
+            )
     fence = None
     if fmt == "waypoints":
         from navchat.missions import MissionOptions, to_waypoints_fence

@@ -95,3 +95,15 @@ def test_batch_output_exports_one_file_per_record_and_lists_errors(
     assert len(list((tmp_path / "w").glob("plans-*.waypoints"))) == 10
     assert main(["export", str(batch), "--format", "gpx", "-o", str(plan_file)]) == 2
     assert "give a directory" in capsys.readouterr().err
+
+
+def test_old_record_without_areas_warns_that_it_has_no_fence(
+    plan_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    old = {**json.loads(plan_file.read_text()), "lifted": "F(a) & G(!b)"}
+    old.pop("areas", None)
+    path = tmp_path / "old.json"
+    path.write_text(json.dumps(old), encoding="utf-8")
+    assert main(["export", str(path), "--format", "qgc", "-o", str(tmp_path / "m.plan")]) == 0
+    assert "no geofence" in capsys.readouterr().err
+    assert json.loads((tmp_path / "m.plan").read_text())["geoFence"]["polygons"] == []

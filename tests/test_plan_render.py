@@ -103,3 +103,14 @@ def test_legend_names_the_chosen_feature_and_quotes_the_user() -> None:
     }
     assert legend_label("b", "avoid", prop) == 'b  avoid: Vaduz (city) — "the big town"'
     assert [nice_length_m(m) for m in (7.0, 480.0, 12_000.0)] == [5.0, 200.0, 10_000.0]
+
+
+def test_clearance_band_is_drawn_only_when_the_record_has_one(
+    liechtenstein: HierarchicalMap, tmp_path: Path
+) -> None:
+    from navchat.plan_render import _AVOID
+
+    plain = render_plan(_record(liechtenstein), liechtenstein, tmp_path / "a.png")
+    banded = {**_record(liechtenstein), "clearance_m": 400.0}
+    band = render_plan(banded, liechtenstein, tmp_path / "b.png")
+    assert _pixels_near(band, _AVOID) > _pixels_near(plain, _AVOID) + 100

@@ -58,8 +58,9 @@ def test_record_and_geojson(capsys: pytest.CaptureFixture[str]) -> None:
     rec = json.loads(capsys.readouterr().out)
     assert list(rec) == [
         "status", "utterance", "lifted", "propositions", "start", "waypoints", "length_m",
-        "accept_radius_m", "planner", "stats", "timing_s", "explanation", "map",
+        "accept_radius_m", "planner", "stats", "timing_s", "explanation", "areas", "map",
     ]  # fmt: skip
+    assert [(a["role"], a["name"]) for a in rec["areas"]] == [("avoid", "Triesen")]
     assert rec["map"] == "liechtenstein"
     assert rec["status"] == "ok" and rec["lifted"] == "F(b & F(a)) & G(!c)"
     assert rec["propositions"]["a"]["features"][0]["name"] == "Vaduz"

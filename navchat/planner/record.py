@@ -105,6 +105,6 @@ class Plan:
         """The route as a GeoJSON FeatureCollection (see :func:`navchat.exports.geojson_dict`)."""
         return geojson_dict(self.to_dict())
 
-    def to_qgc_plan(self, **options: Any) -> str:
+    def to_qgc_plan(self, altitude_m: float = 50.0, **options: Any) -> str:
         """A QGroundControl ``.plan`` mission (see :func:`navchat.exports.to_qgc_plan`)."""
-        return to_qgc_plan(self.to_dict(), **options)
+        return to_qgc_plan(self.to_dict(), altitude_m=altitude_m, **options)
