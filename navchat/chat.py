@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 
 from navchat.errors import BadInputError, NavChatError
 from navchat.exports import export_plan
-from navchat.milestones import place_name
+from navchat.milestones import holding_feature, place_name
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -304,7 +304,15 @@ class ChatSession:
         for w in plan.waypoints:  # where a proposition starts to hold: the milestones
             if w.labels and w.labels != seen:
                 where = place_name(self.nav.map, w.lat, w.lon, w.name)
-                marks.append(f"{where}: {', '.join(w.labels)}")
+                held = []
+                for letter in w.labels:
+                    name = holding_feature(
+                        self.nav.map, plan.propositions.get(letter, {}), w.lat, w.lon,
+                        plan.accept_radius_m,
+                    )  # fmt: skip
+                    shown = name and name not in where
+                    held.append(f"{letter} ({name})" if shown else letter)
+                marks.append(f"{where}: {', '.join(held)}")
             seen = w.labels
         if marks:
             lines.append("Milestones: " + " → ".join(marks))

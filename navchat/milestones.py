@@ -7,12 +7,16 @@ else the nearest town) comes first, the landmark after it in brackets.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 import numpy as np
 import shapely
 
-from navchat.maps.hmap import HierarchicalMap
+from navchat.maps.hmap import EARTH_RADIUS_M, HierarchicalMap
+from navchat.task_areas import feature_geometry
 
-__all__ = ["place_name"]
+__all__ = ["holding_feature", "place_name"]
 
 
 def place_name(hmap: HierarchicalMap, lat: float, lon: float, landmark: str = "") -> str:
@@ -41,3 +45,28 @@ def place_name(hmap: HierarchicalMap, lat: float, lon: float, landmark: str = ""
     if not landmark or landmark.lower() == town.lower():
         return head
     return f"{head} ({landmark})"
+
+
+def holding_feature(
+    hmap: HierarchicalMap, prop: Mapping[str, Any], lat: float, lon: float, accept_m: float
+) -> str | None:
+    """The name of the feature of ``prop`` that holds at a point (inside it, or within
+    ``accept_m`` of a feature without an area), or None.
+
+    An ambiguous proposition ("the state forest", five of them) is true in
+    any of its features; the milestone names the one the robot is in.
+    """
+    point = shapely.Point(lon, lat)
+    for feat in prop.get("features", []):
+        if not isinstance(feat, Mapping):
+            continue
+        geom = feature_geometry(hmap, feat)
+        if geom is not None and shapely.get_dimensions(geom) == 2:
+            if geom.covers(point):
+                return str(feat.get("name"))
+            continue
+        dlat = np.radians(lat - float(feat["lat"]))
+        dlon = np.radians(lon - float(feat["lon"])) * np.cos(np.radians(lat))
+        if EARTH_RADIUS_M * float(np.hypot(dlat, dlon)) <= accept_m:
+            return str(feat.get("name"))
+    return None

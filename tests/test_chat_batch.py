@@ -128,3 +128,13 @@ def test_milestone_names_town_then_landmark(nav: Navigator) -> None:
     assert place_name(nav.map, 47.1415, 9.5215, "Vaduz") == "Vaduz"  # no "Vaduz (Vaduz)"
     # West of the Rhine, in Switzerland: outside every town of the map.
     assert place_name(nav.map, 47.14, 9.40, "Buchs").startswith("near ")
+
+
+def test_milestone_names_the_feature_of_an_ambiguous_place(nav: Navigator) -> None:
+    from navchat.milestones import holding_feature
+
+    cities = nav.map.level("city")
+    feats = [cities.feature(cities.names.index(n)).to_dict() for n in ("Schaan", "Vaduz")]
+    prop = {"expression": "the town", "features": feats}
+    assert holding_feature(nav.map, prop, 47.1415, 9.5215, 50) == "Vaduz"
+    assert holding_feature(nav.map, prop, 47.06, 9.52, 50) is None  # Balzers: neither
