@@ -178,19 +178,17 @@ def to_qgc_plan(record: Mapping[str, Any], options: MissionOptions | None = None
         relative = item["frame"] == _FRAME_RELATIVE
         if item["command"] in (_WAYPOINT, _TAKEOFF, _LAND):
             params[3] = None  # yaw: QGC writes NaN (keep heading) as null
-        items.append(
-            {
-                "AMSLAltAboveTerrain": None,
-                "Altitude": params[6] if relative else 0,
-                "AltitudeMode": 1,
-                "autoContinue": True,
-                "command": item["command"],
-                "doJumpId": jump,
-                "frame": item["frame"],
-                "params": params,
-                "type": "SimpleItem",
-            }
-        )
+        entry: dict[str, Any] = {
+            "autoContinue": True,
+            "command": item["command"],
+            "doJumpId": jump,
+            "frame": item["frame"],
+            "params": params,
+            "type": "SimpleItem",
+        }
+        if relative:  # QGC writes its altitude fields only for items with a position
+            entry = {"AMSLAltAboveTerrain": None, "Altitude": params[6], "AltitudeMode": 1, **entry}
+        items.append(entry)
     speed = opts.speed_ms
     polygons, circles = [], []
     for f in fences(record, opts):

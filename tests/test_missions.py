@@ -96,6 +96,8 @@ def test_px4_multirotor_takes_off_flies_at_altitude_and_returns() -> None:
     assert all(i["params"][6] == 60 and i["frame"] == 3 for i in mission["items"][:3])
     assert mission["items"][2]["params"][4:6] == [GOAL["lat"], GOAL["lon"]]
     assert mission["items"][1]["params"][1] == 30  # acceptance radius from the record
+    assert mission["items"][1]["Altitude"] == 60 and mission["items"][1]["AltitudeMode"] == 1
+    assert "Altitude" not in mission["items"][3]  # RTL has no position, as QGC writes it
 
 
 def test_avoided_town_is_an_exclusion_fence_that_covers_it_within_px4s_budget() -> None:
