@@ -36,7 +36,8 @@ __all__ = ["FENCE_VERTEX_LIMITS", "Fence", "plan_fences"]
 # PX4's dataman stores 64 fence items; ArduPilot's limit depends on the
 # board's fence storage, 70 is a budget common boards hold.
 FENCE_VERTEX_LIMITS = {"px4": 64, "ardupilot": 70, "generic": 64}
-_TOLERANCES_M = (1.0, 2.0, 5.0, 10.0, 20.0, 35.0, 50.0, 75.0, 100.0, 150.0, 200.0, 300.0, 500.0)
+# Simplification tolerances tried, 1 m to 800 m in steps of a fifth.
+_TOLERANCES_M = tuple(float(t) for t in np.geomspace(1.0, 800.0, 38).round(1))
 _M_PER_DEG = 111_194.93  # on the sphere of radius 6,371,008.8 m
 
 
@@ -105,7 +106,7 @@ def _ladder(part: Any, inclusion: bool, route: Any) -> list[Any]:
         if simple is None:
             continue
         if not simple.covers(route) if inclusion else simple.intersects(route):
-            break  # coarser fences only move further from the area
+            continue  # this one would be breached; a coarser one may still fit
         if not out or len(simple.exterior.coords) < len(out[-1].exterior.coords):
             out.append(simple)
     return out
@@ -114,8 +115,9 @@ def _ladder(part: Any, inclusion: bool, route: Any) -> list[Any]:
 def _allocate(ladders: list[list[Any]], budget: int, names: list[str]) -> list[Any]:
     """One rung per ladder, the finest that fit ``budget`` vertices in all.
 
-    Greedy: coarsen the shape with the most vertices until the total fits, so
-    a big town far from the route gives up detail before a small one near it.
+    Greedy: each step coarsens the shape whose next rung adds the least area
+    per vertex saved, so a town far from the route gives up detail cheaply
+    and no fence grows much more than it must.
     """
     for ladder, name in zip(ladders, names, strict=True):
         if not ladder:
@@ -126,10 +128,15 @@ def _allocate(ladders: list[list[Any]], budget: int, names: list[str]) -> list[A
             raise BadInputError(msg)
     rung = [0] * len(ladders)
 
-    def size(i: int) -> int:
-        return len(ladders[i][rung[i]].exterior.coords) - 1
+    def size(i: int, r: int) -> int:
+        return len(ladders[i][r].exterior.coords) - 1
 
-    while sum(size(i) for i in range(len(ladders))) > budget:
+    def cost(i: int) -> float:
+        now, nxt = ladders[i][rung[i]], ladders[i][rung[i] + 1]
+        saved = size(i, rung[i]) - size(i, rung[i] + 1)
+        return float(nxt.area - now.area) / max(saved, 1)
+
+    while sum(size(i, rung[i]) for i in range(len(ladders))) > budget:
         movable = [i for i in range(len(ladders)) if rung[i] + 1 < len(ladders[i])]
         if not movable:
             msg = (
@@ -138,8 +145,7 @@ def _allocate(ladders: list[list[Any]], budget: int, names: list[str]) -> list[A
                 "--fence-vertices or export with --no-fence"
             )
             raise BadInputError(msg)
-        worst = max(movable, key=size)
-        rung[worst] += 1
+        rung[min(movable, key=cost)] += 1
     return [ladders[i][rung[i]] for i in range(len(ladders))]
 
 
