@@ -94,7 +94,22 @@ def view_box(
         lats += [b[1], b[3]]
     pad_lat = max(0.01, 0.08 * (max(lats) - min(lats)))
     pad_lon = max(0.01, 0.08 * (max(lons) - min(lons)))
-    return min(lons) - pad_lon, min(lats) - pad_lat, max(lons) + pad_lon, max(lats) + pad_lat
+    x0, y0, x1, y1 = (
+        min(lons) - pad_lon,
+        min(lats) - pad_lat,
+        max(lons) + pad_lon,
+        max(lats) + pad_lat,
+    )
+    # No sliver: widen (or heighten) to at least 3 : 4 on the ground, about the middle.
+    k = float(np.cos(np.radians((y0 + y1) / 2)))
+    w, h = (x1 - x0) * k, y1 - y0
+    if w < 0.75 * h:
+        grow = (0.75 * h - w) / k / 2
+        x0, x1 = x0 - grow, x1 + grow
+    elif h < 0.75 * w:
+        grow = (0.75 * w - h) / 2
+        y0, y1 = y0 - grow, y1 + grow
+    return x0, y0, x1, y1
 
 
 def water_geometries(hmap: HierarchicalMap, view: Any) -> list[Any]:
@@ -127,19 +142,32 @@ def goal_geometries(record: Mapping[str, Any], hmap: HierarchicalMap) -> list[An
 
     An ambiguous goal ("the state forest", five forests) frames only the
     features the route actually reaches, so the picture does not zoom out to
-    every candidate.
+    every candidate. An avoided area the route passes near is framed too
+    when it is not much larger than the route's own extent (a town, not a state).
     """
     roles = roles_of(str(record.get("lifted") or "true"))
+    pts = route_points(record)
+    lats, lons = [p[0] for p in pts], [p[1] for p in pts]
+    k = float(np.cos(np.radians(float(np.mean(lats)))))  # ground distances, in degrees of latitude
+    span = max(max(lats) - min(lats), (max(lons) - min(lons)) * k, 0.01)
+    line = shapely.LineString([(lon, lat) for lat, lon, _ in pts]) if len(pts) > 1 else None
+    line = line if line is not None else shapely.Point(lons[0], lats[0])
+
+    def small(geom: Any) -> bool:
+        b = geom.bounds
+        return max((b[2] - b[0]) * k, b[3] - b[1]) <= 1.5 * span
+
     out = []
     for letter, prop in dict(record.get("propositions", {})).items():
         feats = [f for f in prop.get("features", []) if isinstance(f, Mapping)]
-        if roles.get(letter) != "goal":
-            continue
         for feat in feats:
             geom = feature_geometry(hmap, feat)
             if geom is None:
                 continue
-            if len(feats) == 1 or touches_route(geom, record):
+            if roles.get(letter) == "goal":
+                if len(feats) == 1 or touches_route(geom, record):
+                    out.append(geom)
+            elif small(geom) and geom.distance(line) <= span / 5:
                 out.append(geom)
     return out
 

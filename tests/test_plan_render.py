@@ -114,3 +114,14 @@ def test_clearance_band_is_drawn_only_when_the_record_has_one(
     banded = {**_record(liechtenstein), "clearance_m": 400.0}
     band = render_plan(banded, liechtenstein, tmp_path / "b.png")
     assert _pixels_near(band, _AVOID) > _pixels_near(plain, _AVOID) + 100
+
+
+def test_frame_is_never_a_sliver() -> None:
+    import math
+
+    from navchat.plan_picture import view_box
+
+    x0, y0, x1, y1 = view_box([(47.0, 9.5, "start"), (47.3, 9.5, "goal")], [])
+    ground_w = (x1 - x0) * math.cos(math.radians((y0 + y1) / 2))
+    assert ground_w >= 0.75 * (y1 - y0) - 1e-9
+    assert y0 < 47.0 and y1 > 47.3  # both ends in frame
