@@ -77,6 +77,11 @@ class _Canvas:
         return f"{(lon - self.box[0]) * self.k * 1000:.2f},{(self.box[3] - lat) * 1000:.2f}"
 
     @property
+    def u(self) -> float:
+        """The drawing unit: line widths and text scale with the map's extent."""
+        return max(self.size) / 180
+
+    @property
     def size(self) -> tuple[float, float]:
         return (self.box[2] - self.box[0]) * self.k * 1000, (self.box[3] - self.box[1]) * 1000
 
@@ -94,7 +99,8 @@ class _Canvas:
                 self.parts.append(f'<polyline points="{pts}" fill="none" {style}>{tip}</polyline>')
             elif part.geom_type == "Point":
                 x, y = self.xy(part.x, part.y).split(",")
-                self.parts.append(f'<circle cx="{x}" cy="{y}" r="1.5" {style}>{tip}</circle>')
+                r = 1.5 * self.u
+                self.parts.append(f'<circle cx="{x}" cy="{y}" r="{r:.2f}" {style}>{tip}</circle>')
 
 
 def _features(canvas: _Canvas, record: Mapping[str, Any], hmap: HierarchicalMap) -> list[str]:
@@ -108,7 +114,10 @@ def _features(canvas: _Canvas, record: Mapping[str, Any], hmap: HierarchicalMap)
         for feat in prop.get("features", []):
             geom = feature_geometry(hmap, feat) if isinstance(feat, Mapping) else None
             if geom is not None:
-                style = f'fill="{fill}" fill-opacity="0.35" stroke="{colour}" stroke-width="0.6"'
+                style = (
+                    f'fill="{fill}" fill-opacity="0.35" stroke="{colour}" '
+                    f'stroke-width="{0.6 * canvas.u:.2f}"'
+                )
                 canvas.shape(geom, style, f"{letter}: {feat.get('name')}")
         swatch = f'<span style="background:{colour};opacity:.5">&nbsp;&nbsp;&nbsp;&nbsp;</span>'
         rows.append(f"<li>{swatch} {html.escape(legend_label(letter, role, prop))}</li>")
@@ -132,11 +141,14 @@ def plan_page(record: Mapping[str, Any], hmap: HierarchicalMap) -> str:
     cities = hmap.level("city")
     for i in np.flatnonzero(shapely.intersects(cities.geometry, view)) if len(cities) else []:
         canvas.shape(
-            cities.geometry[i], 'fill="none" stroke="#8a8a8a" stroke-width="0.3"', cities.names[i]
+            cities.geometry[i],
+            f'fill="none" stroke="#8a8a8a" stroke-width="{0.3 * canvas.u:.2f}"',
+            cities.names[i],
         )
         x, y = canvas.xy(float(cities.lon[i]), float(cities.lat[i])).split(",")
         canvas.parts.append(
-            f'<text x="{x}" y="{y}" font-size="2.4" fill="#555" text-anchor="middle">'
+            f'<text x="{x}" y="{y}" font-size="{2.4 * canvas.u:.2f}" fill="#555" '
+            'text-anchor="middle">'
             f"{html.escape(cities.names[i])}</text>"
         )
     legend = _features(canvas, record, hmap)
@@ -145,16 +157,20 @@ def plan_page(record: Mapping[str, Any], hmap: HierarchicalMap) -> str:
     for (a_lat, a_lon, _), (b_lat, b_lon, _) in itertools.pairwise(points):
         via += [((a_lat + b_lat) / 2, (a_lon + b_lon) / 2), (b_lat, b_lon)]
     route = " ".join(canvas.xy(lon, lat) for lat, lon in via)
-    style = f'fill="none" stroke="{_ROUTE}" stroke-width="1.2" marker-mid="url(#arrow)"'
+    style = (
+        f'fill="none" stroke="{_ROUTE}" stroke-width="{1.2 * canvas.u:.2f}" '
+        'marker-mid="url(#arrow)"'
+    )
     canvas.parts.append(f'<polyline points="{route}" {style}/>')
+    u = canvas.u
     for n, (lat, lon, name) in enumerate(points):
         x, y = canvas.xy(lon, lat).split(",")
         label = "start" if n == 0 else f"{n}. {name}"
         mark = "★" if n == 0 else str(n)
         canvas.parts.append(
-            f'<g><title>{html.escape(label)}</title><circle cx="{x}" cy="{y}" r="3.2" '
-            f'fill="white" stroke="{_ROUTE}" stroke-width="0.7"/><text x="{x}" y="{y}" '
-            f'font-size="3" font-weight="bold" fill="{_ROUTE}" text-anchor="middle" '
+            f'<g><title>{html.escape(label)}</title><circle cx="{x}" cy="{y}" r="{3.2 * u:.2f}" '
+            f'fill="white" stroke="{_ROUTE}" stroke-width="{0.7 * u:.2f}"/><text x="{x}" y="{y}" '
+            f'font-size="{3 * u:.2f}" font-weight="bold" fill="{_ROUTE}" text-anchor="middle" '
             f'dominant-baseline="central">{mark}</text></g>'
         )
     _scale_bar(canvas)
@@ -187,11 +203,13 @@ def _page(record: Mapping[str, Any], canvas: _Canvas, legend: list[str], points:
         f"<td>{lon:.6f}</td></tr>"
         for i, (lat, lon, name) in enumerate(points)
     )
+    hw = 4 * canvas.u
     defs = (
-        '<defs><pattern id="hatch" width="4" height="4" patternUnits="userSpaceOnUse" '
-        f'patternTransform="rotate(45)"><rect width="4" height="4" fill="{_AVOID}" '
-        f'fill-opacity="0.15"/><line x1="0" y1="0" x2="0" y2="4" stroke="{_AVOID}" '
-        'stroke-width="1.2"/></pattern><marker id="arrow" viewBox="0 0 10 10" refX="5" '
+        f'<defs><pattern id="hatch" width="{hw:.2f}" height="{hw:.2f}" '
+        'patternUnits="userSpaceOnUse" patternTransform="rotate(45)">'
+        f'<rect width="{hw:.2f}" height="{hw:.2f}" fill="{_AVOID}" fill-opacity="0.15"/>'
+        f'<line x1="0" y1="0" x2="0" y2="{hw:.2f}" stroke="{_AVOID}" '
+        f'stroke-width="{0.3 * hw:.2f}"/></pattern><marker id="arrow" viewBox="0 0 10 10" refX="5" '
         'refY="5" markerWidth="5" markerHeight="5" orient="auto"><path d="M0,0 L10,5 L0,10z" '
         f'fill="{_ROUTE}"/></marker></defs>'
     )
