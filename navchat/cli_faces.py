@@ -62,7 +62,7 @@ def plan(
     if as_json:
         typer.echo(json.dumps(record, ensure_ascii=False))
     elif record["status"] == "ok":
-        _print_plan(record, picture)
+        _print_plan(record, picture, nav.map)
     return _exit_code(record)
 
 
@@ -74,7 +74,9 @@ def _exit_code(record: dict[str, Any]) -> int:
     return exit_code_of(err["code"])
 
 
-def _print_plan(record: dict[str, Any], picture: Path | None) -> None:
+def _print_plan(record: dict[str, Any], picture: Path | None, hmap: Any = None) -> None:
+    from navchat.milestones import place_name
+
     console = Console()
     console.print(
         f"[bold]{record['lifted']}[/]  ({record['planner']}, {record['length_m'] / 1000:.1f} km)"
@@ -84,7 +86,9 @@ def _print_plan(record: dict[str, Any], picture: Path | None) -> None:
         console.print(f"  {letter} = {prop.get('expression')!r} → {names} ({prop.get('level')})")
     for i, wp in enumerate(record["waypoints"], 1):
         labels = ",".join(wp.get("labels", []))
-        console.print(f"  {i:3d}. {wp['lat']:.6f}, {wp['lon']:.6f}  {wp.get('name', '')}  {labels}")
+        name = str(wp.get("name", ""))
+        where = place_name(hmap, wp["lat"], wp["lon"], name) if hmap is not None else name
+        console.print(f"  {i:3d}. {wp['lat']:.6f}, {wp['lon']:.6f}  {where}  {labels}")
     console.print(record.get("explanation", ""), markup=False)
     if picture is not None:
         console.print(f"picture: {picture}")
