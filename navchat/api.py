@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 from navchat.errors import InternalError, NavChatError, error_record
 from navchat.ltl.formula import Formula
 from navchat.maps.hmap import Feature, HierarchicalMap
+from navchat.planner.areas import plan_areas
 from navchat.planner.core import plan_ltl
 from navchat.planner.options import PlanOptions
 from navchat.planner.record import Plan
@@ -112,7 +113,10 @@ class Navigator:
         UnsatisfiableError, UnreachableError
             No plan exists.
         """
-        return plan_ltl(self._map, formula, bindings, PlanOptions.of(options, **overrides))
+        plan = plan_ltl(self._map, formula, bindings, PlanOptions.of(options, **overrides))
+        # The whole-task areas' shapes go into the record: exports make geofences of them.
+        areas = plan_areas(self._map, plan.lifted, plan.propositions, plan.accept_radius_m)
+        return replace(plan, areas=tuple(areas))
 
     def ground(self, expression: str, k: int = 5, threshold: float = 0.55) -> Grounding:
         """Ground a referring expression to ranked features across the three levels.

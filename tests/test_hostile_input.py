@@ -102,7 +102,12 @@ def test_output_paths_that_cannot_be_written_are_exit_2(
     if where == "/dev/full" and not target.exists():
         pytest.skip("no /dev/full here")
     code, _, err = _run(["export", str(plan), "--format", "gpx", "-o", str(target)], capsys)
-    assert (code == 2 and "cannot write" in err) or "is a folder" in err
+    if where == "a-folder":  # a folder takes one file per record
+        assert code == 0 and (target / "plan-001.gpx").is_file()
+    else:
+        assert code == 2 and "cannot write" in err, err
+    code, _, err = _run(["batch", str(plan), "-o", str(tmp_path)], capsys)
+    assert code == 2 and "is a folder" in err
     code, _, err = _run(["render", str(plan), "-o", str(tmp_path / "no" / "x.png")], capsys)
     assert code == 2 and "does not exist" in err
 

@@ -40,14 +40,22 @@ def test_png_is_a_real_picture(liechtenstein: HierarchicalMap, tmp_path: Path) -
     assert len(data) > 20_000  # a drawn map, not an empty canvas
 
 
-def test_html_embeds_picture_and_escapes_text(
+def test_html_is_an_offline_pan_and_zoom_map_with_escaped_text(
     liechtenstein: HierarchicalMap, tmp_path: Path
 ) -> None:
+    import re
+
     out = render_plan(_record(liechtenstein), liechtenstein, tmp_path / "plan.html")
     page = out.read_text(encoding="utf-8")
-    assert "data:image/png;base64," in page
+    assert "<svg id='map'" in page and "viewBox='0 0 " in page
+    assert "addEventListener('wheel'" in page and "pointermove" in page  # zoom and pan
+    # Nothing is fetched: no script, style, image or tile from anywhere.
+    assert not re.search(r"(src|href)\s*=\s*['\"]?(https?:)?//", page)
+    assert 'fill="url(#hatch)"' in page  # Vaduz, avoided, hatched
     assert "Schaan &amp; Co" in page and "&lt;Vaduz&gt;" in page
-    assert "OpenStreetMap contributors" in page
+    assert "b  avoid: Vaduz" in page and "— &quot;Vaduz&quot;" in page
+    assert ">1</text>" in page  # the numbered waypoint
+    assert "OpenStreetMap contributors" in page and " km</text>" in page  # attribution, scale
 
 
 def test_unknown_extension_and_failed_plan_are_bad_input(
@@ -57,3 +65,63 @@ def test_unknown_extension_and_failed_plan_are_bad_input(
         render_plan(_record(liechtenstein), liechtenstein, tmp_path / "plan.svg")
     with pytest.raises(BadInputError):
         render_plan({"status": "error"}, liechtenstein, tmp_path / "plan.png")
+
+
+def _pixels_near(png: Path, hex_colour: str, tol: float = 0.06) -> int:
+    import matplotlib.image
+    import numpy as np
+
+    img = matplotlib.image.imread(png)[..., :3]
+    rgb = np.array([int(hex_colour[i : i + 2], 16) / 255 for i in (1, 3, 5)])
+    return int((np.abs(img - rgb).max(axis=2) < tol).sum())
+
+
+def test_goal_is_green_avoided_area_red_and_goal_area_in_frame(
+    liechtenstein: HierarchicalMap, tmp_path: Path
+) -> None:
+    from navchat.output.plan_picture import goal_geometries, roles_of, view_box
+    from navchat.output.render import _AVOID, _GOAL
+
+    record = _record(liechtenstein)
+    assert roles_of(record["lifted"]) == {"a": "goal", "b": "avoid"}
+    out = render_plan(record, liechtenstein, tmp_path / "plan.png")
+    assert _pixels_near(out, _GOAL[0]) > 200  # Schaan's outline, green
+    assert _pixels_near(out, _AVOID) > 200  # Vaduz's outline and hatching, red
+    (schaan,) = goal_geometries(record, liechtenstein)
+    box = view_box([(47.12, 9.52, "start")], [schaan])
+    assert box[0] < schaan.bounds[0] and box[2] > schaan.bounds[2]  # the whole goal area
+    assert box[1] < schaan.bounds[1] and box[3] > schaan.bounds[3]
+
+
+def test_legend_names_the_chosen_feature_and_quotes_the_user() -> None:
+    from navchat.output.plan_picture import legend_label, nice_length_m
+
+    prop = {
+        "expression": "the big town",
+        "level": "city",
+        "features": [{"name": "Vaduz", "level": "city"}],
+    }
+    assert legend_label("b", "avoid", prop) == 'b  avoid: Vaduz (city) — "the big town"'
+    assert [nice_length_m(m) for m in (7.0, 480.0, 12_000.0)] == [5.0, 200.0, 10_000.0]
+
+
+def test_clearance_band_is_drawn_only_when_the_record_has_one(
+    liechtenstein: HierarchicalMap, tmp_path: Path
+) -> None:
+    from navchat.output.render import _AVOID
+
+    plain = render_plan(_record(liechtenstein), liechtenstein, tmp_path / "a.png")
+    banded = {**_record(liechtenstein), "clearance_m": 400.0}
+    band = render_plan(banded, liechtenstein, tmp_path / "b.png")
+    assert _pixels_near(band, _AVOID) > _pixels_near(plain, _AVOID) + 100
+
+
+def test_frame_is_never_a_sliver() -> None:
+    import math
+
+    from navchat.output.plan_picture import view_box
+
+    x0, y0, x1, y1 = view_box([(47.0, 9.5, "start"), (47.3, 9.5, "goal")], [])
+    ground_w = (x1 - x0) * math.cos(math.radians((y0 + y1) / 2))
+    assert ground_w >= 0.75 * (y1 - y0) - 1e-9
+    assert y0 < 47.0 and y1 > 47.3  # both ends in frame

@@ -16,7 +16,7 @@ from typing import Any
 import click
 import typer
 
-from navchat.cli import bench, evaluate, faces, ground, map, nl, output, plan
+from navchat.cli import bench, evaluate, export, faces, ground, map, nl, plan, render
 from navchat.errors import NavChatError
 
 __all__ = ["app", "main"]
@@ -28,7 +28,7 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-for module in (plan, faces, output, ground, nl, evaluate, map, bench):
+for module in (plan, faces, render, export, ground, nl, evaluate, map, bench):
     module.register(app)
 
 

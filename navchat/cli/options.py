@@ -28,7 +28,7 @@ __all__ = [
     "ThresholdOption",
     "check_output_path",
     "read_lines",
-    "read_record",
+    "read_records",
     "write_text",
 ]
 
@@ -81,27 +81,48 @@ def read_lines(file: Path) -> list[str]:
         raise BadInputError(msg) from err
 
 
-def read_record(file: Path) -> dict[str, Any]:
-    """The plan record in ``file``: one JSON object, or the first line of a JSONL file.
+#: A plan file larger than this is not a plan file (a batch of 10,000 plans is ~100 MB).
+MAX_RECORDS_BYTES = 256 << 20
+
+
+def read_records(file: Path) -> list[dict[str, Any]]:
+    """The plan records in ``file``: one JSON object, or one per line (JSONL).
 
     Raises
     ------
     BadInputError
-        When the file holds no JSON object.
+        When the file is missing, too large, not UTF-8, or holds no JSON objects.
     """
-    lines = [s for s in read_lines(file) if s.strip()]
+    hint = "write one with 'nav-chat plan --json > plan.json' or 'nav-chat batch -o plans.jsonl'"
     try:
-        try:
-            record = json.loads("\n".join(lines))
-        except json.JSONDecodeError:
-            record = json.loads(lines[0]) if lines else None
-    except (json.JSONDecodeError, IndexError) as err:
-        msg = f"{file} is not a JSON plan record ({err}); write one with 'nav-chat plan --json'"
-        raise BadInputError(msg) from err
-    if not isinstance(record, dict):
-        msg = f"{file} holds JSON but not a plan record object"
+        with file.open("rb") as fh:
+            data = fh.read(MAX_RECORDS_BYTES + 1)
+    except FileNotFoundError:
+        msg = f"no such file: {file}"
+        raise BadInputError(msg) from None
+    except OSError as err:
+        msg = f"cannot read {file}: {err.strerror or err}"
+        raise BadInputError(msg) from None
+    if len(data) > MAX_RECORDS_BYTES:
+        msg = f"{file} is over {MAX_RECORDS_BYTES >> 20} MB: not a file of plan records"
         raise BadInputError(msg)
-    return record
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        msg = f"{file} is not UTF-8 text ({err.reason} at byte {err.start}); {hint}"
+        raise BadInputError(msg) from None
+    try:
+        records = [json.loads(text)]
+    except (json.JSONDecodeError, RecursionError):
+        try:
+            records = [json.loads(s) for s in text.splitlines() if s.strip()]
+        except (json.JSONDecodeError, RecursionError) as err:
+            msg = f"{file} is not a JSON plan record nor JSON lines ({err}); {hint}"
+            raise BadInputError(msg) from None
+    if not records or not all(isinstance(r, dict) for r in records):
+        msg = f"{file} holds JSON but not plan record objects; {hint}"
+        raise BadInputError(msg)
+    return records
 
 
 def check_output_path(path: Path, what: str = "output") -> Path:

@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from navchat.errors import BadInputError, NavChatError
+from navchat.faces.milestones import holding_feature, place_name
 from navchat.output.exports import export_plan
 
 if TYPE_CHECKING:
@@ -44,7 +45,7 @@ Then:
   read FORMULA     take this reading instead (same letters), e.g. read F(b & F(a)) & G(!c)
   start 41.8,-71.4 set where the robot is (or: start Providence)
   planner a-s      use another planner (exact, na-ns, na-s, a-s, a-ns)
-  export gpx FILE  write the last plan (geojson, gpx, kml, qgc)
+  export gpx FILE  write the last plan (geojson, gpx, kml, qgc, waypoints)
   undo             go back to the plan before
   quit             leave"""
 
@@ -326,7 +327,16 @@ class ChatSession:
         seen: tuple[str, ...] = ()
         for w in plan.waypoints:  # where a proposition starts to hold: the milestones
             if w.labels and w.labels != seen:
-                marks.append(f"{w.name or '(unnamed)'} ({', '.join(w.labels)})")
+                where = place_name(self.nav.map, w.lat, w.lon, w.name)
+                held = []
+                for letter in w.labels:
+                    name = holding_feature(
+                        self.nav.map, plan.propositions.get(letter, {}), w.lat, w.lon,
+                        plan.accept_radius_m,
+                    )  # fmt: skip
+                    shown = name and name not in where
+                    held.append(f"{letter} ({name})" if shown else letter)
+                marks.append(f"{where}: {', '.join(held)}")
             seen = w.labels
         if marks:
             lines.append("Milestones: " + " → ".join(marks))

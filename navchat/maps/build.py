@@ -35,6 +35,7 @@ from navchat.maps.hmap import (
     MapFeature,
     haversine_m,
 )
+from navchat.maps.water import clip_water
 
 __all__ = ["NEIGHBOURHOOD_MAX_RADIUS_M", "build_map", "delaunay_edges"]
 
@@ -201,6 +202,24 @@ def _levels_with_graphs(
     return levels
 
 
+def _facts(
+    report: Mapping[str, Any] | None, warnings: Sequence[str], nb: Level, ct: Level, clipped: bool
+) -> tuple[dict[str, Any], list[str]]:
+    """The build report (closed and approximated counts) and the warnings a user should see."""
+    rep: dict[str, Any] = dict(report or {})
+    rep["closed"] = int((~ct.approximated).sum())
+    rep["approximated"] = int(ct.approximated.sum())
+    rep["neighbourhoods_approximated"] = int(nb.approximated.sum())
+    warns = list(warnings)
+    if len(ct) == 0:
+        warns.append(
+            "the map has no city (no admin_level=8 boundary"
+            + (" within the radius" if clipped else " in the source")
+            + "): the city level is empty; landmarks and neighbourhoods still work"
+        )
+    return rep, warns
+
+
 def build_map(
     features: Sequence[MapFeature],
     *,
@@ -209,6 +228,7 @@ def build_map(
     source: dict[str, str] | None = None,
     report: Mapping[str, Any] | None = None,
     warnings: Sequence[str] = (),
+    water: Sequence[Any] = (),
 ) -> HierarchicalMap:
     """Build the hierarchical map (G, H, T) from features.
 
@@ -225,6 +245,8 @@ def build_map(
         ``{"path": ..., "sha256": ...}`` of the OSM file.
     report, warnings : optional
         Reader facts and warnings to carry into the map.
+    water : sequence of shapely geometry, optional
+        Water areas, clipped to the map's extent (:mod:`navchat.maps.water`).
 
     Returns
     -------
@@ -258,18 +280,8 @@ def build_map(
         raise MapError(msg)
     levels = _levels_with_graphs(by_level, proj)
     nb, ct = levels["neighbourhood"], levels["city"]
-    rep: dict[str, Any] = dict(report or {})
-    rep["closed"] = int((~ct.approximated).sum())
-    rep["approximated"] = int(ct.approximated.sum())
-    rep["neighbourhoods_approximated"] = int(nb.approximated.sum())
-    warns = list(warnings)
-    if len(ct) == 0:
-        warns.append(
-            "the map has no city (no admin_level=8 boundary"
-            + (" within the radius" if radius_km is not None else " in the source")
-            + "): the city level is empty; landmarks and neighbourhoods still work"
-        )
-    return HierarchicalMap(
+    rep, warns = _facts(report, warnings, nb, ct, clipped=radius_km is not None)
+    hmap = HierarchicalMap(
         levels=levels,
         center=center,
         radius_km=None if radius_km is None else float(radius_km),
@@ -278,3 +290,7 @@ def build_map(
         report=rep,
         warnings=warns,
     )
+    if water:
+        b = hmap.bbox  # a margin: a plan's picture is padded beyond its points
+        hmap.water = tuple(clip_water(water, (b[0] - 0.1, b[1] - 0.1, b[2] + 0.1, b[3] + 0.1)))
+    return hmap

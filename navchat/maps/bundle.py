@@ -40,6 +40,7 @@ from shapely.errors import GEOSException
 
 from navchat.errors import MapError
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap, Level
+from navchat.maps.water import WATER_FILE, water_from_wkb, water_to_wkb
 
 __all__ = [
     "FORMAT_VERSION",
@@ -52,7 +53,7 @@ __all__ = [
 ]
 
 #: Bumped whenever what a bundle stores changes; older caches are rebuilt.
-FORMAT_VERSION = 2  # 2: the manifest carries its own checksum
+FORMAT_VERSION = 3  # 2: water areas (water.wkb); 3: the manifest carries its own checksum
 MANIFEST = "manifest.json"
 _ARRAYS = ("osm_type", "osm_id", "lat", "lon", "approximated", "edges", "edge_length_m")
 MMAP_BYTES = 16 << 20
@@ -117,6 +118,8 @@ def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
         raise MapError(msg) from None
     try:
         _write_levels(tmp, hmap.levels)
+        if hmap.water:
+            (tmp / WATER_FILE).write_bytes(water_to_wkb(hmap.water))
         files = {
             p.name: {"sha256": sha256_file(p), "bytes": p.stat().st_size}
             for p in sorted(tmp.iterdir())
@@ -322,6 +325,8 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
     reader.check_all()
     try:
         levels = _load_levels(reader, manifest)
+        has_water = WATER_FILE in manifest["files"]
+        water = water_from_wkb(reader.read(WATER_FILE)) if has_water else ()
     except MapError:
         raise
     except (OSError, ValueError, KeyError, TypeError, GEOSException) as err:
@@ -337,4 +342,5 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
         format_version=FORMAT_VERSION,
         report=dict(manifest.get("report", {})),
         warnings=[str(w) for w in manifest.get("warnings", [])],
+        water=water,
     )

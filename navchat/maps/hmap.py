@@ -284,6 +284,8 @@ class HierarchicalMap:
         Things a user should know about the build (empty city level, ...).
     derived : DerivedState
         What other parts build from this map once (name indexes, the resolver).
+    water : tuple of shapely Polygon
+        The map's water areas (lakes, bays, the sea), for pictures only.
     """
 
     levels: dict[str, Level]
@@ -294,6 +296,7 @@ class HierarchicalMap:
     report: dict[str, Any] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
     derived: DerivedState = field(default_factory=DerivedState, repr=False, compare=False)
+    water: tuple[Any, ...] = ()
 
     def level(self, name: str) -> Level:
         """Return the level called ``name``."""

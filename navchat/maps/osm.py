@@ -32,8 +32,10 @@ import osmium
 import shapely
 
 from navchat.errors import MapError
-from navchat.maps.geo import extract_bbox, feature_points, voronoi_fill
+from navchat.maps.cities import city_features
+from navchat.maps.geo import extract_bbox, feature_points
 from navchat.maps.hmap import MapFeature
+from navchat.maps.water import is_water
 
 __all__ = ["OSM_SUFFIXES", "OsmData", "check_osm_path", "read_features", "read_osm"]
 
@@ -59,12 +61,15 @@ class OsmData:
         Counts: ``closed`` / ``approximated`` / ``dropped`` admin boundaries,
         features dropped for missing geometry, objects read.
     warnings : list of str
+    water : list of shapely geometry
+        Water areas (lakes, bays, the sea), named or not (:mod:`navchat.maps.water`).
     """
 
     features: list[MapFeature]
     bbox: tuple[float, float, float, float]
     stats: dict[str, int] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
+    water: list[Any] = field(default_factory=list)
 
 
 def check_osm_path(path: str | os.PathLike[str]) -> Path:
@@ -199,6 +204,30 @@ def read_features(path: str | os.PathLike[str], *, progress: bool = True) -> lis
     return read_osm(path, progress=progress).features
 
 
+def _node_feature(obj: Any, level: str) -> MapFeature:
+    lon, lat = obj.location.lon, obj.location.lat
+    return MapFeature(
+        level=level,
+        osm_type="node",
+        osm_id=obj.id,
+        name=obj.tags.get("name", ""),
+        tags=_keep_tags(obj.tags),
+        geometry=shapely.Point(lon, lat),
+        lat=lat,
+        lon=lon,
+    )
+
+
+def _way_geometry(obj: Any, coords: list[tuple[float, float]], tags: dict[str, str]) -> Any:
+    """An area for a closed way that is an area, else a line (or a point)."""
+    closed = len(obj.nodes) >= 4 and obj.nodes[0].ref == obj.nodes[-1].ref
+    if closed and len(coords) >= 4 and _is_area_way(tags):
+        return shapely.Polygon(coords)
+    if len(coords) >= 2:
+        return shapely.LineString(coords)
+    return shapely.Point(coords[0])
+
+
 def _read(p: Path, progress: bool) -> OsmData:
     member_ways, centre_ids = _scan_relations(p)
     wkb = osmium.geom.WKBFactory()
@@ -207,6 +236,8 @@ def _read(p: Path, progress: bool) -> OsmData:
     relations: dict[int, _Pending] = {}
     areas: dict[int, str] = {}
     way_means: dict[int, tuple[float, float]] = {}
+    water: list[Any] = []
+    water_relations: set[int] = set()
     stats = {"dropped_features": 0, "objects": 0}
     fp = _processor(p)
     with _progress(p, progress) as bar:
@@ -219,24 +250,15 @@ def _read(p: Path, progress: bool) -> OsmData:
                 level = _level_of(obj.tags, "node")
                 if level is None or not obj.location.valid():
                     continue
-                lon, lat = obj.location.lon, obj.location.lat
-                features.append(
-                    MapFeature(
-                        level=level,
-                        osm_type="node",
-                        osm_id=obj.id,
-                        name=obj.tags.get("name", ""),
-                        tags=_keep_tags(obj.tags),
-                        geometry=shapely.Point(lon, lat),
-                        lat=lat,
-                        lon=lon,
-                    )
-                )
+                features.append(_node_feature(obj, level))
             elif obj.is_way():
                 level = _level_of(obj.tags, "way")
-                if level is None and obj.id not in member_ways:
+                wet = is_water(obj.tags)
+                if level is None and obj.id not in member_ways and not wet:
                     continue
                 coords = [(n.lon, n.lat) for n in obj.nodes if n.location.valid()]
+                if wet and len(coords) >= 4 and obj.nodes[0].ref == obj.nodes[-1].ref:
+                    water.append(shapely.Polygon(coords))
                 if obj.id in member_ways and coords:
                     c = np.asarray(coords)
                     way_means[obj.id] = (float(c[:, 0].mean()), float(c[:, 1].mean()))
@@ -246,16 +268,12 @@ def _read(p: Path, progress: bool) -> OsmData:
                     stats["dropped_features"] += 1
                     continue
                 tags = _keep_tags(obj.tags)
-                closed = len(obj.nodes) >= 4 and obj.nodes[0].ref == obj.nodes[-1].ref
-                if closed and len(coords) >= 4 and _is_area_way(tags):
-                    geom: Any = shapely.Polygon(coords)
-                elif len(coords) >= 2:
-                    geom = shapely.LineString(coords)
-                else:
-                    geom = shapely.Point(coords[0])
+                geom = _way_geometry(obj, coords, tags)
                 pending.append(_Pending(level, "way", obj.id, tags.get("name", ""), tags, geom))
             elif obj.is_relation():
                 level = _level_of(obj.tags, "relation")
+                if is_water(obj.tags) and obj.tags.get("type") == "multipolygon":
+                    water_relations.add(obj.id)
                 if level is None:
                     continue
                 tags = _keep_tags(obj.tags)
@@ -272,9 +290,13 @@ def _read(p: Path, progress: bool) -> OsmData:
         msg = f"OSM file {p.name} contains no OSM objects (empty or not an OSM file)"
         raise MapError(msg)
     header_box = fp.header.box() if fp is not None else None
-    return _finish(
+    data = _finish(
         p, features, pending, relations, areas, way_means, centre_ids, fp, header_box, stats
     )
+    data.water = water + [
+        shapely.from_wkb(areas[r]) for r in sorted(water_relations & areas.keys())
+    ]
+    return data
 
 
 def _finish(
@@ -330,71 +352,8 @@ def _finish(
         if corners is None
         else (corners[0].lon, corners[0].lat, corners[1].lon, corners[1].lat),
     )
-    features.extend(_cities(cities, way_means, bbox, stats, warnings))
+    features.extend(city_features(cities, way_means, bbox, stats, warnings))
     if not features:
         msg = f"OSM file {p.name} has no named place, neighbourhood or city to build a map from"
         raise MapError(msg)
     return OsmData(features, bbox, stats, warnings)
-
-
-def _cities(
-    cities: list[tuple[_Pending, tuple[float, float] | None]],
-    way_means: dict[int, tuple[float, float]],
-    bbox: tuple[float, float, float, float],
-    stats: dict[str, int],
-    warnings: list[str],
-) -> list[MapFeature]:
-    """City features: assembled boundaries, and Voronoi approximations of the rest."""
-    stats.update(closed=0, approximated=0, dropped=0)
-    seeds: list[tuple[_Pending, float, float, bool]] = []
-    for rel, centre in cities:
-        if rel.geometry is not None and not rel.geometry.is_empty:
-            g = rel.geometry if rel.geometry.is_valid else shapely.make_valid(rel.geometry)
-            rel.geometry = g
-            if centre is None:
-                pt = feature_points(np.asarray([g], dtype=object))[0]
-                centre = (pt.x, pt.y)
-            seeds.append((rel, centre[0], centre[1], False))
-            continue
-        if centre is None:
-            got = [way_means[w] for w in rel.members if w in way_means]
-            if not got:
-                stats["dropped"] += 1
-                continue
-            centre = (float(np.mean([g[0] for g in got])), float(np.mean([g[1] for g in got])))
-        seeds.append((rel, centre[0], centre[1], True))
-    if stats["dropped"]:
-        warnings.append(
-            f"{stats['dropped']} admin_level=8 boundaries had no member or centre in the "
-            "extract and were left out"
-        )
-    if not seeds:
-        return []
-    approx = np.asarray([s[3] for s in seeds])
-    if approx.any():
-        cells = voronoi_fill(
-            np.asarray([s[1] for s in seeds]),
-            np.asarray([s[2] for s in seeds]),
-            approx,
-            [s[0].geometry for s in seeds if not s[3]],
-            bbox,
-        )
-        for i in np.flatnonzero(approx):
-            seeds[i][0].geometry = cells[i]
-    out = []
-    for rel, x0, y0, is_approx in seeds:
-        stats["approximated" if is_approx else "closed"] += 1
-        out.append(
-            MapFeature(
-                "city",
-                "relation",
-                rel.osm_id,
-                rel.name,
-                rel.tags,
-                rel.geometry,
-                float(y0),
-                float(x0),
-                approximated=is_approx,
-            )
-        )
-    return out

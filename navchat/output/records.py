@@ -25,7 +25,7 @@ from typing import Any
 
 from navchat.errors import BadInputError
 
-__all__ = ["check_on_map", "check_plan_record", "printable"]
+__all__ = ["check_on_map", "check_plan_record", "printable", "route_points"]
 
 _CONTROL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f-\x9f]")
 _AGAIN = "the plan record is malformed; make it again with 'nav-chat plan --json'"
@@ -130,3 +130,19 @@ def check_on_map(
             f"{map_name or ''}{hint}: give --map with the map it was planned on"
         )
         raise BadInputError(msg)
+
+
+def route_points(record: Mapping[str, Any]) -> list[tuple[float, float, str]]:
+    """``(lat, lon, name)`` of the start and every waypoint, in flying order.
+
+    Raises
+    ------
+    BadInputError
+        When the record is not a successful plan (no ``start`` or waypoints).
+    """
+    checked = check_plan_record(record)
+    start = checked["start"]
+    points = [(start["lat"], start["lon"], "start")]
+    for i, wp in enumerate(checked["waypoints"]):
+        points.append((wp["lat"], wp["lon"], wp["name"] or f"waypoint {i + 1}"))
+    return points

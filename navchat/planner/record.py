@@ -63,6 +63,10 @@ class Plan:
     trace : tuple of tuple of str
         The checked trace (label sets along the flight, collapsed): the proof.
     utterance : str or None
+    areas : tuple of dict
+        The places to keep out of (``role: avoid``) or stay within
+        (``role: stay_within``) for the whole task, with their shapes
+        (:mod:`navchat.planner.areas`); what a geofence is made of.
     """
 
     lifted: str
@@ -78,6 +82,7 @@ class Plan:
     trace: tuple[tuple[str, ...], ...] = ()
     utterance: str | None = None
     status: str = field(default="ok")
+    areas: tuple[dict[str, Any], ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         """The plan record (docs/contract.md)."""
@@ -94,4 +99,5 @@ class Plan:
             "stats": dict(self.stats),
             "timing_s": dict(self.timing_s),
             "explanation": self.explanation,
+            "areas": list(self.areas),
         }

@@ -33,7 +33,6 @@ import os
 import random
 import sys
 import zlib
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -41,6 +40,7 @@ import numpy as np
 import shapely
 
 from navchat.errors import BadInputError, MapError
+from navchat.maps.twin.builder import ElementBuilder, TwinPlan
 from navchat.maps.twin.categories import CATEGORIES, Category
 from navchat.maps.twin.names import Place, neighbourhood_name, street_name
 from navchat.maps.twin.places import TWIN_CENTER, Town, TwinWorld, twin_world
@@ -49,7 +49,7 @@ from navchat.maps.twin.shapes import points_in, random_blob, random_line, random
 __all__ = ["TWIN_CENTER", "TWIN_RADII", "TWIN_VERSION", "TwinPlan", "plan_twin", "write_twin_pbf"]
 
 #: Bumped whenever the generated file changes, so cached twins are rebuilt.
-TWIN_VERSION = 3
+TWIN_VERSION = 4  # 4: the sea and Narragansett Bay written as water
 #: The built-in twins and their radii in km.
 TWIN_RADII: dict[str, float] = {"providence-30km": 30.0, "providence-80km": 80.0}
 
@@ -73,51 +73,6 @@ _OPERATORS = {
     "MA": "Massachusetts Department of Conservation and Recreation",
     "CT": "Connecticut Department of Energy and Environmental Protection",
 }
-
-
-@dataclass
-class TwinPlan:
-    """The twin's elements before writing, in lon/lat (what the .pbf will hold).
-
-    ``nodes`` are ``(lon, lat, tags or None)``; ``ways`` are ``(node indices,
-    tags or None)`` and ``relations`` ``(members, tags)`` with members
-    ``(type, index, role)`` into the node/way lists. ``cities`` lists
-    ``(name, lat, lon)`` of each city's admin centre.
-    """
-
-    radius_km: float
-    seed: int
-    nodes: list[tuple[float, float, dict[str, str] | None]] = field(default_factory=list)
-    ways: list[tuple[list[int], dict[str, str] | None]] = field(default_factory=list)
-    relations: list[tuple[list[tuple[str, int, str]], dict[str, str]]] = field(default_factory=list)
-    cities: list[tuple[str, float, float]] = field(default_factory=list)
-    counts: dict[str, int] = field(
-        default_factory=lambda: {"landmark": 0, "neighbourhood": 0, "city": 0}
-    )
-
-
-class _Builder:
-    """Collects elements; coordinates come in metres and are stored as lon/lat."""
-
-    def __init__(self, plan: TwinPlan, world: TwinWorld) -> None:
-        self.plan = plan
-        self.proj = world.proj
-        lon, lat = self.proj.inverse(np.array([0.0, 1.0]), np.array([0.0, 1.0]))
-        self._lon0, self._lat0 = float(lon[0]), float(lat[0])
-        self._dlon, self._dlat = float(lon[1] - lon[0]), float(lat[1] - lat[0])
-
-    def node(self, x: float, y: float, tags: dict[str, str] | None = None) -> int:
-        lon, lat = self._lon0 + x * self._dlon, self._lat0 + y * self._dlat
-        self.plan.nodes.append((lon, lat, tags))
-        return len(self.plan.nodes) - 1
-
-    def way(self, coords: np.ndarray, tags: dict[str, str] | None, closed: bool) -> int:
-        lon, lat = self.proj.inverse(coords[:, 0], coords[:, 1])
-        first = len(self.plan.nodes)
-        self.plan.nodes.extend((float(a), float(b), None) for a, b in zip(lon, lat, strict=True))
-        refs = list(range(first, len(self.plan.nodes)))
-        self.plan.ways.append(([*refs, first] if closed else refs, tags))
-        return len(self.plan.ways) - 1
 
 
 def _rng(seed: int, key: str) -> tuple[random.Random, np.random.Generator]:
@@ -154,7 +109,7 @@ def _neighbourhoods(world: TwinWorld, seed: int) -> dict[int, list[tuple[str, fl
 
 
 def _town_landmarks(
-    b: _Builder, t: Town, quarters: list[tuple[str, float, float, int]], r_m: float
+    b: ElementBuilder, t: Town, quarters: list[tuple[str, float, float, int]], r_m: float
 ) -> int:
     rng, nrng = _rng(b.plan.seed, f"landmarks:{t.name}")
     # Landmarks grow with the town's land area and, more slowly, its population
@@ -231,7 +186,7 @@ def plan_twin(radius_km: float, *, seed: int = 0, progress: bool = False) -> Twi
         raise BadInputError(msg)
     world = twin_world()
     plan = TwinPlan(float(radius_km), int(seed))
-    b = _Builder(plan, world)
+    b = ElementBuilder(plan, world)
     r_m = radius_km * 1000.0
     disc = shapely.Point(0.0, 0.0).buffer(r_m, quad_segs=64)
     towns = [t for t in world.towns if t.cell.intersects(disc)]
@@ -272,10 +227,43 @@ def plan_twin(radius_km: float, *, seed: int = 0, progress: bool = False) -> Twi
         for t in towns:
             plan.counts["landmark"] += _town_landmarks(b, t, quarters[t.key], r_m)
             bar.advance(task)
+    _water(b, world, disc)  # last, so every element before it keeps its id
     return plan
 
 
-def _real_landmarks(b: _Builder, world: TwinWorld, r_m: float) -> int:
+# Narragansett and Mount Hope Bays, with the Providence and Sakonnet Rivers (lon, lat box).
+_BAY_BOX = (-71.48, 41.45, -71.15, 41.83)
+
+
+def _water(b: ElementBuilder, world: TwinWorld, disc: Any) -> None:
+    """The sea as unnamed water multipolygons: the bays ``natural=bay``, the rest the sea.
+
+    Unnamed, so they are no landmark: the levels (and every plan) are what
+    they were; the map reader keeps them as water for pictures.
+    """
+    if world.sea is None:
+        return
+    sea = shapely.intersection(world.sea, disc)
+    lon, lat = _BAY_BOX[0::2], _BAY_BOX[1::2]
+    x, y = world.proj.forward(np.asarray(lon), np.asarray(lat))
+    bay_box = shapely.box(float(x[0]), float(y[0]), float(x[1]), float(y[1]))
+    pieces = (
+        (shapely.intersection(sea, bay_box), {"natural": "bay"}),
+        (shapely.difference(sea, bay_box), {"natural": "water", "water": "sea"}),
+    )
+    for geom, tags in pieces:
+        members: list[tuple[str, int, str]] = []
+        for poly in shapely.get_parts(geom):
+            if poly.geom_type != "Polygon" or poly.is_empty:
+                continue
+            members.append(("w", b.way(np.asarray(poly.exterior.coords)[:-1], None, True), "outer"))
+            for hole in poly.interiors:
+                members.append(("w", b.way(np.asarray(hole.coords)[:-1], None, True), "inner"))
+        if members:
+            b.plan.relations.append((members, {"type": "multipolygon", **tags}))
+
+
+def _real_landmarks(b: ElementBuilder, world: TwinWorld, r_m: float) -> int:
     n = 0
     for a in world.protected:
         if math.hypot(a.x, a.y) > r_m:

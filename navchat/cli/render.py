@@ -1,4 +1,4 @@
-"""``nav-chat render`` (a plan on its map) and ``nav-chat export`` (a plan to a file format)."""
+"""``nav-chat render``: a plan drawn on its map, as a PNG or an offline HTML map."""
 
 from __future__ import annotations
 
@@ -8,11 +8,11 @@ from typing import Annotated
 
 import typer
 
-from navchat.cli.options import check_output_path, read_record, write_text
+from navchat.cli.options import check_output_path, read_records
 from navchat.errors import BadInputError
 from navchat.output.records import check_plan_record
 
-__all__ = ["export", "register", "render"]
+__all__ = ["PlanFileArgument", "register", "render"]
 
 PlanFileArgument = Annotated[
     Path, typer.Argument(help="A plan record (nav-chat plan --json > plan.json).")
@@ -20,9 +20,8 @@ PlanFileArgument = Annotated[
 
 
 def register(app: typer.Typer) -> None:
-    """Add ``render`` and ``export`` to ``app``."""
+    """Add ``render`` to ``app``."""
     app.command("render")(render)
-    app.command("export")(export)
 
 
 def render(
@@ -37,28 +36,19 @@ def render(
     from navchat.api import Navigator
 
     check_output_path(out, "picture")
-    record = check_plan_record(read_record(plan_file))
+    records = read_records(plan_file)
+    if len(records) > 1:
+        msg = (
+            f"{plan_file} holds {len(records)} plan records; render takes one "
+            "(export takes a batch: 'nav-chat export FILE --format qgc -o DIR')"
+        )
+        raise BadInputError(msg)
+    record = check_plan_record(records[0])
     planned_on = record.get("map")
     if map_spec is None and not isinstance(planned_on, str | None):
         msg = f"the record's 'map' is {planned_on!r}, not a map name: give --map"
         raise BadInputError(msg)
     nav = Navigator.open(map_spec or planned_on, progress=sys.stderr.isatty())
     nav.render(record, out)
-    typer.echo(f"wrote {out}")
-    return 0
-
-
-def export(
-    plan_file: PlanFileArgument,
-    fmt: Annotated[
-        str, typer.Option("--format", help="geojson, gpx, kml or qgc (QGroundControl .plan).")
-    ],
-    out: Annotated[Path, typer.Option("-o", "--out", help="The file to write.")],
-) -> int:
-    """Export a plan for GIS tools or a ground station."""
-    from navchat.output.exports import export_plan
-
-    check_output_path(out, "export")
-    write_text(out, export_plan(read_record(plan_file), fmt), "export")
     typer.echo(f"wrote {out}")
     return 0
