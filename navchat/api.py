@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 from navchat.errors import InternalError, NavChatError
 from navchat.maps.hmap import Feature, HierarchicalMap
 from navchat.nl.ltl import Formula
+from navchat.planner.clearance import DEFAULT_CLEARANCE_M
 from navchat.planner.core import plan_ltl
 from navchat.planner.record import Plan
 
@@ -90,6 +91,7 @@ class Navigator:
         accept_m: float = 50.0,
         time_cap_s: float | None = None,
         thin: bool = True,
+        clearance_m: float = DEFAULT_CLEARANCE_M,
     ) -> Plan:
         """Plan a route for a lifted formula whose propositions are bound to places.
 
@@ -112,6 +114,9 @@ class Navigator:
         thin : bool
             Keep only the waypoints needed for the same trace (default);
             False returns every landmark of the graph path.
+        clearance_m : float
+            Metres kept from every place while the formula requires the robot
+            to be outside it (default 25; 0 for none).
 
         Raises
         ------
@@ -129,6 +134,7 @@ class Navigator:
             accept_m=accept_m,
             time_cap_s=time_cap_s,
             thin=thin,
+            clearance_m=clearance_m,
         )
 
     def ground(self, expression: str, k: int = 5, threshold: float = 0.55) -> Grounding:
@@ -154,6 +160,7 @@ class Navigator:
         planner: str = "exact",
         accept_m: float = 50.0,
         thin: bool = True,
+        clearance_m: float = DEFAULT_CLEARANCE_M,
     ) -> Plan:
         """Plan a translated command whose propositions are already grounded.
 
@@ -171,8 +178,9 @@ class Navigator:
         t0 = time.perf_counter()
         bindings = {letter: g.features for letter, g in groundings.items()}
         plan = self.plan_ltl(
-            translation.lifted, bindings, start=start, planner=planner, accept_m=accept_m, thin=thin
-        )
+            translation.lifted, bindings, start=start, planner=planner, accept_m=accept_m,
+            thin=thin, clearance_m=clearance_m,
+        )  # fmt: skip
         # The ground record without its status: the plan record's proposition object.
         props = {
             letter: {k: v for k, v in g.to_dict().items() if k != "status"}
@@ -198,8 +206,11 @@ class Navigator:
         planner: str = "exact",
         accept_m: float = 50.0,
         thin: bool = True,
+        clearance_m: float = DEFAULT_CLEARANCE_M,
     ) -> Plan:
         """Plan a plain-English command: translate, ground, plan, check.
+
+        ``clearance_m`` metres are kept from every place the command forbids.
 
         Raises
         ------
@@ -209,7 +220,9 @@ class Navigator:
             When no route obeys it.
         """
         record: dict[str, Any] = {}
-        return self._plan(utterance, record, start, k, threshold, planner, accept_m, thin)
+        return self._plan(
+            utterance, record, start, k, threshold, planner, accept_m, thin, clearance_m
+        )
 
     def plan_record(
         self,
@@ -221,6 +234,7 @@ class Navigator:
         planner: str = "exact",
         accept_m: float = 50.0,
         thin: bool = True,
+        clearance_m: float = DEFAULT_CLEARANCE_M,
     ) -> dict[str, Any]:
         """Like :meth:`plan`, but always return a JSON record, errors included.
 
@@ -229,7 +243,9 @@ class Navigator:
         """
         partial: dict[str, Any] = {"utterance": utterance}
         try:
-            plan = self._plan(utterance, partial, start, k, threshold, planner, accept_m, thin)
+            plan = self._plan(
+                utterance, partial, start, k, threshold, planner, accept_m, thin, clearance_m
+            )
         except NavChatError as err:
             return {**partial, "status": "error", "map": self._name, "error": err.to_dict()}
         except Exception as err:  # a bug must not end a batch run
@@ -251,6 +267,7 @@ class Navigator:
         planner: str,
         accept_m: float,
         thin: bool = True,
+        clearance_m: float = DEFAULT_CLEARANCE_M,
     ) -> Plan:
         t0 = time.perf_counter()
         translation = self.translate(utterance)
@@ -263,8 +280,9 @@ class Navigator:
             partial["propositions"][letter] = groundings[letter].to_dict()
         t2 = time.perf_counter()
         plan = self.plan_grounded(
-            translation, groundings, start=start, planner=planner, accept_m=accept_m, thin=thin
-        )
+            translation, groundings, start=start, planner=planner, accept_m=accept_m, thin=thin,
+            clearance_m=clearance_m,
+        )  # fmt: skip
         t3 = time.perf_counter()
         timing = {
             "translate": round(t1 - t0, 4),

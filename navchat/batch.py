@@ -81,8 +81,12 @@ def run_batch(
     planner: str = "exact",
     k: int = 5,
     threshold: float = 0.55,
+    clearance_m: float = 25.0,
 ) -> Iterator[dict[str, Any]]:
-    """Plan every line; yield one record per line (errors included, with ``line``)."""
+    """Plan every line; yield one record per line (errors included, with ``line``).
+
+    ``clearance_m`` metres are kept from every place a command forbids.
+    """
     for item in parse_batch_lines(lines):
         if item.error is not None:
             yield {
@@ -93,6 +97,7 @@ def run_batch(
             }
             continue
         record = nav.plan_record(
-            item.utterance, start=item.start, planner=planner, k=k, threshold=threshold
-        )
+            item.utterance, start=item.start, planner=planner, k=k, threshold=threshold,
+            clearance_m=clearance_m,
+        )  # fmt: skip
         yield {"line": item.line, **record}

@@ -96,6 +96,8 @@ class ChatSession:
         The robot's position; the map's default start when None.
     picture_dir : Path, optional
         Where each plan's picture is written; no pictures when None.
+    clearance_m : float
+        Metres kept from every place a command forbids.
     """
 
     nav: Navigator
@@ -104,6 +106,7 @@ class ChatSession:
     planner: str = "exact"
     k: int = 5
     threshold: float = 0.55
+    clearance_m: float = 25.0
     history: list[Turn] = field(default_factory=list)
     done: bool = False
 
@@ -248,8 +251,9 @@ class ChatSession:
         self, utterance: str, translation: Translation, groundings: dict[str, Grounding]
     ) -> str:
         plan = self.nav.plan_grounded(
-            translation, groundings, start=self.start, planner=self.planner
-        )
+            translation, groundings, start=self.start, planner=self.planner,
+            clearance_m=self.clearance_m,
+        )  # fmt: skip
         picture = None
         if self.picture_dir is not None:
             self.picture_dir.mkdir(parents=True, exist_ok=True)

@@ -20,6 +20,7 @@ START_OPTION = typer.Option(None, "--start", help="LAT,LON or a place name.")
 PLANNER_OPTION = typer.Option("exact", "--planner", help="exact, na-ns, na-s, a-s or a-ns.")
 K_OPTION = typer.Option(5, "--k", help="Ground each place to at most K candidates.")
 THRESHOLD_OPTION = typer.Option(0.55, "--threshold", help="Minimum grounding similarity.")
+CLEARANCE_OPTION = typer.Option(25.0, "--clearance-m", help="Metres kept from places to avoid.")
 
 
 def register(app: typer.Typer) -> None:
@@ -44,6 +45,7 @@ def plan(
     as_json: bool = typer.Option(False, "--json", help="Print the JSON plan record."),
     picture: Path = typer.Option(None, "--picture", help="Also draw the plan into this PNG/HTML."),
     no_thin: bool = typer.Option(False, "--no-thin", help="Keep every landmark of the graph path."),
+    clearance_m: float = CLEARANCE_OPTION,
 ) -> int:
     """Plan one plain-English command."""
     from navchat.api import Navigator
@@ -57,6 +59,7 @@ def plan(
         planner=planner,
         accept_m=accept_m,
         thin=not no_thin,
+        clearance_m=clearance_m,
     )
     if record["status"] == "ok" and picture is not None:
         nav.render(record, picture)
@@ -100,6 +103,7 @@ def batch(
     k: int = K_OPTION,
     threshold: float = THRESHOLD_OPTION,
     planner: str = PLANNER_OPTION,
+    clearance_m: float = CLEARANCE_OPTION,
 ) -> int:
     """Plan every line of a file; one result record per line, errors included."""
     from navchat.api import Navigator
@@ -114,7 +118,9 @@ def batch(
     try:
         with Progress(*columns, console=_ERR, transient=True, disable=out is None) as bar:
             task = bar.add_task("batch", total=total)
-            for record in run_batch(nav, lines, planner=planner, k=k, threshold=threshold):
+            for record in run_batch(
+                nav, lines, planner=planner, k=k, threshold=threshold, clearance_m=clearance_m
+            ):
                 sink.write(json.dumps(record, ensure_ascii=False) + "\n")
                 sink.flush()
                 if record["status"] == "ok":
@@ -152,6 +158,7 @@ def chat(
         Path("nav-chat-plans"), "--pictures", help="Folder for plan pictures."
     ),
     planner: str = PLANNER_OPTION,
+    clearance_m: float = CLEARANCE_OPTION,
 ) -> int:
     """Talk to the planner: type commands, see the reading, the places, the plan."""
     from navchat.api import Navigator
@@ -160,7 +167,9 @@ def chat(
     console = Console()
     console.print("nav-chat: loading the map and the language model …")
     nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
-    session = ChatSession(nav, start=start, picture_dir=pictures, planner=planner)
+    session = ChatSession(
+        nav, start=start, picture_dir=pictures, planner=planner, clearance_m=clearance_m
+    )
     console.print("Ready. Type a command for the robot, or 'help'.")
     while not session.done:
         try:

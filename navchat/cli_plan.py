@@ -93,6 +93,9 @@ def register(app: typer.Typer) -> None:
         no_thin: bool = typer.Option(
             False, "--no-thin", help="Keep every landmark of the graph path (no string pulling)."
         ),
+        clearance_m: float = typer.Option(
+            25.0, "--clearance-m", help="Metres kept from places to avoid (0: none)."
+        ),
     ) -> int:
         """Plan a verified route for a formula with named places (no language model)."""
         from navchat.api import Navigator
@@ -108,6 +111,7 @@ def register(app: typer.Typer) -> None:
                 planner=planner,
                 accept_m=accept_m,
                 thin=not no_thin,
+                clearance_m=clearance_m,
             )
         except NavChatError as err:
             if as_json:

@@ -58,7 +58,8 @@ def test_record_and_geojson(capsys: pytest.CaptureFixture[str]) -> None:
     rec = json.loads(capsys.readouterr().out)
     assert list(rec) == [
         "status", "utterance", "lifted", "propositions", "start", "waypoints", "length_m",
-        "accept_radius_m", "planner", "stats", "timing_s", "explanation", "map",
+        "accept_radius_m", "clearance_m", "min_clearance_m", "planner", "stats", "timing_s",
+        "explanation", "map",
     ]  # fmt: skip
     assert rec["map"] == "liechtenstein"
     assert rec["status"] == "ok" and rec["lifted"] == "F(b & F(a)) & G(!c)"

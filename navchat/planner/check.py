@@ -10,6 +10,12 @@ is missed however short), labelled, collapsed where consecutive labels are
 equal, and the formula is evaluated on that trace with finite-trace LTLf
 semantics.
 
+Clearance: the robot must be outside a place at a moment when being inside it
+there (and only there) would make the formula fail on the flown trace; at
+such moments the flight must keep ``clearance_m`` metres from the place. The
+distance is measured at every sample, which include the closest approach of
+every segment to every nearby feature, in a local metric plane per feature.
+
 This module deliberately shares no code with the planners: it is the judge.
 """
 
@@ -49,6 +55,9 @@ class CheckResult:
     ok: bool
     trace: list[frozenset[str]]
     length_m: float
+    formula_ok: bool = True
+    min_clearance_m: float | None = None  # None: no place had to be avoided
+    closest: str | None = None  # the proposition of that closest avoided place
 
 
 def _polygonal(geom: Any) -> bool:
@@ -113,6 +122,7 @@ def check_route(
     *,
     accept_m: float = 50.0,
     step_m: float = 10.0,
+    clearance_m: float = 0.0,
 ) -> CheckResult:
     """Whether flying ``start → waypoints`` satisfies ``formula``.
 
@@ -128,6 +138,10 @@ def check_route(
         Radius around features without an area.
     step_m : float
         Largest distance between two samples of a segment.
+    clearance_m : float
+        Distance to keep from every place while the formula requires the
+        robot to be outside it; ``ok`` is False when the flight comes closer
+        (by more than 2 %, the spread of the local metric planes).
     """
     pts = np.asarray([start, *waypoints], dtype=float).reshape(-1, 2)  # lat, lon
     lonlat = pts[:, ::-1]
@@ -135,6 +149,7 @@ def check_route(
     # bounding boxes (lon/lat), widened by the accept radius, to skip far features quickly
     pad = accept_m / 111_195.0 * 1.5
     boxes = np.asarray([_box(area, pad) for _, area in flat]).reshape(-1, 4)
+    pad_clear = max(4 * clearance_m, 1000.0) / 111_195.0
     samples: list[NDArray[np.float64]] = [lonlat[:1]]
     length = 0.0
     for i in range(len(pts) - 1):
@@ -150,6 +165,7 @@ def check_route(
             & (boxes[:, 3] >= lo[1])
         )
         cuts = {t for k in near for t in _cuts(flat[k][1], a, b, accept_m)}
+        cuts |= _closest(flat, boxes, a, b, pad_clear)
         # Sample between boundary crossings, not on them: a point exactly on a shared
         # boundary belongs to both sides and is not a place the robot stays.
         every = np.unique(np.concatenate([uniform, np.fromiter(cuts, float, len(cuts))]))
@@ -166,8 +182,110 @@ def check_route(
         if sel.size:
             inside[p][sel[_inside(area, xy[sel, 0], xy[sel, 1], accept_m)]] = True
     trace: list[frozenset[str]] = []
+    pos = np.zeros(xy.shape[0], np.int64)  # the trace position of each sample
     for k in range(xy.shape[0]):
         letter = frozenset(p for p, col in inside.items() if col[k])
         if not trace or trace[-1] != letter:
             trace.append(letter)
-    return CheckResult(ok=evaluate(formula, trace), trace=trace, length_m=length)
+        pos[k] = len(trace) - 1
+    formula_ok = evaluate(formula, trace)
+    clear, closest = _clearance(formula, trace, pos, xy, flat, accept_m, pad_clear)
+    clear_ok = clear is None or clear >= clearance_m * 0.98 - 1e-6
+    return CheckResult(
+        ok=formula_ok and clear_ok,
+        trace=trace,
+        length_m=length,
+        formula_ok=formula_ok,
+        min_clearance_m=clear,
+        closest=closest,
+    )
+
+
+def _must_avoid(formula: Formula, trace: list[frozenset[str]], props: Sequence[str]) -> Any:
+    """``must[i, j]``: being inside ``props[j]`` at step ``i`` would fail the formula."""
+    must = np.zeros((len(trace), len(props)), bool)
+    for i, letter in enumerate(trace):
+        for j, p in enumerate(props):
+            if p not in letter:
+                # a moment inside p, inserted in the stay at step i
+                probe = [*trace[: i + 1], letter | {p}, *trace[i:]]
+                must[i, j] = not evaluate(formula, probe)
+    return must
+
+
+def _clearance(
+    formula: Formula,
+    trace: list[frozenset[str]],
+    pos: NDArray[np.int64],
+    xy: NDArray[np.float64],
+    flat: list[tuple[str, Area]],
+    accept_m: float,
+    pad: float,
+) -> tuple[float | None, str | None]:
+    """The smallest distance to a place while it must be avoided, and its proposition."""
+    props = sorted({p for p, _ in flat})
+    must = _must_avoid(formula, trace, props)
+    best: float | None = None
+    who: str | None = None
+    for p, area in flat:
+        sel = np.flatnonzero(must[pos, props.index(p)])
+        if sel.size == 0:
+            continue
+        x0, y0, x1, y1 = _box(area, pad)
+        inbox = (xy[sel, 0] >= x0) & (xy[sel, 0] <= x1) & (xy[sel, 1] >= y0) & (xy[sel, 1] <= y1)
+        near = sel[inbox]
+        pts = near if near.size else sel[:: max(1, sel.size // 500)]
+        d = float(_distance_m(area, xy[pts, 0], xy[pts, 1], accept_m).min())
+        if best is None or d < best:
+            best, who = d, p
+    return best, who
+
+
+def _plane(area: Area) -> NDArray[np.float64]:
+    """Metres per degree (lon, lat) in the local plane of ``area``."""
+    return np.array([np.cos(np.radians(area.lat)), 1.0]) * 111_195.0
+
+
+def _scaled(geom: Any, s: NDArray[np.float64]) -> Any:
+    return shapely.transform(geom, lambda c: c * s)
+
+
+def _distance_m(
+    area: Area, lon: NDArray[np.float64], lat: NDArray[np.float64], accept_m: float
+) -> NDArray[np.float64]:
+    """Metres from each point to the area (0 inside)."""
+    if _polygonal(area.geometry):
+        s = _plane(area)
+        geom = _scaled(area.geometry, s)
+        return np.asarray(shapely.distance(shapely.points(lon * s[0], lat * s[1]), geom))
+    return np.maximum(np.asarray(haversine_m(lat, lon, area.lat, area.lon)) - accept_m, 0.0)
+
+
+def _closest(
+    flat: list[tuple[str, Area]],
+    boxes: NDArray[np.float64],
+    a: NDArray[np.float64],
+    b: NDArray[np.float64],
+    pad: float,
+) -> set[float]:
+    """Parameters along ``a→b`` of its closest approach to each nearby polygon."""
+    lo, hi = np.minimum(a, b) - pad, np.maximum(a, b) + pad
+    out: set[float] = set()
+    d = b - a
+    hit = (boxes[:, 0] <= hi[0]) & (boxes[:, 2] >= lo[0])
+    hit &= (boxes[:, 1] <= hi[1]) & (boxes[:, 3] >= lo[1])
+    for k in np.flatnonzero(hit):
+        area = flat[k][1]
+        if not _polygonal(area.geometry):
+            continue  # the disk cuts already hold the closest approach
+        s = _plane(area)
+        seg = shapely.LineString([tuple(a * s), tuple(b * s)])
+        geom = _scaled(area.geometry, s)
+        ends = shapely.get_coordinates(shapely.shortest_line(seg, geom))
+        if ends.shape[0] == 0:
+            continue
+        p = ends[0] / s
+        nn = float(d @ d)
+        if nn > 0:
+            out.add(float(np.clip(((p - a) @ d) / nn, 0.0, 1.0)))
+    return out

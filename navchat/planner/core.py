@@ -19,6 +19,7 @@ from navchat.maps.hmap import Feature, HierarchicalMap, haversine_m
 from navchat.nl.ltl import Formula, parse, propositions, to_str
 from navchat.planner.bind import resolve, resolve_bindings
 from navchat.planner.check import Area, CheckResult, check_route
+from navchat.planner.clearance import DEFAULT_CLEARANCE_M, dilate, near_formula
 from navchat.planner.dfa import DFA, to_dfa
 from navchat.planner.explain import (
     describe_bindings,
@@ -69,6 +70,14 @@ class Task:
     cand_node, cand_q, cand_cost : ndarray
         Landmarks reachable from the start by a straight segment, the DFA
         state on arrival and the segment's length.
+    clearance_m : float
+        Metres kept from the places the formula forbids; ``dfa`` is then the
+        automaton of the formula whose negative occurrences read places dilated
+        by it (:mod:`navchat.planner.clearance`), and ``regions`` are dilated.
+    props : tuple of str
+        The propositions of ``formula`` (each is also in ``dfa.props``).
+    shown_regions : list of list of Region
+        Undilated regions of ``props``, for labels and explanations.
     """
 
     hmap: HierarchicalMap
@@ -87,6 +96,9 @@ class Task:
     accept_m: float
     map_letters: frozenset[int] = frozenset()
     expressions: dict[str, str] | None = None
+    clearance_m: float = 0.0
+    props: tuple[str, ...] = ()
+    shown_regions: list[list[Region]] | None = None
 
 
 _LATLON = re.compile(r"^\s*(-?\d+(?:\.\d*)?)\s*,\s*(-?\d+(?:\.\d*)?)\s*$")
@@ -135,6 +147,7 @@ def prepare(
     bindings: Mapping[str, str | Feature | Sequence[Feature]],
     start: str | tuple[float, float] | None = None,
     accept_m: float = 50.0,
+    clearance_m: float = DEFAULT_CLEARANCE_M,
 ) -> Task:
     """Parse, bind, translate and label: the shared front of every planner.
 
@@ -155,11 +168,22 @@ def prepare(
     if accept_m <= 0:
         msg = f"the accept radius must be positive, not {accept_m}"
         raise BadInputError(msg)
+    if not clearance_m >= 0:
+        msg = f"the clearance must be zero or more metres, not {clearance_m}"
+        raise BadInputError(msg)
+    pf, near = near_formula(f) if clearance_m > 0 else (f, {})
     dfa = to_dfa(f, check_satisfiable=True)
+    if pf is not f:  # the near propositions hide contradictions: check the formula itself
+        dfa = to_dfa(pf)
     bound_all = resolve_bindings(hmap, {p: bindings[p] for p in props})
-    bound = {p: bound_all[p] for p in dfa.props}
+    bound = {p: bound_all[near.get(p, p)] for p in dfa.props}
+    shown = {
+        p: [region_of(hmap.levels[ft.level], ft.index, accept_m) for ft in bound_all[p]]
+        for p in props
+    }
     regions = [
-        [region_of(hmap.levels[ft.level], ft.index, accept_m) for ft in bound[p]] for p in dfa.props
+        [dilate(r, clearance_m) for r in shown[near[p]]] if p in near else shown[p]
+        for p in dfa.props
     ]
     lat, lon = parse_start(hmap, start)
     letters = edge_letters(hmap.landmarks, regions)
@@ -189,10 +213,14 @@ def prepare(
     if q_start not in live_set:
         inside = [p for i, p in enumerate(dfa.props) if start_letter >> i & 1]
         if inside and dfa.initial in live_set:
-            where = ", ".join(f"{p} ({bound[p][0].name})" for p in inside)
+            where = ", ".join(f"{near.get(p, p)} ({bound[p][0].name})" for p in inside)
+            really = point_mask([shown[near.get(p, p)] for p in inside], np.array([lat]),
+                                np.array([lon]))[0]  # fmt: skip
+            rel = "inside" if really else f"within the {clearance_m:g} m clearance of"
             msg = (
-                f"the start lies inside {where}, which {to_str(f)!r} forbids: no route from here "
-                "satisfies the task; start elsewhere or change the task"
+                f"the start lies {rel} {where}, which {to_str(f)!r} forbids: no route from here "
+                "satisfies the task; start elsewhere, change the task"
+                + ("" if really else " or set a smaller clearance (--clearance-m)")
             )
         else:
             msg = f"no route on this map can satisfy {to_str(f)!r} with these places"
@@ -205,6 +233,8 @@ def prepare(
         cand_q=qs[ok], cand_cost=np.asarray(dist, float)[ok], accept_m=float(accept_m),
         map_letters=frozenset(seen),
         expressions={p: v for p, v in bindings.items() if isinstance(v, str)},
+        clearance_m=float(clearance_m), props=tuple(props),
+        shown_regions=[shown[p] for p in props],
     )  # fmt: skip
 
 
@@ -265,6 +295,7 @@ def plan_ltl(
     accept_m: float = 50.0,
     time_cap_s: float | None = None,
     thin: bool = True,
+    clearance_m: float = DEFAULT_CLEARANCE_M,
 ) -> Plan:
     """Plan a route satisfying ``formula`` with its propositions bound to places.
 
@@ -287,6 +318,9 @@ def plan_ltl(
         Replace runs of waypoints by straight segments that keep the same
         trace (:mod:`navchat.planner.thin`); ``stats["path_nodes"]`` and
         ``stats["graph_length_m"]`` keep the graph path's size and length.
+    clearance_m : float
+        Metres the flight keeps from every place while the formula requires
+        the robot to be outside it (0: none).
 
     Raises
     ------
@@ -301,20 +335,65 @@ def plan_ltl(
     if planner not in PLANNERS:
         msg = f"unknown planner {planner!r}; choose one of {', '.join(PLANNERS)}"
         raise BadInputError(msg)
-    task = prepare(hmap, formula, bindings, start, accept_m)
-    if task.q_start in task.dfa.accepting:
-        route = Route([], {"states": 1, "expanded": 0, "bellman_backups": 0})
-    else:
-        route = run_planner(task, planner, time_cap_s)
+    try:
+        task = prepare(hmap, formula, bindings, start, accept_m, clearance_m)
+        if task.q_start in task.dfa.accepting:
+            route = Route([], {"states": 1, "expanded": 0, "bellman_backups": 0})
+        else:
+            route = run_planner(task, planner, time_cap_s)
+    except UnreachableError as err:
+        if clearance_m <= 0 or "clearance" in err.message:
+            raise
+        _blame_clearance(err, hmap, formula, bindings, start, planner, accept_m, clearance_m)
+        raise
     return finish(task, route, planner, t0, thin=thin)
+
+
+def _blame_clearance(
+    err: UnreachableError,
+    hmap: HierarchicalMap,
+    formula: str | Formula,
+    bindings: Mapping[str, str | Feature | Sequence[Feature]],
+    start: str | tuple[float, float] | None,
+    planner: str,
+    accept_m: float,
+    clearance_m: float,
+) -> None:
+    """Raise a clearer error when the task has a route only without the clearance.
+
+    Raises
+    ------
+    UnreachableError
+        Naming the clearance and the closest approach a route needs, when a
+        route without clearance exists; nothing is raised otherwise.
+    """
+    from navchat.errors import NavChatError
+
+    try:
+        plain = plan_ltl(hmap, formula, bindings, start=start, planner=planner,
+                         accept_m=accept_m, clearance_m=0.0)  # fmt: skip
+    except NavChatError:
+        return
+    near = plain.min_clearance_m or 0.0
+    hint = (
+        f"set a clearance of at most {int(near)} m (--clearance-m {int(near)})"
+        if near >= 1
+        else "the task needs the route to touch a place it must avoid; change the task"
+    )
+    msg = (
+        f"no route keeps {clearance_m:g} m from the places {plain.lifted!r} forbids: a goal or "
+        f"the start lies within {clearance_m:g} m of one of them (without a clearance the route "
+        f"comes within {near:.1f} m); {hint}"
+    )
+    raise UnreachableError(msg) from err
 
 
 def _check(task: Task, nodes: Sequence[int]) -> CheckResult:
     lm = task.hmap.landmarks
     pts = [(float(lm.lat[v]), float(lm.lon[v])) for v in nodes]
-    return check_route(
-        task.formula, areas_of(task.bound, task.hmap), task.start, pts, accept_m=task.accept_m
-    )
+    areas = areas_of({p: task.bound[p] for p in task.props}, task.hmap)
+    return check_route(task.formula, areas, task.start, pts, accept_m=task.accept_m,
+                       clearance_m=task.clearance_m)  # fmt: skip
 
 
 def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = True) -> Plan:
@@ -343,32 +422,34 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
         fallback, nodes = 1, graph_nodes  # safety net; tests show it is not the normal path
         verdict = _check(task, nodes)
     if not verdict.ok:
-        msg = (
-            f"planner {planner} produced a route that fails the check for "
-            f"{to_str(task.formula)!r} (a bug)"
-        )
+        why = "" if verdict.formula_ok else f" for {to_str(task.formula)!r}"
+        if verdict.formula_ok:
+            why = f" of {task.clearance_m:g} m clearance ({verdict.min_clearance_m:.1f} m)"
+        msg = f"planner {planner} produced a route that fails the check{why} (a bug)"
         raise InternalError(msg)
     waypoints = []
-    for v in nodes:
+    idx = np.asarray(nodes, dtype=np.int64)
+    masks = point_mask(task.shown_regions or [], lm.lat[idx], lm.lon[idx])
+    for v, mask in zip(nodes, masks, strict=True):
         ft = lm.feature(v)
-        labels = tuple(task.dfa.letter_set(int(task.letters.node[v])))
-        labels = tuple(p for p in task.dfa.props if p in labels)
+        labels = tuple(p for i, p in enumerate(task.props) if int(mask) >> i & 1)
         waypoints.append(
             Waypoint(ft.lat, ft.lon, ft.name, ft.osm_type, ft.osm_id, ft.level, labels)
         )
+    shown = {p: task.bound[p] for p in task.props}
     props = {
         p: {
             "expression": (task.expressions or {}).get(p, fs[0].name),
             "level": fs[0].level,
             "features": [x.to_dict() for x in fs],
         }
-        for p, fs in task.bound.items()
+        for p, fs in shown.items()
     }
     lifted = to_str(task.formula)
     km = verdict.length_m / 1000
     route_text = (
         describe_route(task.hmap, task.start, nodes, task.bound)
-        + describe_used(task.bound, task.regions, task.dfa.props, _route_points(task, nodes))
+        + describe_used(shown, task.shown_regions or [], task.props, _route_points(task, nodes))
         if nodes
         else ("The start already satisfies the task; no flight is needed")
     )
@@ -379,7 +460,7 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
         f"{route_text}; {km:.1f} km over {len(waypoints)} waypoints{_thinned(graph_nodes, nodes)}, "
         f"planned by {planner}. "
         f"Checked along the flight: the propositions hold in the order {trace}, "
-        f"which satisfies {lifted}."
+        f"which satisfies {lifted}.{_clearance_text(task, verdict)}"
     )
     elapsed = time.perf_counter() - t0
     stats: dict[str, float] = {
@@ -406,7 +487,23 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
         },
         explanation=explanation,
         trace=tuple(tuple(sorted(s)) for s in verdict.trace),
+        clearance_m=task.clearance_m,
+        min_clearance_m=verdict.min_clearance_m,
     )
+
+
+def _clearance_text(task: Task, verdict: CheckResult) -> str:
+    """One sentence on the distance kept from the places the task forbids."""
+    d, p = verdict.min_clearance_m, verdict.closest
+    if d is None or p is None:
+        return ""
+    place = f"{p} ({task.bound[p][0].name})"
+    if task.clearance_m > 0:
+        return (
+            f" It keeps at least {task.clearance_m:g} m from every place while the task forbids "
+            f"it: the closest approach is {d:.0f} m, to {place}."
+        )
+    return f" No clearance was asked: the route comes within {d:.1f} m of {place}."
 
 
 def _thinned(graph_nodes: Sequence[int], nodes: Sequence[int]) -> str:

@@ -38,6 +38,7 @@ __all__ = [
 ]
 
 _DEG_M = np.pi / 180.0 * EARTH_RADIUS_M
+RegionKey = tuple[str, int, float, float]  # level, index, accept radius, clearance
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,14 +54,14 @@ class Region:
     radius_m : float
         Accept radius for point features.
     key : tuple
-        Identity used for caching: ``(level, index, radius_m)``.
+        Identity used for caching: ``(level, index, accept radius, clearance)``.
     """
 
     polygon: Any
     lat: float
     lon: float
     radius_m: float
-    key: tuple[str, int, float]
+    key: RegionKey
 
     def contains(self, lat: NDArray[np.float64], lon: NDArray[np.float64]) -> NDArray[np.bool_]:
         """Whether each point is inside the region."""
@@ -104,7 +105,7 @@ def region_of(level: Level, index: int, accept_m: float) -> Region:
         lat=float(level.lat[index]),
         lon=float(level.lon[index]),
         radius_m=float(accept_m),
-        key=(level.name, int(index), float(accept_m)),
+        key=(level.name, int(index), float(accept_m), 0.0),
     )
 
 
@@ -256,7 +257,7 @@ class EdgeLetters:
     letters: frozenset[int]
 
 
-_CROSS_CACHE: weakref.WeakKeyDictionary[Level, dict[tuple[str, int, float], NDArray[np.int64]]] = (
+_CROSS_CACHE: weakref.WeakKeyDictionary[Level, dict[RegionKey, NDArray[np.int64]]] = (
     weakref.WeakKeyDictionary()
 )
 _BOXES: weakref.WeakKeyDictionary[Level, NDArray[np.float64]] = weakref.WeakKeyDictionary()
@@ -315,7 +316,7 @@ def _bulk_crossings(level: Level, regs: Sequence[Region]) -> None:
     cache = _CROSS_CACHE.setdefault(level, {})
     polys = [r for r in regs if r.polygon is not None]
     disks = [r for r in regs if r.polygon is None]
-    found: dict[tuple[str, int, float], list[NDArray[np.int64]]] = {r.key: [] for r in regs}
+    found: dict[RegionKey, list[NDArray[np.int64]]] = {r.key: [] for r in regs}
     if polys:
         bounds = np.asarray([shapely.boundary(r.polygon) for r in polys], dtype=object)
         ri, ei = level.edge_tree.query(bounds, predicate="intersects")

@@ -62,6 +62,12 @@ class Plan:
     trace : tuple of tuple of str
         The checked trace (label sets along the flight, collapsed): the proof.
     utterance : str or None
+    clearance_m : float
+        Metres the route was planned and checked to keep from every place
+        while the formula forbids it.
+    min_clearance_m : float or None
+        The smallest such distance the checker measured along the flight
+        (None when the formula forbids no place along it).
     """
 
     lifted: str
@@ -77,6 +83,8 @@ class Plan:
     trace: tuple[tuple[str, ...], ...] = ()
     utterance: str | None = None
     status: str = field(default="ok")
+    clearance_m: float = 0.0
+    min_clearance_m: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """The plan record of DESIGN.md section 4."""
@@ -89,6 +97,8 @@ class Plan:
             "waypoints": [w.to_dict() for w in self.waypoints],
             "length_m": self.length_m,
             "accept_radius_m": self.accept_radius_m,
+            "clearance_m": self.clearance_m,
+            "min_clearance_m": self.min_clearance_m,
             "planner": self.planner,
             "stats": dict(self.stats),
             "timing_s": dict(self.timing_s),
