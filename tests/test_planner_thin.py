@@ -1,7 +1,8 @@
-"""Waypoint thinning: same trace, never longer, fewer waypoints, and a way to turn it off."""
+"""Waypoint thinning: same trace, the shortest such route, fewer waypoints, a way to turn it off."""
 
 from __future__ import annotations
 
+import itertools
 import json
 
 import numpy as np
@@ -12,12 +13,14 @@ from planner_toy import POINTS, TOWNS, town_boxes, toy_map, unit
 
 from navchat.cli import main
 from navchat.errors import UnreachableError
-from navchat.maps.hmap import HierarchicalMap
+from navchat.maps.hmap import HierarchicalMap, haversine_m
 from navchat.nl.ltl import PAPER_TEMPLATES, parse
 from navchat.planner.bind import resolve
 from navchat.planner.check import Area, check_route
+from navchat.planner.clearance import dilate
 from navchat.planner.core import plan_ltl, prepare
 from navchat.planner.explain import describe_bindings
+from navchat.planner.labels import region_of
 from navchat.planner.thin import route_sequence, thin_route
 
 TEMPLATES = list(PAPER_TEMPLATES)
@@ -69,16 +72,16 @@ def test_thinned_plans_keep_the_trace_and_pass_the_check(
     assert thin.length_m <= full.length_m + 1e-6
     assert len(thin.waypoints) <= len(full.waypoints)
     assert thin.trace == full.trace
-    # the kept waypoints are a subsequence of the graph path ending at the same place
-    it = iter(full.waypoints)
-    assert all(any(w == v for v in it) for w in thin.waypoints)
+    # never longer than the shortest shortcuts over the graph path's own waypoints (corners
+    # may move to nearby landmarks, only when that shortens the route)
     if full.waypoints:
-        assert thin.waypoints[-1] == full.waypoints[-1]
-    # every waypoint where the labels change is kept (the explanation names them)
-    changes = [w for prev, w in zip((None, *full.waypoints), full.waypoints, strict=False) if
-               prev is None or prev.labels != w.labels]  # fmt: skip
-    changes = [w for w in changes if w.labels]
-    assert all(w in thin.waypoints for w in changes)
+        task = prepare(m, template, binds, start=start, accept_m=300)
+        lat = np.asarray([w.lat for w in full.waypoints])
+        lon = np.asarray([w.lon for w in full.waypoints])
+        keep = thin_route(task.regions, start, lat, lon)
+        la, lo = np.r_[start[0], lat[keep]], np.r_[start[1], lon[keep]]
+        assert thin.length_m <= float(haversine_m(la[:-1], lo[:-1], la[1:], lo[1:]).sum()) + 1e-6
+        assert thin.waypoints[-1].labels == full.waypoints[-1].labels
     # a finer, independent check of the thinned flight
     pts = [(w.lat, w.lon) for w in thin.waypoints]
     res = check_route(parse(template), _areas(m, thin), start, pts, accept_m=300, step_m=2)
@@ -93,15 +96,15 @@ def test_random_cases_were_planned_and_thinned() -> None:
         assert sum(a for a, _ in CASES) > 1.5 * sum(b for _, b in CASES)
 
 
-def test_thin_route_on_a_straight_line_keeps_the_corner_where_a_town_starts() -> None:
+def test_thin_route_on_a_straight_line_keeps_only_its_end() -> None:
     m = toy_map(30, seed=2)
     task = prepare(m, "F(a)", {"a": "Eastham"}, start=unit(0.05, 0.5))
     xs = np.linspace(0.15, 0.95, 9)  # none on Eastham's edge at x = 0.6
     lat = np.asarray([unit(x, 0.5)[0] for x in xs])
     lon = np.asarray([unit(x, 0.5)[1] for x in xs])
     keep = thin_route(task.regions, task.start, lat, lon)
-    # Eastham begins at x = 0.6: the first point inside it (x = 0.65) and the end stay
-    assert keep == [5, 8]
+    # the straight flight into Eastham (x >= 0.6) reads the same letters as the polyline
+    assert keep == [8]
     before = route_sequence(task.regions, np.r_[task.start[0], lat], np.r_[task.start[1], lon])
     after = route_sequence(
         task.regions, np.r_[task.start[0], lat[keep]], np.r_[task.start[1], lon[keep]]
@@ -182,3 +185,45 @@ def test_explanation_names_different_candidates_and_the_one_used() -> None:
     assert check_route(parse("F(b)"), {"b": [area]}, start, pts, accept_m=300).ok
     same = describe_bindings({"b": [kiosks[0], kiosks[0]]})
     assert "and 1 more of that name" in same
+
+
+@settings(max_examples=25, deadline=None, derandomize=True)
+@given(
+    seed=st.integers(0, 10_000),
+    cities=town_boxes(),
+    xy=st.lists(st.tuples(st.floats(0.02, 0.98), st.floats(0.02, 0.98)), min_size=2, max_size=9),
+)
+def test_thinning_is_the_shortest_choice_of_shortcuts(
+    seed: int,
+    cities: tuple[tuple[str, tuple[float, float, float, float]], ...],
+    xy: list[tuple[float, float]],
+) -> None:
+    # every subset of waypoints that keeps the trace (read by shapely, independently) is
+    # at least as long as the thinned route
+    m = toy_map(10, seed=seed, cities=cities)
+    lv = m.levels["city"]
+    regions = [[region_of(lv, lv.names.index(t), 50)] for t in TOWNS[:3]]
+    regions[1] = [dilate(regions[1][0], 300)]
+    # off the towns' edges: exactly on a boundary, the two readers may disagree
+    xy = [(x + 1.3e-5 * (k + 1), y + 0.7e-5 * (k + 2)) for k, (x, y) in enumerate(xy)]
+    lat = np.asarray([unit(x, y)[0] for x, y in xy])
+    lon = np.asarray([unit(x, y)[1] for x, y in xy])
+    s_lat, s_lon = unit(0.5 + 1.1e-5, 0.5 + 0.9e-5)
+
+    def length(idx: list[int]) -> float:
+        la, lo = np.r_[s_lat, lat[idx]], np.r_[s_lon, lon[idx]]
+        return float(haversine_m(la[:-1], lo[:-1], la[1:], lo[1:]).sum())
+
+    def trace(idx: list[int]) -> list[int]:
+        return route_sequence(regions, np.r_[s_lat, lat[idx]], np.r_[s_lon, lon[idx]])
+
+    n = len(xy)
+    want = trace(list(range(n)))
+    keep = thin_route(regions, (s_lat, s_lon), lat, lon)
+    assert keep[-1] == n - 1 and keep == sorted(set(keep))
+    assert trace(keep) == want
+    for r in range(n):
+        for sub in itertools.combinations(range(n - 1), r):
+            idx = [*sub, n - 1]
+            if trace(idx) == want:
+                assert length(keep) <= length(idx) + 1e-6

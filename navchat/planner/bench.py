@@ -146,7 +146,11 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
     flown_longer = sum(
         1 for d in flown.values() if "exact" in d and any(d["exact"] > v + 1e-6 for v in d.values())
     )
+    per = {p: [r["time_s"] for r in results if r["planner"] == p] for p in planners}
     out: dict[str, Any] = {
+        "times_s": {
+            p: {"median": statistics.median(ts), "max": max(ts)} for p, ts in per.items() if ts
+        },
         "templates": {},
         "exact_longer_than_a_paper_planner": longer,
         "exact_flown_longer_than_a_paper_planner": flown_longer,
@@ -186,9 +190,27 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
                     _graph_m(r) <= paper_best[k] + 1e-6 for r, k in zip(ok, keys, strict=True)
                 ),
             }
+        _compare_exact(row, flown, t)
         formula = next(r["task"].formula for r in results if r["task"].template_index == t)
         out["templates"][formula] = row
     return out
+
+
+def _compare_exact(
+    row: dict[str, Any], flown: dict[tuple[int, str], dict[str, float]], template: int
+) -> None:
+    """Add exact's time ratio to each planner's and the template's flown-longer count."""
+    ex = row.get("exact")
+    if ex is None:
+        return
+    for cell in row.values():
+        mine, theirs = ex["median_time_s"], cell["median_time_s"]
+        cell["exact_time_ratio"] = mine / theirs if mine is not None and theirs else None
+    ex["flown_longer"] = sum(
+        1
+        for (t, _), d in flown.items()
+        if t == template and "exact" in d and any(d["exact"] > v + 1e-6 for v in d.values())
+    )
 
 
 def _median(rs: list[dict[str, Any]], key: str) -> float | None:
@@ -206,8 +228,9 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
     from rich.table import Table
 
     table = Table(title=f"paper benchmark on {map_name} (pvd.csv)", show_lines=False)
-    cols = ("template", "planner", "solved", "median s", "max s", "backups", "length km",
-            "graph km", "× exact", "waypoints", "nodes", "shortest")  # fmt: skip
+    cols = ("template", "planner", "solved", "median s", "max s", "exact ÷", "backups",
+            "length km", "graph km", "× exact", "waypoints", "nodes", "shortest",
+            "longer")  # fmt: skip
     for col in cols:
         table.add_column(col, justify="left" if col in ("template", "planner") else "right")
     totals = {p: [0, 0] for p in planners}
@@ -217,22 +240,27 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
             totals[p][0] += c["solved"]
             totals[p][1] += c["tasks"]
             fmt = lambda x, spec: "-" if x is None else format(x, spec)  # noqa: E731
+            longer = f"{c['flown_longer']}/{c['tasks']}" if "flown_longer" in c else ""
             table.add_row(formula if i == 0 else "", p, f"{c['solved']}/{c['tasks']}",
                           fmt(c["median_time_s"], ".3f"), fmt(c["max_time_s"], ".3f"),
+                          "" if p == "exact" else fmt(c.get("exact_time_ratio"), ".2f"),
                           fmt(c["median_backups"], ",.0f"), fmt(c["median_length_km"], ".2f"),
                           fmt(c["median_graph_km"], ".2f"), fmt(c["length_vs_exact"], ".3f"),
                           fmt(c["median_waypoints"], ".0f"), fmt(c["median_path_nodes"], ".0f"),
-                          f"{c['shortest']}/{c['tasks']}")  # fmt: skip
+                          f"{c['shortest']}/{c['tasks']}", longer)  # fmt: skip
         table.add_section()
     console = Console(width=max(Console().width, 110))
     console.print(table)
     console.print(
         "length: flown after waypoint thinning (same for every planner); graph: the graph path "
         "before thinning; × exact: flown length over exact's; waypoints / nodes: after / before "
-        "thinning; shortest: the graph path is the shortest any paper configuration found"
+        "thinning; shortest: the graph path is the shortest any paper configuration found; "
+        "exact ÷: exact's median time over this planner's (same run); longer: tasks where "
+        "exact's flown route is longer than some paper configuration's"
     )
     for p, (solved, n) in totals.items():
         console.print(f"{p}: {solved}/{n} planned and verified")
+    console.print(_overall_times(summary, planners))
     longer = summary["exact_longer_than_a_paper_planner"]
     flown_longer = summary["exact_flown_longer_than_a_paper_planner"]
     console.print(
@@ -240,6 +268,20 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
         f"exact's thinned route longer on {flown_longer} tasks; "
         f"one-off warm-up (indexes, compiled search) {warmup_s:.1f} s, not in the times"
     )
+
+
+def _overall_times(summary: dict[str, Any], planners: list[str]) -> str:
+    """Exact's median and largest time per task against every other planner's, same run."""
+    times = summary.get("times_s", {})
+    if "exact" not in times:
+        return ""
+    ex = times["exact"]
+    text = f"exact: median {ex['median']:.3f} s, max {ex['max']:.3f} s per task"
+    for p in planners:
+        if p != "exact" and p in times and times[p]["median"]:
+            ratio = ex["median"] / times[p]["median"]
+            text += f"; {ratio:.2f}× {p}'s median ({times[p]['median']:.3f} s)"
+    return text
 
 
 def run_paper_bench(

@@ -181,13 +181,13 @@ def check_route(
         )
         if sel.size:
             inside[p][sel[_inside(area, xy[sel, 0], xy[sel, 1], accept_m)]] = True
-    trace: list[frozenset[str]] = []
-    pos = np.zeros(xy.shape[0], np.int64)  # the trace position of each sample
-    for k in range(xy.shape[0]):
-        letter = frozenset(p for p, col in inside.items() if col[k])
-        if not trace or trace[-1] != letter:
-            trace.append(letter)
-        pos[k] = len(trace) - 1
+    names = list(inside)
+    code = np.zeros(xy.shape[0], np.int64)
+    for j, p in enumerate(names):
+        code |= inside[p].astype(np.int64) << j
+    change = np.r_[True, code[1:] != code[:-1]]
+    pos = np.cumsum(change) - 1  # the trace position of each sample
+    trace = [frozenset(p for j, p in enumerate(names) if int(c) >> j & 1) for c in code[change]]
     formula_ok = evaluate(formula, trace)
     clear, closest = _clearance(formula, trace, pos, xy, flat, accept_m, pad_clear)
     clear_ok = clear is None or clear >= clearance_m * 0.98 - 1e-6

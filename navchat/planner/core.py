@@ -20,6 +20,7 @@ from navchat.nl.ltl import Formula, parse, propositions, to_str
 from navchat.planner.bind import resolve, resolve_bindings
 from navchat.planner.check import Area, CheckResult, check_route
 from navchat.planner.clearance import DEFAULT_CLEARANCE_M, dilate, near_formula
+from navchat.planner.corners import refine_corners
 from navchat.planner.dfa import DFA, to_dfa
 from navchat.planner.explain import (
     describe_bindings,
@@ -415,6 +416,7 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
         idx = np.asarray(graph_nodes, dtype=np.int64)
         nodes = [graph_nodes[k] for k in thin_route(task.regions, task.start, lm.lat[idx],
                                                     lm.lon[idx])]  # fmt: skip
+        nodes = refine_corners(lm, task.regions, task.start, nodes)
     thin_s = time.perf_counter() - t_thin
     verdict = _check(task, nodes)
     fallback = 0
@@ -448,7 +450,7 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
     lifted = to_str(task.formula)
     km = verdict.length_m / 1000
     route_text = (
-        describe_route(task.hmap, task.start, nodes, task.bound)
+        describe_route(task.hmap, task.start, nodes, shown)
         + describe_used(shown, task.shown_regions or [], task.props, _route_points(task, nodes))
         if nodes
         else ("The start already satisfies the task; no flight is needed")

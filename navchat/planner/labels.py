@@ -342,9 +342,48 @@ def _bulk_crossings(level: Level, regs: Sequence[Region]) -> None:
         cache[key] = np.unique(np.concatenate(parts)) if parts else np.zeros(0, np.int64)
 
 
+_ORDER: weakref.WeakKeyDictionary[Level, tuple[NDArray[np.int64], NDArray[np.float64]]] = (
+    weakref.WeakKeyDictionary()
+)
+_INSIDE: weakref.WeakKeyDictionary[Level, dict[RegionKey, NDArray[np.int64]]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def _inside_nodes(level: Level, reg: Region) -> NDArray[np.int64]:
+    """Locations of ``level`` inside ``reg`` (cached per level and region)."""
+    cache = _INSIDE.setdefault(level, {})
+    if reg.key not in cache:
+        if level not in _ORDER:
+            order = np.argsort(level.lon, kind="stable")
+            _ORDER[level] = (order, np.asarray(level.lon)[order])
+        order, lon_sorted = _ORDER[level]
+        x0, y0, x1, y1 = reg.bounds()
+        strip = order[np.searchsorted(lon_sorted, x0) : np.searchsorted(lon_sorted, x1, "right")]
+        sel = strip[(level.lat[strip] >= y0) & (level.lat[strip] <= y1)]
+        hit = sel[reg.contains(level.lat[sel], level.lon[sel])] if sel.size else sel
+        cache[reg.key] = np.sort(hit)
+    return cache[reg.key]
+
+
+def level_mask(level: Level, regions: Sequence[Sequence[Region]]) -> NDArray[np.int32]:
+    """:func:`point_mask` of every location of ``level`` (regions' contents cached)."""
+    mask = np.zeros(len(level), np.int32)
+    for bit, group in enumerate(regions):
+        for reg in group:
+            mask[_inside_nodes(level, reg)] |= 1 << bit
+    return mask
+
+
 def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLetters:
-    """Node letters and exact edge letter sequences for ``regions`` on ``level``."""
-    node = point_mask(regions, level.lat, level.lon)
+    """Node letters and exact edge letter sequences for ``regions`` on ``level``.
+
+    Edges that meet a region's boundary (found once per region, cached) are
+    read by the compiled reader of :mod:`navchat.planner.seglabels`.
+    """
+    from navchat.planner.seglabels import pack, segment_letters
+
+    node = level_mask(level, regions)
     cache = _CROSS_CACHE.setdefault(level, {})
     todo = [r for group in regions for r in group if r.key not in cache]
     if len(todo) > _BULK and level.edges.shape[0]:
@@ -352,15 +391,13 @@ def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLette
     cand = [_crossing_edges(level, reg) for group in regions for reg in group]
     crossing = np.unique(np.concatenate(cand)) if cand else np.zeros(0, np.int64)
     e = level.edges[crossing]
-    seqs = segment_sequences(
-        regions, level.lat[e[:, 0]], level.lon[e[:, 0]], level.lat[e[:, 1]], level.lon[e[:, 1]]
-    )
+    a, b = e[:, 0], e[:, 1]
+    # the ends agree with the node labels, whatever a boundary point says
+    seqs = segment_letters(pack(regions), level.lat[a], level.lon[a], level.lat[b], level.lon[b],
+                           node[a], node[b])  # fmt: skip
     edges: dict[int, list[int]] = {}
     letters = set(np.unique(node).tolist())
     for k, seq in enumerate(seqs):
-        # the ends agree with the node labels, whatever a boundary point says
-        raw = [int(node[e[k, 0]]), *seq[1:-1], int(node[e[k, 1]])]
-        seq = [m for i, m in enumerate(raw) if i == 0 or m != raw[i - 1]]
         letters.update(seq)
         if len(seq) > 2 or (len(seq) == 2 and seq[0] != seq[1]):
             edges[int(crossing[k])] = seq

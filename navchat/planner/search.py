@@ -6,12 +6,13 @@ letter sequence when it meets a region boundary). States from which the DFA
 can no longer accept on letters this map produces are never entered, which
 prunes the transitions the map makes infeasible (paper Fig. 4).
 
-The heuristic is the great-circle distance to the nearest landmark from which
+The heuristic bounds the great-circle distance to the nearest landmark from which
 some edge moves the DFA on to another live state (0 in accepting states):
 every accepting path from a non-accepting state must first reach such a
 landmark, so it is admissible, and being a distance to a set it is
 consistent. The set is summarised by grid clusters (centre, radius) so that
-one evaluation costs a few dozen great-circle distances.
+one evaluation costs a few dozen chord distances (straight through the Earth:
+never longer than the great circle, and a metric, so still consistent).
 """
 
 from __future__ import annotations
@@ -24,9 +25,9 @@ import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from navchat.maps.hmap import Level
+from navchat.maps.hmap import EARTH_RADIUS_M, Level
 from navchat.planner.dfa import DFA
-from navchat.planner.greatcircle import distance_m, spread_m
+from navchat.planner.greatcircle import spread_m
 from navchat.planner.labels import EdgeLetters
 
 __all__ = ["Graph", "SearchResult", "graph_of", "product_search", "progress_clusters"]
@@ -44,6 +45,8 @@ class Graph:
     src: NDArray[np.int64]
     lat: NDArray[np.float64]  # radians
     lon: NDArray[np.float64]
+    entry_fwd: NDArray[np.int64]  # per undirected edge, its entry from edges[:, 0]
+    entry_bwd: NDArray[np.int64]  # and its entry from edges[:, 1]
 
 
 _GRAPHS: weakref.WeakKeyDictionary[Level, Graph] = weakref.WeakKeyDictionary()
@@ -61,6 +64,8 @@ def graph_of(level: Level) -> Graph:
         order = np.lexsort((dst, src))
         indptr = np.zeros(n + 1, np.int64)
         np.add.at(indptr, src[order] + 1, 1)
+        pos = np.empty(2 * m, np.int64)
+        pos[order] = np.arange(2 * m)
         _GRAPHS[level] = Graph(
             indptr=np.cumsum(indptr),
             indices=dst[order],
@@ -70,13 +75,16 @@ def graph_of(level: Level) -> Graph:
             src=src[order],
             lat=np.radians(np.asarray(level.lat, float)),
             lon=np.radians(np.asarray(level.lon, float)),
+            entry_fwd=pos[:m],
+            entry_bwd=pos[m:],
         )
     return _GRAPHS[level]
 
 
-def entry_sequences(
-    g: Graph, el: EdgeLetters
-) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int32]]:
+Seqs = tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int32]]
+
+
+def entry_sequences(g: Graph, el: EdgeLetters) -> Seqs:
     """Per directed entry: pointer and length into a flat array of letters (-1: none).
 
     The letters exclude the first (the tail's label, already read).
@@ -84,34 +92,57 @@ def entry_sequences(
     ptr = np.full(g.indices.shape[0], -1, np.int64)
     length = np.zeros(g.indices.shape[0], np.int64)
     flat: list[int] = []
-    if el.edges:
-        ids = np.fromiter(el.edges.keys(), np.int64)
-        entries = np.flatnonzero(np.isin(g.eid, ids))
-        for e in entries:
-            seq = el.edges[int(g.eid[e])]
-            if not g.forward[e]:
-                seq = seq[::-1]
-            ptr[e], length[e] = len(flat), len(seq) - 1
-            flat.extend(seq[1:])
+    for e, seq in el.edges.items():
+        for entry, letters in ((g.entry_fwd[e], seq), (g.entry_bwd[e], seq[::-1])):
+            ptr[entry], length[entry] = len(flat), len(letters) - 1
+            flat.extend(letters[1:])
     return ptr, length, np.asarray(flat, np.int32)
 
 
-def step_entries(
-    g: Graph,
-    el: EdgeLetters,
-    dfa_table: NDArray[np.int16],
-    q: int,
-    seqs: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int32]],
-) -> NDArray[np.int64]:
-    """The DFA state after each directed entry, leaving from state ``q``."""
-    lv, lw = el.node[g.src], el.node[g.indices]
-    out = np.where(lv == lw, q, dfa_table[q, lw]).astype(np.int64)
-    ptr, length, flat = seqs
-    for e in np.flatnonzero(ptr >= 0):
-        s = q
-        for k in range(int(length[e])):
-            s = int(dfa_table[s, flat[ptr[e] + k]])
-        out[e] = s
+_SEQS: weakref.WeakKeyDictionary[EdgeLetters, tuple[Graph, Seqs, NDArray[np.int64]]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def labelled_entries(g: Graph, el: EdgeLetters) -> tuple[Seqs, NDArray[np.int64]]:
+    """Entry sequences and the entries that can change the DFA state (cached per labelling).
+
+    Only an entry whose ends carry different letters, or that crosses a region
+    boundary, can move the DFA; all such entries touch a landmark with a
+    non-empty letter or carry a sequence, so they are found from those alone.
+    """
+    hit = _SEQS.get(el)
+    if hit is not None and hit[0] is g:
+        return hit[1], hit[2]
+    seqs = entry_sequences(g, el)
+    nz = np.flatnonzero(el.node)
+    starts, counts = g.indptr[nz], g.indptr[nz + 1] - g.indptr[nz]
+    total = int(counts.sum())
+    out = (
+        np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts) + np.repeat(starts, counts)
+    )
+    rev = np.where(g.forward[out], g.entry_bwd[g.eid[out]], g.entry_fwd[g.eid[out]])
+    cand = np.unique(np.concatenate([out, rev, np.flatnonzero(seqs[0] >= 0)]))
+    moves = (el.node[g.src[cand]] != el.node[g.indices[cand]]) | (seqs[0][cand] >= 0)
+    bnd = cand[moves].astype(np.int64)
+    _SEQS[el] = (g, seqs, bnd)
+    return seqs, bnd
+
+
+@numba.njit(cache=True)
+def _progress(q, bnd, src, dst, letter, seq_ptr, seq_len, seq_flat, delta, live):
+    """Tails of the entries among ``bnd`` that move state ``q`` on to another live state."""
+    out = np.zeros(bnd.shape[0], np.bool_)
+    for k in range(bnd.shape[0]):
+        e = bnd[k]
+        if seq_ptr[e] < 0:
+            lw = letter[dst[e]]
+            q2 = q if lw == letter[src[e]] else delta[q, lw]
+        else:
+            q2 = q
+            for i in range(seq_len[e]):
+                q2 = delta[q2, seq_flat[seq_ptr[e] + i]]
+        out[k] = q2 != q and live[q2]
     return out
 
 
@@ -120,21 +151,27 @@ def progress_clusters(
     el: EdgeLetters,
     dfa: DFA,
     live: NDArray[np.bool_],
-    seqs: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int32]],
+    seqs: Seqs,
     accepting: frozenset[int] | None = None,
+    bnd: NDArray[np.int64] | None = None,
 ) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Per DFA state, clusters (centre lat/lon in radians, radius m) of the progress landmarks."""
     goal = dfa.accepting if accepting is None else accepting
+    if bnd is None:
+        bnd = labelled_entries(g, el)[1]
     ptr = [0]
     lat: list[float] = []
     lon: list[float] = []
     rad: list[float] = []
+    letter = el.node.astype(np.int64)
+    delta = dfa.table.astype(np.int64)
+    flat = seqs[2].astype(np.int64)
     for q in range(dfa.n_states):
         if q in goal or not live[q]:
             ptr.append(len(lat))
             continue
-        nxt = step_entries(g, el, dfa.table, q, seqs)
-        tails = np.unique(g.src[(nxt != q) & live[nxt]])
+        moves = _progress(q, bnd, g.src, g.indices, letter, seqs[0], seqs[1], flat, delta, live)
+        tails = np.unique(g.src[bnd[moves]])
         if tails.size:
             c_lat, c_lon, c_rad = _clusters(g.lat[tails], g.lon[tails])
             lat.extend(c_lat)
@@ -171,22 +208,44 @@ def _clusters(
     return out_lat, out_lon, out_rad
 
 
-@numba.njit(cache=True)
-def _h(w, q, accepting, cl_ptr, cl_lat, cl_lon, cl_rad, lat, lon):
+@numba.njit(cache=True, inline="always")
+def _h(w, q, accepting, cl_ptr, cl_xyz, cl_rad, xyz):
+    # the chord through the Earth is never longer than the great circle and obeys the
+    # triangle inequality, so (chord to a cluster's centre) - (its radius) is admissible
+    # and consistent, and it costs no trigonometry
     if accepting[q] or cl_ptr[q] == cl_ptr[q + 1]:
         return 0.0
     best = np.inf
+    x, y, z = xyz[w, 0], xyz[w, 1], xyz[w, 2]
     for c in range(cl_ptr[q], cl_ptr[q + 1]):
-        d = distance_m(lat[w], lon[w], cl_lat[c], cl_lon[c]) - cl_rad[c]
+        dx, dy, dz = x - cl_xyz[c, 0], y - cl_xyz[c, 1], z - cl_xyz[c, 2]
+        d = np.sqrt(dx * dx + dy * dy + dz * dz) - cl_rad[c]
         if d < best:
             best = d
     return max(best, 0.0)
 
 
+_XYZ: weakref.WeakKeyDictionary[Graph, NDArray[np.float64]] = weakref.WeakKeyDictionary()
+
+
+def _unit_m(lat: NDArray[np.float64], lon: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Points (radians) on the sphere of the Earth's radius, as (n, 3) metres."""
+    c = np.cos(lat)
+    return np.ascontiguousarray(
+        np.stack([c * np.cos(lon), c * np.sin(lon), np.sin(lat)], axis=1) * EARTH_RADIUS_M
+    )
+
+
+def _xyz(g: Graph) -> NDArray[np.float64]:
+    if g not in _XYZ:
+        _XYZ[g] = _unit_m(g.lat, g.lon)
+    return _XYZ[g]
+
+
 @numba.njit(cache=True)
 def _astar(
     indptr, indices, weight, letter, seq_ptr, seq_len, seq_flat, delta, live, accepting,
-    cl_ptr, cl_lat, cl_lon, cl_rad, lat, lon, src_node, src_q, src_cost, node_ok,
+    cl_ptr, cl_xyz, cl_rad, xyz, src_node, src_q, src_cost, node_ok,
 ):  # fmt: skip
     n = indptr.shape[0] - 1
     nq = delta.shape[0]
@@ -200,7 +259,7 @@ def _astar(
         if src_cost[i] < g[s]:
             g[s] = src_cost[i]
             pred[s] = -2 - i
-            hh = _h(src_node[i], src_q[i], accepting, cl_ptr, cl_lat, cl_lon, cl_rad, lat, lon)
+            hh = _h(src_node[i], src_q[i], accepting, cl_ptr, cl_xyz, cl_rad, xyz)
             heapq.heappush(heap, (g[s] + hh, np.int64(s)))
     expanded = 0
     while len(heap) > 0:
@@ -233,7 +292,7 @@ def _astar(
             if ng < g[t]:
                 g[t] = ng
                 pred[t] = s
-                hh = _h(w, q2, accepting, cl_ptr, cl_lat, cl_lon, cl_rad, lat, lon)
+                hh = _h(w, q2, accepting, cl_ptr, cl_xyz, cl_rad, xyz)
                 heapq.heappush(heap, (ng + hh, np.int64(t)))
     return np.int64(-1), g, pred, expanded
 
@@ -298,8 +357,8 @@ def product_search(
         Landmarks that may be entered (a projection); all when omitted.
     """
     g = graph_of(level)
-    seqs = entry_sequences(g, el)
-    clusters = progress_clusters(g, el, dfa, live, seqs, accepting)
+    seqs, bnd = labelled_entries(g, el)
+    clusters = progress_clusters(g, el, dfa, live, seqs, accepting, bnd)
     acc = np.zeros(dfa.n_states, np.bool_)
     acc[list(dfa.accepting if accepting is None else accepting)] = True
     if node_ok is None:
@@ -307,7 +366,8 @@ def product_search(
     goal, cost, pred, expanded = _astar(
         g.indptr, g.indices, g.weight, el.node.astype(np.int64), seqs[0], seqs[1],
         seqs[2].astype(np.int64), dfa.table.astype(np.int64), live.astype(np.bool_), acc,
-        *clusters, g.lat, g.lon, src_node.astype(np.int64), src_q.astype(np.int64),
+        clusters[0], _unit_m(clusters[1], clusters[2]), clusters[3], _xyz(g),
+        src_node.astype(np.int64), src_q.astype(np.int64),
         src_cost.astype(np.float64), node_ok.astype(np.bool_),
     )  # fmt: skip
     touched = int(np.isfinite(cost).sum())

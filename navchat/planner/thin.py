@@ -1,22 +1,21 @@
-"""Waypoint thinning ("string pulling") of a checked-to-be route.
+"""Waypoint thinning ("string pulling") of a checked-to-be route: the shortest one.
 
 A graph path lists every landmark it passes; a drone needs only the corners.
-From an anchor waypoint, a run of following waypoints is replaced by one
-straight segment when that segment reads the *same collapsed sequence of
-letters* (proposition sets) as the sub-path it replaces, computed with the
-crossing-aware :func:`~navchat.planner.labels.segment_sequences`. The flight's
-trace, and so whether it satisfies the formula, is then unchanged, while the
-route can only get shorter (the great-circle distance is a metric).
+A straight segment from waypoint ``i`` to a later waypoint ``j`` may replace
+the sub-path between them when it reads the *same collapsed sequence of
+letters* (proposition sets) as that sub-path; the flight's trace, and so
+whether it satisfies the formula, is then unchanged. Among all chains of
+such segments from the start to the last waypoint, thinning returns the
+shortest (dynamic programming over the waypoints in order, fewest waypoints
+among equally short chains): never longer than the graph path, nor than any
+other choice of shortcuts over its waypoints, such as the greedy one.
+Letters are read on the planner's regions, so avoided places dilated by the
+clearance stay avoided with it.
 
-Every waypoint whose letter differs from the previous one (entering the goal,
-entering ``b``) is kept, so the explanation still names it; thinning happens
-only between two such waypoints. The farthest acceptable segment end is found
-by galloping (ends 1, 2, 4, 8, ... waypoints ahead, tested in one vectorised
-call) and then a binary search between the last success and the first
-failure: a few calls of ``segment_sequences`` per kept waypoint.
-
-The planner still hands the thinned route to the independent checker; see
-:func:`navchat.planner.core.finish`.
+Every candidate segment is labelled by the compiled reader of
+:mod:`navchat.planner.seglabels`, and only when it would shorten the best
+chain found so far for its end. The planner still hands the thinned route to
+the independent checker; see :func:`navchat.planner.core.finish`.
 """
 
 from __future__ import annotations
@@ -27,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from navchat.planner.labels import Region, point_mask, segment_sequences
+from navchat.planner.seglabels import pack, segment_letters, shortest_shortcuts
 
 __all__ = ["collapse", "route_sequence", "thin_route"]
 
@@ -52,7 +52,7 @@ def thin_route(
     lat: NDArray[np.float64],
     lon: NDArray[np.float64],
 ) -> list[int]:
-    """Indices of the waypoints to keep so that the trace stays the same.
+    """Indices of the waypoints of the shortest route with the same trace.
 
     Parameters
     ----------
@@ -73,69 +73,31 @@ def thin_route(
         return list(range(n))
     plat = np.concatenate([[start[0]], np.asarray(lat, float)])
     plon = np.concatenate([[start[1]], np.asarray(lon, float)])
-    node = point_mask(regions, plat, plon)
-    # the letters along each original segment, ends included
-    seg = segment_sequences(regions, plat[:-1], plon[:-1], plat[1:], plon[1:])
-    # a point index k (0 = start) must stay when its letter differs from its predecessor's
-    must = [k for k in range(1, n + 1) if node[k] != node[k - 1]]
-    if not must or must[-1] != n:
-        must.append(n)
-    keep: list[int] = []
-    i = 0
-    for stop in must:
-        while i < stop:
-            j = _farthest(regions, plat, plon, seg, i, stop)
-            keep.append(j)
-            i = j
-    return [k - 1 for k in keep]
+    node = point_mask(regions, plat, plon).astype(np.int64)
+    packed = pack(regions)
+    seg = segment_letters(packed, plat[:-1], plon[:-1], plat[1:], plon[1:], node[:-1], node[1:])
+    route, first, last = _positions(seg)
+    pred = shortest_shortcuts(plon, plat, node, route, first, last, *packed.arrays())
+    keep = []
+    k = n
+    while k > 0:
+        keep.append(k - 1)
+        k = int(pred[k])
+    return keep[::-1]
 
 
-def _farthest(
-    regions: Sequence[Sequence[Region]],
-    plat: NDArray[np.float64],
-    plon: NDArray[np.float64],
+def _positions(
     seg: list[list[int]],
-    i: int,
-    stop: int,
-) -> int:
-    """The farthest ``j`` in ``(i, stop]`` reachable from ``i`` by one equivalent segment."""
-    if stop == i + 1:
-        return stop
-
-    def same(js: Sequence[int]) -> list[bool]:
-        arr = np.asarray(js, dtype=np.int64)
-        got = segment_sequences(
-            regions, np.full(len(arr), plat[i]), np.full(len(arr), plon[i]), plat[arr], plon[arr]
-        )
-        out = []
-        for j, s in zip(js, got, strict=True):
-            want = collapse([m for k in range(i, j) for m in seg[k]])
-            out.append(collapse(s) == want)
-        return out
-
-    # gallop: 2, 4, 8, ... ahead (1 ahead is the original segment, always fine)
-    probes = []
-    step = 2
-    while i + step < stop:
-        probes.append(i + step)
-        step *= 2
-    probes.append(stop)
-    ok = same(probes)
-    good = i + 1
-    bad = None
-    for j, fine in zip(probes, ok, strict=True):
-        if not fine:
-            bad = j
-            break
-        good = j
-    if bad is None:
-        return good
-    # binary search between the last success and the first failure
-    lo, hi = good, bad
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if same([mid])[0]:
-            lo = mid
-        else:
-            hi = mid
-    return lo
+) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
+    """The route's collapsed letters, and where each segment's first and last letter fall in it."""
+    route = [seg[0][0]]
+    first = np.zeros(len(seg), np.int64)
+    last = np.zeros(len(seg), np.int64)
+    for k, letters in enumerate(seg):
+        for i, m in enumerate(letters):
+            if m != route[-1]:
+                route.append(m)
+            if i == 0:
+                first[k] = len(route) - 1
+        last[k] = len(route) - 1
+    return np.asarray(route, np.int64), first, last

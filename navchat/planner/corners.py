@@ -1,0 +1,131 @@
+"""Corner refinement: move a thinned route's corners to nearby landmarks that shorten it.
+
+Thinning (:mod:`navchat.planner.thin`) chooses corners among the graph
+path's own landmarks. Another landmark close to a corner (the one nearest to
+the edge of the dilated town the route bends around, say) can shorten both
+of its segments while the flight reads the same letters. Each corner in turn
+(the last waypoint too) is replaced by the landmark among its nearest ones
+that gives the shortest route with the same collapsed letter sequence, until
+no corner moves; the route is then thinned again, since a moved corner can
+make another one unnecessary. The route only gets shorter, its trace stays
+the same, and the independent checker still judges it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from navchat.maps.hmap import Level, haversine_m
+from navchat.planner.labels import Region, level_mask, point_mask
+from navchat.planner.seglabels import Packed, pack, segment_letters
+from navchat.planner.thin import collapse, thin_route
+
+__all__ = ["refine_corners"]
+
+_NEAREST = 96
+_PASSES = 4
+_TOUCH = 160
+
+
+def refine_corners(
+    level: Level,
+    regions: Sequence[Sequence[Region]],
+    start: tuple[float, float],
+    nodes: Sequence[int],
+) -> list[int]:
+    """A route through landmarks of ``level``, never longer than ``nodes``, same letters.
+
+    Parameters
+    ----------
+    level : Level
+        Where the landmarks (and candidate corners) are.
+    regions : sequence of sequence of Region
+        ``regions[i]`` makes bit ``i`` of a letter true.
+    start : (lat, lon)
+    nodes : sequence of int
+        The thinned route's landmarks after the start.
+    """
+    route = [int(v) for v in nodes]
+    if not route:
+        return route
+    packed = pack(regions)
+    mask = level_mask(level, regions)
+    for _ in range(_PASSES):
+        moved = False
+        for k in range(len(route)):
+            best = _best_corner(level, regions, packed, mask, start, route, k)
+            if best != route[k]:
+                route[k] = best
+                moved = True
+        if not moved:
+            break
+    lat, lon = level.lat[route], level.lon[route]
+    return [route[i] for i in thin_route(regions, start, lat, lon)]
+
+
+def _best_corner(
+    level: Level,
+    regions: Sequence[Sequence[Region]],
+    packed: Packed,
+    mask: NDArray[np.int32],
+    start: tuple[float, float],
+    route: list[int],
+    k: int,
+) -> int:
+    """The landmark that shortens the route most at corner ``k`` with the same letters.
+
+    Candidates: the corner's nearest landmarks and, when the corner is inside
+    a region, the landmarks with its letter that make the two segments
+    shortest (where a route touches a place it must visit, the best touch
+    point can be far from the graph path's).
+    """
+    lat, lon = np.asarray(level.lat), np.asarray(level.lon)
+    p = (start[0], start[1]) if k == 0 else (float(lat[route[k - 1]]), float(lon[route[k - 1]]))
+    c = route[k]
+    last = k == len(route) - 1
+    ends: list[tuple[float, float]] = [p] if last else [p, (float(lat[route[k + 1]]),
+                                                            float(lon[route[k + 1]]))]  # fmt: skip
+    e_lat = np.asarray([e[0] for e in ends])
+    e_lon = np.asarray([e[1] for e in ends])
+    near, _ = level.nearest(float(lat[c]), float(lon[c]), k=_NEAREST)
+    pool = [np.asarray(near, np.int64)]
+    if mask[c]:
+        same = np.flatnonzero(mask == mask[c])
+        via = sum(_metres(e_lat[i], e_lon[i], lat[same], lon[same]) for i in range(len(ends)))
+        pool.append(same[np.argsort(via, kind="stable")[:_TOUCH]])
+    cand = np.unique(np.concatenate(pool))
+    cand = np.concatenate([[c], cand[cand != c]])  # the current corner first: ties keep it
+    e_mask = point_mask(regions, e_lat, e_lon).astype(np.int64)
+    c_mask = point_mask(regions, lat[cand], lon[cand]).astype(np.int64)
+    n = len(cand)
+    into = segment_letters(packed, np.full(n, e_lat[0]), np.full(n, e_lon[0]), lat[cand],
+                           lon[cand], np.full(n, e_mask[0]), c_mask)  # fmt: skip
+    length = _metres(e_lat[0], e_lon[0], lat[cand], lon[cand])
+    if not last:
+        out = segment_letters(packed, lat[cand], lon[cand], np.full(n, e_lat[1]),
+                              np.full(n, e_lon[1]), c_mask, np.full(n, e_mask[1]))  # fmt: skip
+        length = length + _metres(lat[cand], lon[cand], e_lat[1], e_lon[1])
+        seqs = [collapse([*a, *b]) for a, b in zip(into, out, strict=True)]
+    else:
+        seqs = [collapse(a) for a in into]
+    want = seqs[0]
+    best, best_len = c, float(length[0])
+    for j in np.argsort(length, kind="stable"):
+        if length[j] >= best_len - 1e-6:
+            break
+        if seqs[j] == want:
+            best, best_len = int(cand[j]), float(length[j])
+            break
+    return best
+
+
+def _metres(
+    a_lat: float | NDArray[np.float64],
+    a_lon: float | NDArray[np.float64],
+    b_lat: float | NDArray[np.float64],
+    b_lon: float | NDArray[np.float64],
+) -> NDArray[np.float64]:
+    return np.asarray(haversine_m(a_lat, a_lon, b_lat, b_lon), dtype=np.float64)
