@@ -53,10 +53,14 @@ def refine_corners(
         return route
     packed = pack(regions)
     mask = level_mask(level, regions)
+    near: dict[int, NDArray[np.int64]] = {}
     for _ in range(_PASSES):
         moved = False
         for k in range(len(route)):
-            best = _best_corner(level, regions, packed, mask, start, route, k)
+            c = route[k]
+            if c not in near:
+                near[c] = level.nearest(float(level.lat[c]), float(level.lon[c]), k=_NEAREST)[0]
+            best = _best_corner(level, regions, packed, mask, near[c], start, route, k)
             if best != route[k]:
                 route[k] = best
                 moved = True
@@ -71,6 +75,7 @@ def _best_corner(
     regions: Sequence[Sequence[Region]],
     packed: Packed,
     mask: NDArray[np.int32],
+    near: NDArray[np.int64],
     start: tuple[float, float],
     route: list[int],
     k: int,
@@ -90,7 +95,6 @@ def _best_corner(
                                                             float(lon[route[k + 1]]))]  # fmt: skip
     e_lat = np.asarray([e[0] for e in ends])
     e_lon = np.asarray([e[1] for e in ends])
-    near, _ = level.nearest(float(lat[c]), float(lon[c]), k=_NEAREST)
     pool = [np.asarray(near, np.int64)]
     if mask[c]:
         same = np.flatnonzero(mask == mask[c])

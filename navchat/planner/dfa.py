@@ -30,6 +30,7 @@ from collections import deque
 from collections.abc import Collection, Iterable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -160,11 +161,17 @@ def _mona_program(f: Formula) -> str:
 
     text = to_ltlf2dfa(f)
     try:
-        parsed = LTLfParser()(text)
+        parsed = _parser(LTLfParser)(text)
     except Exception as err:  # lark raises many types; all mean "cannot read"
         msg = f"ltlf2dfa cannot read the formula {to_str(f)!r}: {err}"
         raise BadFormulaError(msg) from err
     return str(MonaProgram(parsed).mona_program())
+
+
+@functools.cache
+def _parser(cls: type) -> Any:
+    """One ltlf2dfa parser per process: building its grammar takes tens of milliseconds."""
+    return cls()
 
 
 def _run_mona(program: str) -> str:
@@ -243,12 +250,19 @@ def _freeze(props: tuple[str, ...], table: NDArray[np.int16], q0: int, acc: froz
 
 @functools.lru_cache(maxsize=256)
 def _cached(text: str) -> DFA:
+    from navchat.planner import dfa_cache  # on disk: MONA runs once per formula per machine
+
+    hit = dfa_cache.load(text)
+    if hit is not None:
+        return _freeze(hit["props"], hit["table"], hit["initial"], hit["accepting"])
     f = parse(text)
     props = propositions(f)
     if len(props) > _MAX_PROPS:
         msg = f"the formula has {len(props)} propositions; at most {_MAX_PROPS} are supported"
         raise BadFormulaError(msg)
-    return _parse_mona(_run_mona(_mona_program(f)), props)
+    dfa = _parse_mona(_run_mona(_mona_program(f)), props)
+    dfa_cache.store(text, dfa.props, dfa.table, dfa.initial, dfa.accepting)
+    return dfa
 
 
 def to_dfa(f: Formula, *, check_satisfiable: bool = False) -> DFA:

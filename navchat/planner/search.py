@@ -81,7 +81,7 @@ def graph_of(level: Level) -> Graph:
     return _GRAPHS[level]
 
 
-Seqs = tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int32]]
+Seqs = tuple[NDArray[np.int32], NDArray[np.int32], NDArray[np.int32]]
 
 
 def entry_sequences(g: Graph, el: EdgeLetters) -> Seqs:
@@ -89,8 +89,9 @@ def entry_sequences(g: Graph, el: EdgeLetters) -> Seqs:
 
     The letters exclude the first (the tail's label, already read).
     """
-    ptr = np.full(g.indices.shape[0], -1, np.int64)
-    length = np.zeros(g.indices.shape[0], np.int64)
+    # int32: half the memory to fill for a million entries, on every new labelling
+    ptr = np.full(g.indices.shape[0], -1, np.int32)
+    length = np.zeros(g.indices.shape[0], np.int32)
     flat: list[int] = []
     for e, seq in el.edges.items():
         for entry, letters in ((g.entry_fwd[e], seq), (g.entry_bwd[e], seq[::-1])):
@@ -122,7 +123,8 @@ def labelled_entries(g: Graph, el: EdgeLetters) -> tuple[Seqs, NDArray[np.int64]
         np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts) + np.repeat(starts, counts)
     )
     rev = np.where(g.forward[out], g.entry_bwd[g.eid[out]], g.entry_fwd[g.eid[out]])
-    cand = np.unique(np.concatenate([out, rev, np.flatnonzero(seqs[0] >= 0)]))
+    ids = np.fromiter(el.edges.keys(), np.int64, len(el.edges))
+    cand = np.unique(np.concatenate([out, rev, g.entry_fwd[ids], g.entry_bwd[ids]]))
     moves = (el.node[g.src[cand]] != el.node[g.indices[cand]]) | (seqs[0][cand] >= 0)
     bnd = cand[moves].astype(np.int64)
     _SEQS[el] = (g, seqs, bnd)
