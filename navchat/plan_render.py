@@ -79,6 +79,7 @@ def render_plan_png(
         ax.plot(
             [], [], color=colour, lw=6, alpha=0.5, label=f"{letter}: {prop.get('expression', '')}"
         )
+    _draw_clearance(ax, record, hmap)
     lons = [p[1] for p in points]
     lats = [p[0] for p in points]
     ax.plot(lons, lats, "-", color="#1f77b4", lw=2, zorder=3, label="route")
@@ -99,6 +100,27 @@ def render_plan_png(
     fig.tight_layout()
     fig.savefig(path, format="png")
     plt.close(fig)
+
+
+def _draw_clearance(ax: Any, record: Mapping[str, Any], hmap: HierarchicalMap) -> None:
+    """Dashed outlines of the places the formula avoids, grown by the plan's clearance."""
+    clear = float(record.get("clearance_m") or 0.0)
+    if clear <= 0 or not record.get("lifted"):
+        return
+    from navchat.nl.ltl import parse
+    from navchat.planner.clearance import grown, polarities
+
+    signs = polarities(parse(str(record["lifted"])))
+    for letter, prop in dict(record.get("propositions", {})).items():
+        if -1 not in signs.get(letter, set()):
+            continue
+        for feat in prop.get("features", []):
+            geom = _feature_geometry(hmap, feat) if isinstance(feat, Mapping) else None
+            if geom is not None and shapely.get_dimensions(geom) == 2:
+                for part in shapely.get_parts(grown(geom, float(feat["lat"]), clear)):
+                    x, y = part.exterior.xy
+                    ax.plot(x, y, "--", color="black", lw=0.8, zorder=2)
+    ax.plot([], [], "--", color="black", lw=0.8, label=f"{clear:g} m clearance")
 
 
 def _draw(ax: Any, geom: Any, *, edge: str, face: str, width: float, alpha: float = 1.0) -> None:

@@ -35,7 +35,7 @@ from navchat.maps.hmap import EARTH_RADIUS_M
 from navchat.nl.ltl import And, Equiv, Formula, Implies, Not, Prop, propositions
 from navchat.planner.labels import Region
 
-__all__ = ["DEFAULT_CLEARANCE_M", "avoided", "dilate", "near_formula", "polarities"]
+__all__ = ["DEFAULT_CLEARANCE_M", "avoided", "dilate", "grown", "near_formula", "polarities"]
 
 #: Metres kept from every place a formula requires the robot to be outside.
 DEFAULT_CLEARANCE_M = 25.0
@@ -160,14 +160,20 @@ def dilate(region: Region, clearance_m: float) -> Region:
         return replace(region, key=key)
     if region.polygon is None:
         return replace(region, radius_m=region.radius_m + clearance_m, key=key)
-    c = max(math.cos(math.radians(region.lat)), 1e-6)
-    scale = np.array([c, 1.0])
-    flat = shapely.transform(region.polygon, lambda xy: xy * scale)
-    r_deg = clearance_m / _DEG_M / math.cos(math.pi / (4 * _QUAD_SEGS))
-    grown = shapely.buffer(flat, r_deg, quad_segs=_QUAD_SEGS)
-    poly = shapely.transform(grown, lambda xy: xy / scale)
+    poly = grown(region.polygon, region.lat, clearance_m)
     shapely.prepare(poly)
     return replace(region, polygon=poly, key=key)
+
+
+def grown(geom: Any, lat: float, clearance_m: float) -> Any:
+    """A lon/lat geometry grown by ``clearance_m`` metres (as the planner grows places)."""
+    c = max(math.cos(math.radians(lat)), 1e-6)
+    scale = np.array([c, 1.0])
+    flat = shapely.transform(geom, lambda xy: xy * scale)
+    r_deg = clearance_m / _DEG_M / math.cos(math.pi / (4 * _QUAD_SEGS))
+    return shapely.transform(
+        shapely.buffer(flat, r_deg, quad_segs=_QUAD_SEGS), lambda xy: xy / scale
+    )
 
 
 def avoided(near: dict[str, str], props: Collection[str]) -> list[str]:
