@@ -128,6 +128,20 @@ def register(app: typer.Typer) -> None:
     bench_app = typer.Typer(help="Benchmarks.", no_args_is_help=True)
     app.add_typer(bench_app, name="bench")
 
+    @bench_app.command("startup")
+    def bench_startup_cmd(
+        map_spec: str = typer.Option("providence-80km", "--map", help="Map to run on."),
+        repeat: int = typer.Option(3, "--repeat", help="Runs per command."),
+        as_json: bool = typer.Option(False, "--json", help="Print the rows as JSON."),
+    ) -> int:
+        """Fresh-process wall times of the main commands, against importing numpy."""
+        from navchat.startup_bench import run_startup_bench
+
+        if repeat < 1:
+            msg = f"--repeat must be at least 1, not {repeat}"
+            raise BadInputError(msg)
+        return run_startup_bench(map_spec=map_spec, repeat=repeat, as_json=as_json)
+
     @bench_app.command("paper")
     def bench_paper_cmd(
         map_spec: str = typer.Option("providence-80km", "--map", help="Map to run on."),

@@ -36,6 +36,7 @@ from navchat.planner.labels import (
     region_of,
     segment_sequences,
 )
+from navchat.planner.nearby import nearest
 from navchat.planner.record import Plan, Waypoint
 from navchat.planner.search import product_search
 from navchat.planner.thin import thin_route
@@ -192,7 +193,7 @@ def prepare(
     q_start = dfa.step(dfa.initial, start_letter)
 
     lm = hmap.landmarks
-    cand, dist = lm.nearest(lat, lon, k=_START_CANDIDATES)
+    cand, dist = nearest(lm, lat, lon, k=_START_CANDIDATES)
     seqs = segment_sequences(
         regions, np.full(len(cand), lat), np.full(len(cand), lon), lm.lat[cand], lm.lon[cand]
     )

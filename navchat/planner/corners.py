@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 
 from navchat.maps.hmap import Level, haversine_m
 from navchat.planner.labels import Region, level_mask, point_mask
+from navchat.planner.nearby import nearest
 from navchat.planner.seglabels import Packed, pack, segment_letters
 from navchat.planner.thin import collapse, thin_route
 
@@ -59,7 +60,7 @@ def refine_corners(
         for k in range(len(route)):
             c = route[k]
             if c not in near:
-                near[c] = level.nearest(float(level.lat[c]), float(level.lon[c]), k=_NEAREST)[0]
+                near[c] = nearest(level, float(level.lat[c]), float(level.lon[c]), _NEAREST)[0]
             best = _best_corner(level, regions, packed, mask, near[c], start, route, k)
             if best != route[k]:
                 route[k] = best

@@ -6,7 +6,6 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from navchat.maps.build import contained_in
 from navchat.maps.hmap import Feature, HierarchicalMap, haversine_m
 from navchat.nl.ltl import (
     Always,
@@ -138,6 +137,8 @@ def describe_route(
         lv = hmap.levels[level]
         if len(lv) == 0:
             continue
+        from navchat.maps.build import contained_in  # scipy: only when a route is described
+
         where = contained_in(plon, plat, lv.geometry)
         steps: list[str] = []
         last = -2

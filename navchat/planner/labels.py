@@ -350,14 +350,19 @@ _INSIDE: weakref.WeakKeyDictionary[Level, dict[RegionKey, NDArray[np.int64]]] = 
 )
 
 
+def lon_order(level: Level) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """The locations of ``level`` in longitude order, and their longitudes (cached)."""
+    if level not in _ORDER:
+        order = np.argsort(level.lon, kind="stable")
+        _ORDER[level] = (order, np.asarray(level.lon)[order])
+    return _ORDER[level]
+
+
 def _inside_nodes(level: Level, reg: Region) -> NDArray[np.int64]:
     """Locations of ``level`` inside ``reg`` (cached per level and region)."""
     cache = _INSIDE.setdefault(level, {})
     if reg.key not in cache:
-        if level not in _ORDER:
-            order = np.argsort(level.lon, kind="stable")
-            _ORDER[level] = (order, np.asarray(level.lon)[order])
-        order, lon_sorted = _ORDER[level]
+        order, lon_sorted = lon_order(level)
         x0, y0, x1, y1 = reg.bounds()
         strip = order[np.searchsorted(lon_sorted, x0) : np.searchsorted(lon_sorted, x1, "right")]
         sel = strip[(level.lat[strip] >= y0) & (level.lat[strip] <= y1)]
