@@ -249,7 +249,7 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
                           fmt(c["median_waypoints"], ".0f"), fmt(c["median_path_nodes"], ".0f"),
                           f"{c['shortest']}/{c['tasks']}", longer)  # fmt: skip
         table.add_section()
-    console = Console(width=max(Console().width, 110))
+    console = Console(width=max(Console().width, 150))
     console.print(table)
     console.print(
         "length: flown after waypoint thinning (same for every planner); graph: the graph path "

@@ -52,6 +52,30 @@ class Graph:
 _GRAPHS: weakref.WeakKeyDictionary[Level, Graph] = weakref.WeakKeyDictionary()
 
 
+@numba.njit(cache=True)
+def _csr_order(src, dst, n):
+    """Row pointers and the order sorting entries by (src, dst): a counting sort (O(m))."""
+    indptr = np.zeros(n + 1, np.int64)
+    for v in src:
+        indptr[v + 1] += 1
+    for v in range(n):
+        indptr[v + 1] += indptr[v]
+    fill = indptr[:-1].copy()
+    order = np.empty(src.shape[0], np.int64)
+    for e in range(src.shape[0]):
+        order[fill[src[e]]] = e
+        fill[src[e]] += 1
+    for v in range(n):  # rows are short: insertion sort by dst
+        for i in range(indptr[v] + 1, indptr[v + 1]):
+            e = order[i]
+            j = i - 1
+            while j >= indptr[v] and dst[order[j]] > dst[e]:
+                order[j + 1] = order[j]
+                j -= 1
+            order[j + 1] = e
+    return indptr, order
+
+
 def graph_of(level: Level) -> Graph:
     """The directed CSR graph of ``level`` (built once per level)."""
     if level not in _GRAPHS:
@@ -61,13 +85,11 @@ def graph_of(level: Level) -> Graph:
         eid = np.concatenate([np.arange(m), np.arange(m)]).astype(np.int64)
         fwd = np.concatenate([np.ones(m, bool), np.zeros(m, bool)])
         w = np.concatenate([level.edge_length_m, level.edge_length_m]).astype(np.float64)
-        order = np.lexsort((dst, src))
-        indptr = np.zeros(n + 1, np.int64)
-        np.add.at(indptr, src[order] + 1, 1)
+        indptr, order = _csr_order(src, dst, n)
         pos = np.empty(2 * m, np.int64)
         pos[order] = np.arange(2 * m)
         _GRAPHS[level] = Graph(
-            indptr=np.cumsum(indptr),
+            indptr=indptr,
             indices=dst[order],
             weight=w[order],
             eid=eid[order],
