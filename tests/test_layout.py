@@ -27,7 +27,7 @@ FORBIDDEN: dict[str, set[str]] = {
     "faces": {"cli"},
     "api": {"cli", "faces"},
 }
-KERNELS = {"errors", "ltl", "minilm", "textcheck"}
+KERNELS = {"errors", "ltl", "minilm", "paths", "textcheck"}
 
 
 def _modules() -> dict[str, Path]:

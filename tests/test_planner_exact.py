@@ -59,7 +59,8 @@ def test_record_and_geojson(capsys: pytest.CaptureFixture[str]) -> None:
     rec = json.loads(capsys.readouterr().out)
     assert list(rec) == [
         "status", "utterance", "lifted", "propositions", "start", "waypoints", "length_m",
-        "accept_radius_m", "planner", "stats", "timing_s", "explanation", "areas", "map",
+        "accept_radius_m", "clearance_m", "min_clearance_m", "planner", "stats", "timing_s",
+        "explanation", "areas", "map",
     ]  # fmt: skip
     assert [(a["role"], a["name"]) for a in rec["areas"]] == [("avoid", "Triesen")]
     assert rec["map"] == "liechtenstein"

@@ -1,4 +1,4 @@
-"""``nav-chat bench ...``: benchmarks that print tables (the paper's 112 tasks)."""
+"""``nav-chat bench ...``: benchmarks that print tables (the paper's 112 tasks, start-up)."""
 
 from __future__ import annotations
 
@@ -6,6 +6,8 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+
+from navchat.errors import BadInputError
 
 __all__ = ["bench_app", "register"]
 
@@ -47,3 +49,20 @@ def bench_paper(
         time_cap_s=time_cap,
         as_json=as_json,
     )
+
+
+@bench_app.command("startup")
+def bench_startup(
+    map_spec: Annotated[
+        str, typer.Option("--map", "-m", help="Map to run on.")
+    ] = "providence-80km",
+    repeat: Annotated[int, typer.Option("--repeat", help="Runs per command.")] = 3,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the rows as JSON.")] = False,
+) -> int:
+    """Fresh-process wall times of the main commands, against importing numpy."""
+    from navchat.faces.startup_bench import run_startup_bench
+
+    if repeat < 1:
+        msg = f"--repeat must be at least 1, not {repeat}"
+        raise BadInputError(msg)
+    return run_startup_bench(map_spec=map_spec, repeat=repeat, as_json=as_json)

@@ -11,9 +11,11 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from navchat.cli.options import (
+    CLEARANCE_DEFAULT,
     K_DEFAULT,
     PLANNER_DEFAULT,
     THRESHOLD_DEFAULT,
+    ClearanceOption,
     KOption,
     MapOption,
     PlannerOption,
@@ -21,6 +23,7 @@ from navchat.cli.options import (
     ThresholdOption,
     check_output_path,
 )
+from navchat.paths import state_dir
 from navchat.planner.options import PlanOptions
 
 __all__ = ["batch", "chat", "register"]
@@ -45,6 +48,7 @@ def batch(
     k: KOption = K_DEFAULT,
     threshold: ThresholdOption = THRESHOLD_DEFAULT,
     planner: PlannerOption = PLANNER_DEFAULT,
+    clearance_m: ClearanceOption = CLEARANCE_DEFAULT,
 ) -> int:
     """Plan every line of a file; one result record per line, errors included."""
     from navchat.api import Navigator
@@ -52,7 +56,9 @@ def batch(
     from navchat.faces.lines import iter_lines, open_lines
     from navchat.faces.sink import RecordSink
 
-    options = PlanOptions(planner=planner, k=k, threshold=threshold)  # checked before any line
+    options = PlanOptions(
+        planner=planner, k=k, threshold=threshold, clearance_m=clearance_m
+    )  # checked before any line
     if out is not None:
         check_output_path(out, "records")
     total = _count_lines(file)
@@ -98,6 +104,7 @@ def chat(
         ),
     ] = None,
     planner: PlannerOption = PLANNER_DEFAULT,
+    clearance_m: ClearanceOption = CLEARANCE_DEFAULT,
 ) -> int:
     """Talk to the planner: type commands, see the reading, the places, the plan."""
     from navchat.api import Navigator
@@ -106,9 +113,11 @@ def chat(
     console = Console()
     console.print("nav-chat: loading the map and the language model …")
     nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
-    folder = pictures if pictures is not None else _state_dir() / "plans"
-    session = ChatSession(nav, start=start, picture_dir=folder, planner=planner)
-    _line_editing(_state_dir() / "chat-history")
+    folder = pictures if pictures is not None else state_dir() / "plans"
+    session = ChatSession(
+        nav, start=start, picture_dir=folder, planner=planner, clearance_m=clearance_m
+    )
+    _line_editing(state_dir() / "chat-history")
     console.print("Ready. Type a command for the robot, or 'help' (Ctrl-D or 'quit' to leave).")
     while not session.done:
         try:
@@ -126,12 +135,6 @@ def chat(
         if answer:
             console.print(answer, markup=False, highlight=False)
     return 0
-
-
-def _state_dir() -> Path:
-    import platformdirs
-
-    return Path(platformdirs.user_state_dir("nav-chat"))
 
 
 def _line_editing(history: Path) -> None:

@@ -19,6 +19,7 @@ from navchat.planner.options import PLANNERS, PlanOptions
 
 __all__ = [
     "AcceptOption",
+    "ClearanceOption",
     "JsonOption",
     "KOption",
     "MapOption",
@@ -52,6 +53,10 @@ AcceptOption = Annotated[
     float, typer.Option("--accept-m", help="Acceptance radius around point features (m).")
 ]
 JsonOption = Annotated[bool, typer.Option("--json", help="Print the JSON record.")]
+ClearanceOption = Annotated[
+    float,
+    typer.Option("--clearance-m", help="Metres kept from every place to avoid (0: none)."),
+]
 NoThinOption = Annotated[
     bool, typer.Option("--no-thin", help="Keep every landmark of the graph path.")
 ]
@@ -61,6 +66,7 @@ PLANNER_DEFAULT = _DEFAULTS.planner
 K_DEFAULT = _DEFAULTS.k
 THRESHOLD_DEFAULT = _DEFAULTS.threshold
 ACCEPT_DEFAULT = _DEFAULTS.accept_m
+CLEARANCE_DEFAULT = _DEFAULTS.clearance_m
 
 
 def read_lines(file: Path) -> list[str]:

@@ -13,10 +13,12 @@ from rich.console import Console
 
 from navchat.cli.options import (
     ACCEPT_DEFAULT,
+    CLEARANCE_DEFAULT,
     K_DEFAULT,
     PLANNER_DEFAULT,
     THRESHOLD_DEFAULT,
     AcceptOption,
+    ClearanceOption,
     JsonOption,
     KOption,
     MapOption,
@@ -49,6 +51,7 @@ def plan(
     threshold: ThresholdOption = THRESHOLD_DEFAULT,
     planner: PlannerOption = PLANNER_DEFAULT,
     accept_m: AcceptOption = ACCEPT_DEFAULT,
+    clearance_m: ClearanceOption = CLEARANCE_DEFAULT,
     as_json: JsonOption = False,
     picture: Annotated[
         Path | None, typer.Option("--picture", help="Also draw the plan into this PNG/HTML.")
@@ -68,6 +71,7 @@ def plan(
         threshold=threshold,
         planner=planner,
         accept_m=accept_m,
+        clearance_m=clearance_m,
         thin=not no_thin,
     )
     if record["status"] == "ok" and picture is not None:
@@ -120,6 +124,7 @@ def plan_ltl(
     start: StartOption = None,
     planner: PlannerOption = PLANNER_DEFAULT,
     accept_m: AcceptOption = ACCEPT_DEFAULT,
+    clearance_m: ClearanceOption = CLEARANCE_DEFAULT,
     as_json: JsonOption = False,
     no_thin: NoThinOption = False,
 ) -> int:
@@ -131,7 +136,13 @@ def plan_ltl(
         _warn_unused(formula, bindings)
         nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
         result = nav.plan_ltl(
-            formula, bindings, start=start, planner=planner, accept_m=accept_m, thin=not no_thin
+            formula,
+            bindings,
+            start=start,
+            planner=planner,
+            accept_m=accept_m,
+            clearance_m=clearance_m,
+            thin=not no_thin,
         )
     except NavChatError as err:
         if as_json:

@@ -35,6 +35,7 @@ from navchat.maps.build import build_map
 from navchat.maps.bundle import is_bundle, load_bundle, save_bundle, sha256_file
 from navchat.maps.hmap import HierarchicalMap
 from navchat.maps.osm import OSM_SUFFIXES, read_osm
+from navchat.paths import cache_dir
 
 __all__ = [
     "BUILTIN_MAPS",
@@ -65,16 +66,6 @@ BUILTIN_MAPS: dict[str, str] = {
 }
 # Bump when the builder changes what it makes from the same OSM file.
 BUILD_VERSION = 1
-
-
-def cache_dir() -> Path:
-    """The directory maps are cached in (``$NAVCHAT_CACHE_DIR`` overrides)."""
-    env = os.environ.get("NAVCHAT_CACHE_DIR")
-    if env:
-        return Path(env).expanduser()
-    import platformdirs
-
-    return Path(platformdirs.user_cache_dir("nav-chat"))
 
 
 def known_maps() -> list[str]:

@@ -18,12 +18,14 @@ from navchat.errors import BadInputError, InternalError, UnreachableError
 from navchat.ltl.formula import Formula, to_str
 from navchat.maps.hmap import Feature, HierarchicalMap, haversine_m
 from navchat.planner.check import Area, CheckResult, check_route
+from navchat.planner.corners import refine_corners
 from navchat.planner.explain import (
     describe_bindings,
     describe_formula,
     describe_route,
     describe_used,
 )
+from navchat.planner.labels import point_mask
 from navchat.planner.options import PLANNERS, PlanOptions
 from navchat.planner.record import Plan, Waypoint
 from navchat.planner.search import product_search
@@ -97,12 +99,14 @@ def plan_ltl(
     bindings : mapping
         Proposition → place name, ``osm:TYPE/ID``, or features.
     options : PlanOptions, optional
-        Start, planner, accept radius, thinning and time cap (defaults when
-        None); ``start`` is ``LAT,LON`` text, a place name, or a pair, the
-        map's centre by default. With ``thin`` (default) runs of waypoints are
-        replaced by straight segments that keep the same trace
+        Start, planner, accept radius, clearance, thinning and time cap
+        (defaults when None). ``start`` is ``LAT,LON`` text, a place name, or a
+        pair, the map's centre by default. With ``thin`` (default) runs of
+        waypoints are replaced by straight segments that keep the same trace
         (:mod:`navchat.planner.thin`); ``stats["path_nodes"]`` and
         ``stats["graph_length_m"]`` keep the graph path's size and length.
+        ``clearance_m`` is the distance the flight keeps from every place while
+        the formula requires the robot to be outside it (0: none).
     **overrides
         Any field of :class:`PlanOptions` by keyword (``planner="a-s"``).
 
@@ -117,20 +121,61 @@ def plan_ltl(
     """
     t0 = time.perf_counter()
     opts = PlanOptions.of(options, **overrides)
-    task = prepare(hmap, formula, bindings, opts.start, opts.accept_m)
-    if task.q_start in task.dfa.accepting:
-        route = Route([], {"states": 1, "expanded": 0, "bellman_backups": 0})
-    else:
-        route = run_planner(task, opts.planner, opts.time_cap_s)
+    try:
+        task = prepare(hmap, formula, bindings, opts.start, opts.accept_m, opts.clearance_m)
+        if task.q_start in task.dfa.accepting:
+            route = Route([], {"states": 1, "expanded": 0, "bellman_backups": 0})
+        else:
+            route = run_planner(task, opts.planner, opts.time_cap_s)
+    except UnreachableError as err:
+        if opts.clearance_m <= 0 or "clearance" in err.message:
+            raise
+        _blame_clearance(err, hmap, formula, bindings, opts)
+        raise
     return finish(task, route, opts.planner, t0, thin=opts.thin)
+
+
+def _blame_clearance(
+    err: UnreachableError,
+    hmap: HierarchicalMap,
+    formula: str | Formula,
+    bindings: Mapping[str, str | Feature | Sequence[Feature]],
+    opts: PlanOptions,
+) -> None:
+    """Raise a clearer error when the task has a route only without the clearance.
+
+    Raises
+    ------
+    UnreachableError
+        Naming the clearance and the closest approach a route needs, when a
+        route without clearance exists; nothing is raised otherwise.
+    """
+    from navchat.errors import NavChatError
+
+    try:
+        plain = plan_ltl(hmap, formula, bindings, opts, clearance_m=0.0)
+    except NavChatError:
+        return
+    near = plain.min_clearance_m or 0.0
+    hint = (
+        f"set a clearance of at most {int(near)} m (--clearance-m {int(near)})"
+        if near >= 1
+        else "the task needs the route to touch a place it must avoid; change the task"
+    )
+    msg = (
+        f"no route keeps {opts.clearance_m:g} m from the places {plain.lifted!r} forbids: a goal "
+        f"or the start lies within {opts.clearance_m:g} m of one of them (without a clearance "
+        f"the route comes within {near:.1f} m); {hint}"
+    )
+    raise UnreachableError(msg) from err
 
 
 def _check(task: Task, nodes: Sequence[int]) -> CheckResult:
     lm = task.hmap.landmarks
     pts = [(float(lm.lat[v]), float(lm.lon[v])) for v in nodes]
-    return check_route(
-        task.formula, areas_of(task.bound, task.hmap), task.start, pts, accept_m=task.accept_m
-    )
+    areas = areas_of({p: task.bound[p] for p in task.props}, task.hmap)
+    return check_route(task.formula, areas, task.start, pts, accept_m=task.accept_m,
+                       clearance_m=task.clearance_m)  # fmt: skip
 
 
 def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = True) -> Plan:
@@ -152,6 +197,7 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
         idx = np.asarray(graph_nodes, dtype=np.int64)
         nodes = [graph_nodes[k] for k in thin_route(task.regions, task.start, lm.lat[idx],
                                                     lm.lon[idx])]  # fmt: skip
+        nodes = refine_corners(lm, task.regions, task.start, nodes)
     thin_s = time.perf_counter() - t_thin
     verdict = _check(task, nodes)
     fallback = 0
@@ -159,26 +205,28 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
         fallback, nodes = 1, graph_nodes  # safety net; tests show it is not the normal path
         verdict = _check(task, nodes)
     if not verdict.ok:
-        msg = (
-            f"planner {planner} produced a route that fails the check for "
-            f"{to_str(task.formula)!r} (a bug)"
-        )
+        why = "" if verdict.formula_ok else f" for {to_str(task.formula)!r}"
+        if verdict.formula_ok:
+            why = f" of {task.clearance_m:g} m clearance ({verdict.min_clearance_m:.1f} m)"
+        msg = f"planner {planner} produced a route that fails the check{why} (a bug)"
         raise InternalError(msg)
     waypoints = []
-    for v in nodes:
+    idx = np.asarray(nodes, dtype=np.int64)
+    masks = point_mask(task.shown_regions or [], lm.lat[idx], lm.lon[idx])
+    for v, mask in zip(nodes, masks, strict=True):
         ft = lm.feature(v)
-        labels = tuple(task.dfa.letter_set(int(task.letters.node[v])))
-        labels = tuple(p for p in task.dfa.props if p in labels)
+        labels = tuple(p for i, p in enumerate(task.props) if int(mask) >> i & 1)
         waypoints.append(
             Waypoint(ft.lat, ft.lon, ft.name, ft.osm_type, ft.osm_id, ft.level, labels)
         )
+    shown = {p: task.bound[p] for p in task.props}
     props = {
         p: {
             "expression": (task.expressions or {}).get(p, fs[0].name),
             "level": fs[0].level,
             "features": [x.to_dict() for x in fs],
         }
-        for p, fs in task.bound.items()
+        for p, fs in shown.items()
     }
     lifted = to_str(task.formula)
     explanation = _explanation(task, planner, graph_nodes, nodes, verdict, len(waypoints))
@@ -207,6 +255,8 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
         },
         explanation=explanation,
         trace=tuple(tuple(sorted(s)) for s in verdict.trace),
+        clearance_m=task.clearance_m,
+        min_clearance_m=verdict.min_clearance_m,
     )
 
 
@@ -218,12 +268,13 @@ def _explanation(
     verdict: CheckResult,
     n_waypoints: int,
 ) -> str:
-    """The plan's explanation: the reading, the places, the route and the check."""
+    """The plan's explanation: the reading, the places, the route, the check, the clearance."""
+    shown = {p: task.bound[p] for p in task.props}
     lifted = to_str(task.formula)
     km = verdict.length_m / 1000
     route_text = (
-        describe_route(task.hmap, task.start, nodes, task.bound)
-        + describe_used(task.bound, task.regions, task.dfa.props, _route_points(task, nodes))
+        describe_route(task.hmap, task.start, nodes, shown)
+        + describe_used(shown, task.shown_regions or [], task.props, _route_points(task, nodes))
         if nodes
         else ("The start already satisfies the task; no flight is needed")
     )
@@ -234,8 +285,22 @@ def _explanation(
         f"{route_text}; {km:.1f} km over {n_waypoints} waypoints{_thinned(graph_nodes, nodes)}, "
         f"planned by {planner}. "
         f"Checked along the flight: the propositions hold in the order {trace}, "
-        f"which satisfies {lifted}."
+        f"which satisfies {lifted}.{_clearance_text(task, verdict)}"
     )
+
+
+def _clearance_text(task: Task, verdict: CheckResult) -> str:
+    """One sentence on the distance kept from the places the task forbids."""
+    d, p = verdict.min_clearance_m, verdict.closest
+    if d is None or p is None:
+        return ""
+    place = f"{p} ({task.bound[p][0].name})"
+    if task.clearance_m > 0:
+        return (
+            f" It keeps at least {task.clearance_m:g} m from every place while the task forbids "
+            f"it: the closest approach is {d:.0f} m, to {place}."
+        )
+    return f" No clearance was asked: the route comes within {d:.1f} m of {place}."
 
 
 def _thinned(graph_nodes: Sequence[int], nodes: Sequence[int]) -> str:

@@ -19,7 +19,6 @@ from navchat.ltl.formula import (
     Until,
     to_str,
 )
-from navchat.maps.geo import contained_in
 from navchat.maps.hmap import Feature, HierarchicalMap, haversine_m
 from navchat.planner.labels import Region
 
@@ -143,6 +142,8 @@ def describe_route(
         lv = hmap.levels[level]
         if len(lv) == 0:
             continue
+        from navchat.maps.build import contained_in  # scipy: only when a route is described
+
         where = contained_in(plon, plat, lv.geometry)
         steps: list[str] = []
         last = -2

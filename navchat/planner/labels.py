@@ -19,13 +19,13 @@ from __future__ import annotations
 import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import shapely
 from numpy.typing import NDArray
 
-from navchat.maps.hmap import EARTH_RADIUS_M, Level
+from navchat.maps.hmap import Level
+from navchat.planner.regions import DEG_M, Region, RegionKey, region_of
 
 __all__ = [
     "EdgeLetters",
@@ -35,134 +35,6 @@ __all__ = [
     "region_of",
     "segment_sequences",
 ]
-
-_DEG_M = np.pi / 180.0 * EARTH_RADIUS_M
-
-
-@dataclass(frozen=True, eq=False)
-class Region:
-    """Where one bound feature makes its proposition true.
-
-    Attributes
-    ----------
-    polygon : shapely geometry or None
-        The feature's area (lon/lat) when it has one.
-    lat, lon : float
-        The feature's point, used with ``radius_m`` when ``polygon`` is None.
-    radius_m : float
-        Accept radius for point features.
-    key : tuple
-        Identity used for caching: ``(level, index, radius_m)``.
-    """
-
-    polygon: Any
-    lat: float
-    lon: float
-    radius_m: float
-    key: tuple[str, int, float]
-
-    def contains(self, lat: NDArray[np.float64], lon: NDArray[np.float64]) -> NDArray[np.bool_]:
-        """Whether each point is inside the region."""
-        lat, lon = np.asarray(lat, float), np.asarray(lon, float)
-        if self.polygon is not None:
-            return np.asarray(shapely.intersects_xy(self.polygon, lon, lat))
-        dx = (lon - self.lon) * np.cos(np.radians(self.lat)) * _DEG_M
-        dy = (lat - self.lat) * _DEG_M
-        return np.asarray(dx * dx + dy * dy <= self.radius_m**2)
-
-    def bounds(self) -> tuple[float, float, float, float]:
-        """``(minlon, minlat, maxlon, maxlat)``."""
-        if self.polygon is not None:
-            b = self.polygon.bounds
-            return (b[0], b[1], b[2], b[3])
-        dlat = self.radius_m / _DEG_M * 1.01
-        dlon = dlat / max(np.cos(np.radians(self.lat)), 1e-6)
-        return (self.lon - dlon, self.lat - dlat, self.lon + dlon, self.lat + dlat)
-
-    def intervals(
-        self,
-        a_lon: NDArray[np.float64],
-        a_lat: NDArray[np.float64],
-        b_lon: NDArray[np.float64],
-        b_lat: NDArray[np.float64],
-    ) -> list[list[tuple[float, float]]]:
-        """Parameter intervals ``[t0, t1]`` of each segment ``a→b`` inside the region."""
-        if self.polygon is not None:
-            return _polygon_intervals(self.polygon, a_lon, a_lat, b_lon, b_lat)
-        return _disk_intervals(self, a_lon, a_lat, b_lon, b_lat)
-
-
-def region_of(level: Level, index: int, accept_m: float) -> Region:
-    """The region of location ``index`` of ``level``."""
-    geom = level.geometry[int(index)]
-    poly = geom if geom is not None and shapely.get_dimensions(geom) == 2 else None
-    if poly is not None:
-        shapely.prepare(poly)
-    return Region(
-        polygon=poly,
-        lat=float(level.lat[index]),
-        lon=float(level.lon[index]),
-        radius_m=float(accept_m),
-        key=(level.name, int(index), float(accept_m)),
-    )
-
-
-def _polygon_intervals(
-    poly: Any,
-    a_lon: NDArray[np.float64],
-    a_lat: NDArray[np.float64],
-    b_lon: NDArray[np.float64],
-    b_lat: NDArray[np.float64],
-) -> list[list[tuple[float, float]]]:
-    coords = np.stack([np.column_stack([a_lon, a_lat]), np.column_stack([b_lon, b_lat])], axis=1)
-    lines = shapely.linestrings(coords)
-    inside = shapely.intersection(lines, poly)
-    out: list[list[tuple[float, float]]] = []
-    for k, piece in enumerate(inside):
-        spans: list[tuple[float, float]] = []
-        ax, ay = a_lon[k], a_lat[k]
-        dx, dy = b_lon[k] - ax, b_lat[k] - ay
-        norm = dx * dx + dy * dy
-        for part in shapely.get_parts(piece):
-            if shapely.get_dimensions(part) != 1 or norm == 0.0:
-                continue  # touching points carry no length
-            xy = shapely.get_coordinates(part)
-            if xy.shape[0] == 0:
-                continue
-            ts = ((xy[:, 0] - ax) * dx + (xy[:, 1] - ay) * dy) / norm
-            spans.append((float(np.clip(ts.min(), 0, 1)), float(np.clip(ts.max(), 0, 1))))
-        out.append(sorted(spans))
-    return out
-
-
-def _disk_intervals(
-    reg: Region,
-    a_lon: NDArray[np.float64],
-    a_lat: NDArray[np.float64],
-    b_lon: NDArray[np.float64],
-    b_lat: NDArray[np.float64],
-) -> list[list[tuple[float, float]]]:
-    # local tangent plane at the centre: |A + t(B - A) - C|^2 = r^2, a quadratic in t
-    c = np.cos(np.radians(reg.lat)) * _DEG_M
-    ax, ay = (a_lon - reg.lon) * c, (a_lat - reg.lat) * _DEG_M
-    dx, dy = (b_lon - a_lon) * c, (b_lat - a_lat) * _DEG_M
-    qa = dx * dx + dy * dy
-    qb = 2 * (ax * dx + ay * dy)
-    qc = ax * ax + ay * ay - reg.radius_m**2
-    out: list[list[tuple[float, float]]] = []
-    for k in range(len(ax)):
-        if qa[k] == 0.0:
-            out.append([(0.0, 1.0)] if qc[k] <= 0 else [])
-            continue
-        disc = qb[k] ** 2 - 4 * qa[k] * qc[k]
-        if disc <= 0:
-            out.append([])
-            continue
-        r = np.sqrt(disc)
-        t0, t1 = (-qb[k] - r) / (2 * qa[k]), (-qb[k] + r) / (2 * qa[k])
-        t0, t1 = max(t0, 0.0), min(t1, 1.0)
-        out.append([(float(t0), float(t1))] if t1 > t0 else [])
-    return out
 
 
 def point_mask(
@@ -255,7 +127,7 @@ class EdgeLetters:
     letters: frozenset[int]
 
 
-_Crossings = dict[tuple[str, int, float], NDArray[np.int64]]
+_Crossings = dict[RegionKey, NDArray[np.int64]]
 
 
 def _crossings_cache(level: Level) -> _Crossings:
@@ -319,7 +191,7 @@ def _bulk_crossings(level: Level, regs: Sequence[Region]) -> None:
     cache = _crossings_cache(level)
     polys = [r for r in regs if r.polygon is not None]
     disks = [r for r in regs if r.polygon is None]
-    found: dict[tuple[str, int, float], list[NDArray[np.int64]]] = {r.key: [] for r in regs}
+    found: dict[RegionKey, list[NDArray[np.int64]]] = {r.key: [] for r in regs}
     if polys:
         bounds = np.asarray([shapely.boundary(r.polygon) for r in polys], dtype=object)
         ri, ei = level.edge_tree.query(bounds, predicate="intersects")
@@ -332,10 +204,10 @@ def _bulk_crossings(level: Level, regs: Sequence[Region]) -> None:
         c_lon = np.asarray([r.lon for r in disks])[ri]
         rad = np.asarray([r.radius_m for r in disks])[ri]
         e = level.edges[ei]
-        c = np.cos(np.radians(c_lat)) * _DEG_M
-        ax, ay = (level.lon[e[:, 0]] - c_lon) * c, (level.lat[e[:, 0]] - c_lat) * _DEG_M
+        c = np.cos(np.radians(c_lat)) * DEG_M
+        ax, ay = (level.lon[e[:, 0]] - c_lon) * c, (level.lat[e[:, 0]] - c_lat) * DEG_M
         dx = (level.lon[e[:, 1]] - level.lon[e[:, 0]]) * c
-        dy = (level.lat[e[:, 1]] - level.lat[e[:, 0]]) * _DEG_M
+        dy = (level.lat[e[:, 1]] - level.lat[e[:, 0]]) * DEG_M
         qa = np.maximum(dx * dx + dy * dy, 1e-18)
         t = np.clip(-(ax * dx + ay * dy) / qa, 0.0, 1.0)  # closest approach
         close = (ax + t * dx) ** 2 + (ay + t * dy) ** 2 <= rad**2
@@ -345,9 +217,47 @@ def _bulk_crossings(level: Level, regs: Sequence[Region]) -> None:
         cache[key] = np.unique(np.concatenate(parts)) if parts else np.zeros(0, np.int64)
 
 
+def lon_order(level: Level) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """The locations of ``level`` in longitude order, and their longitudes (kept on it)."""
+
+    def build() -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+        order = np.argsort(level.lon, kind="stable")
+        return order, np.asarray(level.lon)[order]
+
+    return level.derived.get("planner.lon_order", build)
+
+
+def _inside_nodes(level: Level, reg: Region) -> NDArray[np.int64]:
+    """Locations of ``level`` inside ``reg`` (cached per level and region)."""
+    cache: dict[RegionKey, NDArray[np.int64]] = level.derived.get("planner.inside", dict)
+    if reg.key not in cache:
+        order, lon_sorted = lon_order(level)
+        x0, y0, x1, y1 = reg.bounds()
+        strip = order[np.searchsorted(lon_sorted, x0) : np.searchsorted(lon_sorted, x1, "right")]
+        sel = strip[(level.lat[strip] >= y0) & (level.lat[strip] <= y1)]
+        hit = sel[reg.contains(level.lat[sel], level.lon[sel])] if sel.size else sel
+        cache[reg.key] = np.sort(hit)
+    return cache[reg.key]
+
+
+def level_mask(level: Level, regions: Sequence[Sequence[Region]]) -> NDArray[np.int32]:
+    """:func:`point_mask` of every location of ``level`` (regions' contents cached)."""
+    mask = np.zeros(len(level), np.int32)
+    for bit, group in enumerate(regions):
+        for reg in group:
+            mask[_inside_nodes(level, reg)] |= 1 << bit
+    return mask
+
+
 def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLetters:
-    """Node letters and exact edge letter sequences for ``regions`` on ``level``."""
-    node = point_mask(regions, level.lat, level.lon)
+    """Node letters and exact edge letter sequences for ``regions`` on ``level``.
+
+    Edges that meet a region's boundary (found once per region, cached) are
+    read by the compiled reader of :mod:`navchat.planner.seglabels`.
+    """
+    from navchat.planner.seglabels import pack, segment_letters
+
+    node = level_mask(level, regions)
     cache = _crossings_cache(level)
     todo = [r for group in regions for r in group if r.key not in cache]
     if len(todo) > _BULK and level.edges.shape[0]:
@@ -355,15 +265,13 @@ def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLette
     cand = [_crossing_edges(level, reg) for group in regions for reg in group]
     crossing = np.unique(np.concatenate(cand)) if cand else np.zeros(0, np.int64)
     e = level.edges[crossing]
-    seqs = segment_sequences(
-        regions, level.lat[e[:, 0]], level.lon[e[:, 0]], level.lat[e[:, 1]], level.lon[e[:, 1]]
-    )
+    a, b = e[:, 0], e[:, 1]
+    # the ends agree with the node labels, whatever a boundary point says
+    seqs = segment_letters(pack(regions), level.lat[a], level.lon[a], level.lat[b], level.lon[b],
+                           node[a], node[b])  # fmt: skip
     edges: dict[int, list[int]] = {}
     letters = set(np.unique(node).tolist())
     for k, seq in enumerate(seqs):
-        # the ends agree with the node labels, whatever a boundary point says
-        raw = [int(node[e[k, 0]]), *seq[1:-1], int(node[e[k, 1]])]
-        seq = [m for i, m in enumerate(raw) if i == 0 or m != raw[i - 1]]
         letters.update(seq)
         if len(seq) > 2 or (len(seq) == 2 and seq[0] != seq[1]):
             edges[int(crossing[k])] = seq

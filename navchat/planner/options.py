@@ -22,8 +22,10 @@ from typing import Any
 
 from navchat.errors import BadInputError
 
-__all__ = ["PLANNERS", "PlanOptions"]
+__all__ = ["DEFAULT_CLEARANCE_M", "PLANNERS", "PlanOptions"]
 
+#: Metres kept from forbidden places by default: a GPS error must not enter them.
+DEFAULT_CLEARANCE_M = 25.0
 #: ``exact`` (the product A*) and the paper's four configurations.
 PLANNERS: tuple[str, ...] = ("exact", "na-ns", "na-s", "a-s", "a-ns")
 
@@ -49,6 +51,9 @@ class PlanOptions:
         Ground each referring expression to at most ``k`` features.
     threshold : float
         Minimum grounding similarity in [0, 1].
+    clearance_m : float
+        Metres the flight keeps from every place while the formula requires the
+        robot to be outside it (0: none).
 
     Raises
     ------
@@ -63,6 +68,7 @@ class PlanOptions:
     time_cap_s: float | None = None
     k: int = 5
     threshold: float = 0.55
+    clearance_m: float = DEFAULT_CLEARANCE_M
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
@@ -79,6 +85,10 @@ class PlanOptions:
             raise BadInputError(msg)
         if not (isinstance(self.threshold, int | float) and 0.0 <= self.threshold <= 1.0):
             msg = f"the similarity threshold must lie in [0, 1], got {self.threshold!r}"
+            raise BadInputError(msg)
+        ok = isinstance(self.clearance_m, int | float) and math.isfinite(self.clearance_m)
+        if not ok or self.clearance_m < 0:
+            msg = f"the clearance must be zero or more metres, not {self.clearance_m!r}"
             raise BadInputError(msg)
         if self.time_cap_s is not None and not self.time_cap_s > 0:
             msg = f"the time cap must be a positive number of seconds, not {self.time_cap_s!r}"

@@ -67,6 +67,12 @@ class Plan:
         The places to keep out of (``role: avoid``) or stay within
         (``role: stay_within``) for the whole task, with their shapes
         (:mod:`navchat.planner.areas`); what a geofence is made of.
+    clearance_m : float
+        Metres the route was planned and checked to keep from every place
+        while the formula forbids it.
+    min_clearance_m : float or None
+        The smallest such distance the checker measured along the flight
+        (None when the formula forbids no place along it).
     """
 
     lifted: str
@@ -83,6 +89,8 @@ class Plan:
     utterance: str | None = None
     status: str = field(default="ok")
     areas: tuple[dict[str, Any], ...] = ()
+    clearance_m: float = 0.0
+    min_clearance_m: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """The plan record (docs/contract.md)."""
@@ -95,6 +103,8 @@ class Plan:
             "waypoints": [w.to_dict() for w in self.waypoints],
             "length_m": self.length_m,
             "accept_radius_m": self.accept_radius_m,
+            "clearance_m": self.clearance_m,
+            "min_clearance_m": self.min_clearance_m,
             "planner": self.planner,
             "stats": dict(self.stats),
             "timing_s": dict(self.timing_s),

@@ -1,8 +1,9 @@
 """``Task``: a formula, its bound places and the labelled map, prepared once for any planner.
 
 :func:`prepare` is the shared front of every planner (exact and the paper's):
-parse and check the formula, resolve the bindings, build the DFA, label the
-map's landmarks and edges, and find the landmarks reachable from the start.
+parse and check the formula, resolve the bindings, build the DFA (of the
+formula whose forbidden places are dilated by the clearance), label the map's
+landmarks and edges, and find the landmarks reachable from the start.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from navchat.ltl.dfa import DFA, to_dfa
 from navchat.ltl.formula import Formula, parse, propositions, to_str
 from navchat.maps.hmap import Feature, HierarchicalMap
 from navchat.planner.bind import resolve, resolve_bindings
+from navchat.planner.clearance import DEFAULT_CLEARANCE_M, dilate, near_formula
 from navchat.planner.labels import (
     EdgeLetters,
     Region,
@@ -26,6 +28,7 @@ from navchat.planner.labels import (
     region_of,
     segment_sequences,
 )
+from navchat.planner.nearby import nearest
 
 __all__ = ["Task", "parse_start", "prepare"]
 
@@ -57,6 +60,14 @@ class Task:
     cand_node, cand_q, cand_cost : ndarray
         Landmarks reachable from the start by a straight segment, the DFA
         state on arrival and the segment's length.
+    clearance_m : float
+        Metres kept from the places the formula forbids; ``dfa`` is then the
+        automaton of the formula whose negative occurrences read places dilated
+        by it (:mod:`navchat.planner.clearance`), and ``regions`` are dilated.
+    props : tuple of str
+        The propositions of ``formula`` (each is also in ``dfa.props``).
+    shown_regions : list of list of Region
+        Undilated regions of ``props``, for labels and explanations.
     """
 
     hmap: HierarchicalMap
@@ -75,6 +86,9 @@ class Task:
     accept_m: float
     map_letters: frozenset[int] = frozenset()
     expressions: dict[str, str] | None = None
+    clearance_m: float = 0.0
+    props: tuple[str, ...] = ()
+    shown_regions: list[list[Region]] | None = None
 
 
 _LATLON = re.compile(r"^\s*(-?\d+(?:\.\d*)?)\s*,\s*(-?\d+(?:\.\d*)?)\s*$")
@@ -117,12 +131,48 @@ def parse_start(
     return (lat, lon)
 
 
+def _start_moves(
+    hmap: HierarchicalMap,
+    dfa: DFA,
+    regions: list[list[Region]],
+    letters: EdgeLetters,
+    lat: float,
+    lon: float,
+    start_letter: int,
+) -> tuple[np.ndarray, np.ndarray, list[int], set[int]]:
+    """The landmarks a straight first segment reaches, their DFA state on arrival, the letters.
+
+    Returns the candidates, their distances, the state after each first segment
+    and every letter the map (and those segments) can produce.
+    """
+    q_start = dfa.step(dfa.initial, start_letter)
+    lm = hmap.landmarks
+    cand, dist = nearest(lm, lat, lon, k=_START_CANDIDATES)
+    seqs = segment_sequences(
+        regions, np.full(len(cand), lat), np.full(len(cand), lon), lm.lat[cand], lm.lon[cand]
+    )
+    cand_q = []
+    seen = set(letters.letters) | {start_letter}
+    for k, seq in enumerate(seqs):
+        seq = [start_letter, *seq[1:-1], int(letters.node[cand[k]])]
+        seen.update(seq)
+        q = q_start
+        prev = start_letter
+        for m in seq[1:]:
+            if m != prev:
+                q = dfa.step(q, m)
+            prev = m
+        cand_q.append(q)
+    return cand, dist, cand_q, seen
+
+
 def prepare(
     hmap: HierarchicalMap,
     formula: str | Formula,
     bindings: Mapping[str, str | Feature | Sequence[Feature]],
     start: str | tuple[float, float] | None = None,
     accept_m: float = 50.0,
+    clearance_m: float = DEFAULT_CLEARANCE_M,
 ) -> Task:
     """Parse, bind, translate and label: the shared front of every planner.
 
@@ -143,44 +193,43 @@ def prepare(
     if accept_m <= 0:
         msg = f"the accept radius must be positive, not {accept_m}"
         raise BadInputError(msg)
+    if not clearance_m >= 0:
+        msg = f"the clearance must be zero or more metres, not {clearance_m}"
+        raise BadInputError(msg)
+    pf, near = near_formula(f) if clearance_m > 0 else (f, {})
     dfa = to_dfa(f, check_satisfiable=True)
+    if pf is not f:  # the near propositions hide contradictions: check the formula itself
+        dfa = to_dfa(pf)
     bound_all = resolve_bindings(hmap, {p: bindings[p] for p in props})
-    bound = {p: bound_all[p] for p in dfa.props}
+    bound = {p: bound_all[near.get(p, p)] for p in dfa.props}
+    shown = {
+        p: [region_of(hmap.levels[ft.level], ft.index, accept_m) for ft in bound_all[p]]
+        for p in props
+    }
     regions = [
-        [region_of(hmap.levels[ft.level], ft.index, accept_m) for ft in bound[p]] for p in dfa.props
+        [dilate(r, clearance_m) for r in shown[near[p]]] if p in near else shown[p]
+        for p in dfa.props
     ]
     lat, lon = parse_start(hmap, start)
     letters = edge_letters(hmap.landmarks, regions)
     start_letter = int(point_mask(regions, np.array([lat]), np.array([lon]))[0])
     q_start = dfa.step(dfa.initial, start_letter)
 
-    lm = hmap.landmarks
-    cand, dist = lm.nearest(lat, lon, k=_START_CANDIDATES)
-    seqs = segment_sequences(
-        regions, np.full(len(cand), lat), np.full(len(cand), lon), lm.lat[cand], lm.lon[cand]
-    )
-    cand_q = []
-    seen = set(letters.letters) | {start_letter}
-    for k, seq in enumerate(seqs):
-        seq = [start_letter, *seq[1:-1], int(letters.node[cand[k]])]
-        seen.update(seq)
-        q = q_start
-        prev = start_letter
-        for m in seq[1:]:
-            if m != prev:
-                q = dfa.step(q, m)
-            prev = m
-        cand_q.append(q)
+    cand, dist, cand_q, seen = _start_moves(hmap, dfa, regions, letters, lat, lon, start_letter)
     live_set = dfa.live_states(seen)
     live = np.zeros(dfa.n_states, bool)
     live[list(live_set)] = True
     if q_start not in live_set:
         inside = [p for i, p in enumerate(dfa.props) if start_letter >> i & 1]
         if inside and dfa.initial in live_set:
-            where = ", ".join(f"{p} ({bound[p][0].name})" for p in inside)
+            where = ", ".join(f"{near.get(p, p)} ({bound[p][0].name})" for p in inside)
+            really = point_mask([shown[near.get(p, p)] for p in inside], np.array([lat]),
+                                np.array([lon]))[0]  # fmt: skip
+            rel = "inside" if really else f"within the {clearance_m:g} m clearance of"
             msg = (
-                f"the start lies inside {where}, which {to_str(f)!r} forbids: no route from here "
-                "satisfies the task; start elsewhere or change the task"
+                f"the start lies {rel} {where}, which {to_str(f)!r} forbids: no route from here "
+                "satisfies the task; start elsewhere, change the task"
+                + ("" if really else " or set a smaller clearance (--clearance-m)")
             )
         else:
             msg = f"no route on this map can satisfy {to_str(f)!r} with these places"
@@ -193,4 +242,6 @@ def prepare(
         cand_q=qs[ok], cand_cost=np.asarray(dist, float)[ok], accept_m=float(accept_m),
         map_letters=frozenset(seen),
         expressions={p: v for p, v in bindings.items() if isinstance(v, str)},
+        clearance_m=float(clearance_m), props=tuple(props),
+        shown_regions=[shown[p] for p in props],
     )  # fmt: skip
