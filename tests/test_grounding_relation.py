@@ -179,11 +179,17 @@ def test_sides_and_outside_exclude_the_anchor(li: Resolver, pvd: Resolver) -> No
     assert not any(_inside(_city(pvd, "Lincoln"), c.feature) for c in outside.candidates)
 
 
+def test_a_misspelt_anchor_is_the_town(li: Resolver) -> None:
+    g = li.ground("the church in Vaduzz")
+    assert g.anchor is not None and g.anchor.feature.name == "Vaduz"
+    assert g.anchor.feature.level == "city"
+
+
 def test_an_unknown_anchor_is_named(li: Resolver) -> None:
     with pytest.raises(UnknownPlaceError) as err:
-        li.ground("the church in Vaduzz")
+        li.ground("the church in Vaaduuzz")
     msg = err.value.message
-    assert "'Vaduzz' (in 'the church in Vaduzz')" in msg and "'vaduz'" in msg
+    assert "'Vaaduuzz' (in 'the church in Vaaduuzz')" in msg and "'vaduz'" in msg
     assert "\n" not in msg and err.value.exit_code == 2
 
 
@@ -226,8 +232,8 @@ def test_cli_ground_json_says_the_relation(capsys: pytest.CaptureFixture[str]) -
     record = json.loads(capsys.readouterr().out)
     assert record["relation"] == "in" and record["anchor"]["level"] == "city"
     assert {f["name"] for f in record["features"]} >= {"St. Laurentiuskirche", "St. Peter"}
-    assert main(["ground", "the church in Vaduzz", "--map", "liechtenstein"]) == 2
-    assert "'Vaduzz' (in 'the church in Vaduzz')" in capsys.readouterr().err
+    assert main(["ground", "the church in Vaaduuzz", "--map", "liechtenstein"]) == 2
+    assert "'Vaaduuzz' (in 'the church in Vaaduuzz')" in capsys.readouterr().err
 
 
 def test_near_a_street_means_within_2_km_of_any_street_of_that_name(pvd: Resolver) -> None:

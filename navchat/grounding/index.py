@@ -13,12 +13,15 @@ from __future__ import annotations
 import math
 import re
 from collections import defaultdict
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
 
 from navchat.grounding.describe import feature_kind, normalize_name
+from navchat.grounding.forms import without_direction
+from navchat.grounding.spelling import SpellingIndex
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap
 
 __all__ = ["GroundingIndex", "tokenize"]
@@ -57,6 +60,9 @@ class GroundingIndex:
         Name word → keys whose name has it.
     by_kind : dict
         Kind → keys of that kind.
+    by_short : dict
+        Normalised name without its leading compass word ("smithfield" for
+        North Smithfield) → keys, for names typed without it.
     """
 
     keys: list[tuple[str, str]]
@@ -64,6 +70,7 @@ class GroundingIndex:
     by_exact_name: dict[str, list[int]]
     by_word: dict[str, NDArray[np.int64]]
     by_kind: dict[str, NDArray[np.int64]]
+    by_short: dict[str, list[int]] = field(default_factory=dict)
 
     @classmethod
     def build(cls, hmap: HierarchicalMap) -> GroundingIndex:
@@ -84,8 +91,12 @@ class GroundingIndex:
         exact: dict[str, list[int]] = defaultdict(list)
         words: dict[str, list[int]] = defaultdict(list)
         kinds: dict[str, list[int]] = defaultdict(list)
+        short: dict[str, list[int]] = defaultdict(list)
         for k, (name, kind) in enumerate(keys):
-            exact[normalize_name(name)].append(k)
+            norm = normalize_name(name)
+            exact[norm].append(k)
+            if stem := without_direction(norm):
+                short[stem].append(k)
             kinds[kind].append(k)
             for w in set(tokenize(name)):
                 words[w].append(k)
@@ -95,7 +106,13 @@ class GroundingIndex:
             by_exact_name=dict(exact),
             by_word={w: np.asarray(v, np.int64) for w, v in words.items()},
             by_kind={kd: np.asarray(v, np.int64) for kd, v in kinds.items()},
+            by_short=dict(short),
         )
+
+    @cached_property
+    def spelling(self) -> SpellingIndex:
+        """The character-level index of the names (built on first use)."""
+        return SpellingIndex([name for name, _ in self.keys])
 
     def __len__(self) -> int:
         return len(self.keys)

@@ -33,7 +33,9 @@ from navchat.grounding.relation import (
     parse_relation,
     related_locations,
 )
+from navchat.grounding.matching import is_name_like, name_matches, typo_matches, word_matches
 from navchat.grounding.result import Candidate, Grounding
+from navchat.grounding.vectors import KeyVectors, normalized
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap, haversine_m
 
 __all__ = ["Candidate", "Grounding", "Resolver", "ground_expression"]
@@ -55,6 +57,8 @@ _MAX_ANCHORS = 10
 # At most this many keys are embedded for the head of a placed expression.
 _RECALL = 300
 
+# How a key matched, by the row of the best score in Resolver._similar.
+_WAYS = ("typo", "name", "kind", "both")
 # (score, level rank, tie-break distance, key, level, index): one located match.
 _Located = tuple[float, int, float, int, str, int]
 
@@ -66,6 +70,7 @@ class Resolver:
         self.hmap = hmap
         self._encoder = encoder
         self._index: GroundingIndex | None = None
+        self._vectors: KeyVectors | None = None
         self._key_of: dict[str, np.ndarray[Any, np.dtype[np.int64]]] | None = None
 
     @property
@@ -76,16 +81,23 @@ class Resolver:
         return self._index
 
     @property
-    def encoder(self) -> SentenceEncoder:
-        """The sentence encoder (loaded once per process)."""
-        if self._encoder is None:
-            self._encoder = SentenceEncoder.shared()
-        return self._encoder
+    def vectors(self) -> KeyVectors:
+        """Embeddings of the map's names and kinds (stored at build, else made on demand)."""
+        if self._vectors is None:
+            self._vectors = KeyVectors(self.hmap.extras.get("grounding"), self._encoder)
+        return self._vectors
 
     def ground(
-        self, expression: str, k: int = DEFAULT_K, threshold: float = DEFAULT_THRESHOLD
+        self,
+        expression: str,
+        k: int = DEFAULT_K,
+        threshold: float = DEFAULT_THRESHOLD,
+        near: tuple[float, float] | None = None,
     ) -> Grounding:
         """Ground ``expression`` to at most ``k`` features scoring at least ``threshold``.
+
+        Features that match equally well are ranked nearest to ``near``
+        (lat, lon; the map's centre by default) first.
 
         Raises
         ------
@@ -106,16 +118,18 @@ class Resolver:
             msg = f"the similarity threshold must lie in [0, 1], got {threshold}"
             raise BadInputError(msg)
         idx = self.index
-        exact = idx.exact(text)
-        if not exact:
-            placed = parse_relation(text, is_name=lambda t: bool(idx.exact(t)))
+        scored, how = name_matches(idx, text)
+        via: dict[int, str] = dict.fromkeys(scored, how)
+        if not scored:
+            placed = parse_relation(text, is_name=lambda t: bool(name_matches(idx, t)[0]))
             if placed is not None and not self._like_a_placed_name(text):
                 return self._ground_placed(text, placed, k, threshold)
-        scored = dict.fromkeys(exact, 1.0) if exact else self._similar(text, idx)
-        located = self._locate(scored, threshold)
+            scored, via = self._similar(text, idx)
+        origin = self.hmap.center if near is None else near
+        located = self._locate(scored, threshold, origins=[origin])
         if not located:
             raise UnknownPlaceError(self._unknown_message(text, threshold))
-        return self._grounding(text, located, k)
+        return self._grounding(text, located, k, via=via, origin=near)
 
     def _locate(
         self,
@@ -157,13 +171,53 @@ class Resolver:
             self._context(level, index),
         )
 
-    def _grounding(self, text: str, located: list[_Located], k: int, **placed: Any) -> Grounding:
+    def _grounding(
+        self,
+        text: str,
+        located: list[_Located],
+        k: int,
+        via: dict[int, str] | None = None,
+        origin: tuple[float, float] | None = None,
+        **placed: Any,
+    ) -> Grounding:
         level = located[0][4]
         top = [c for c in located if c[4] == level][:k]
         candidates = tuple(self._candidate(c[0], c[3], level, c[5]) for c in top)
         ambiguous = len(top) > 1 and top[1][0] >= top[0][0] - _AMBIGUITY_MARGIN
         matched = sum(c[4] == level for c in located) if placed else 0
-        return Grounding(text, level, candidates, ambiguous, matched=matched, **placed)
+        reason = "" if via is None else self._approximate(text, located[0], via, origin)
+        return Grounding(
+            text,
+            level,
+            candidates,
+            ambiguous,
+            matched=matched,
+            approximate=bool(reason),
+            reason=reason,
+            **placed,
+        )
+
+    def _approximate(
+        self, text: str, best: _Located, via: dict[int, str], origin: tuple[float, float] | None
+    ) -> str:
+        """Why the best match is only a look-alike of ``text``, or "" when it is the name said.
+
+        A name matched exactly, by a typed form or by a typo is the name
+        said, and so is one whose name and kind hold every word said.
+        """
+        key, level, i = best[3], best[4], best[5]
+        name, kind = self.index.keys[key]
+        if via.get(key) not in _WAYS[1:] or is_name_like(text, name, kind):
+            return ""
+        where = self._context(level, i)
+        lv = self.hmap.level(level)
+        lat, lon = origin or self.hmap.center
+        d = float(haversine_m(lat, lon, lv.lat[i], lv.lon[i])) / 1000
+        start = "the start" if origin is not None else "the map's centre"
+        return (
+            f"no {text!r} on this map; nearest name: {name}"
+            f"{', ' + where if where else ''}, {d:.1f} km from {start}"
+        )
 
     def _ground_placed(
         self, text: str, placed: PlacedExpression, k: int, threshold: float
@@ -195,7 +249,7 @@ class Resolver:
             scored = dict.fromkeys(exact, 1.0)
         else:
             keys = self._related_keys(placed.head, related, threshold)
-            scored = self._similar(placed.head, idx, keys)
+            scored = self._similar(placed.head, idx, keys)[0]
         origins = [(c.feature.lat, c.feature.lon) for c in anchors]
         located = self._locate(scored, threshold, allowed, origins=origins)
         if not located:
@@ -220,7 +274,7 @@ class Resolver:
         spelling = max(
             difflib.SequenceMatcher(None, norm, normalize_name(n)).ratio() for n in names
         )
-        vecs = self.encoder.encode([text, *names])
+        vecs = self.vectors.encode([text, *names])
         meaning = float(np.max(vecs[1:] @ vecs[0]))
         return max(spelling, meaning) >= _PLACED_NAME_SIMILARITY
 
@@ -233,8 +287,8 @@ class Resolver:
         namesakes ("Hope Street" in several towns) place the head as well.
         """
         idx = self.index
-        exact = idx.exact(placed.anchor)
-        scored = dict.fromkeys(exact, 1.0) if exact else self._similar(placed.anchor, idx)
+        scored, _ = name_matches(idx, placed.anchor)
+        scored = scored or self._similar(placed.anchor, idx)[0]
         # An anchor is a place the user names: a loose match ("Italy" for the
         # restaurant "Made in Italy") would place the head somewhere unmeant.
         threshold = max(threshold, _ANCHOR_THRESHOLD)
@@ -282,7 +336,7 @@ class Resolver:
         recalled = [key for key in idx.recall(head, limit=len(idx)) if key in mine][:_RECALL]
         kinds = sorted({idx.keys[key][1] for key in mine})
         if kinds and len(recalled) < _RECALL:
-            vecs = self.encoder.encode([head, *kinds])
+            vecs = self.vectors.encode([head, *kinds])
             near = {
                 kd
                 for kd, v in zip(kinds, vecs[1:], strict=True)
@@ -305,7 +359,7 @@ class Resolver:
         a = anchor.feature
         idx = self.index
         exact = idx.exact(placed.head)
-        scored = dict.fromkeys(exact, 1.0) if exact else self._similar(placed.head, idx)
+        scored = dict.fromkeys(exact, 1.0) if exact else self._similar(placed.head, idx)[0]
         located = self._locate(scored, threshold)
         where = f"{relation} {a.name}"
         if not located:
@@ -338,29 +392,42 @@ class Resolver:
 
     def _similar(
         self, text: str, idx: GroundingIndex, keys: list[int] | None = None
-    ) -> dict[int, float]:
-        """Cosine similarity of the expression with each recalled key (or ``keys``).
+    ) -> tuple[dict[int, float], dict[int, str]]:
+        """Similarity of the expression with each recalled key (or ``keys``), and how.
 
-        A key is compared three ways, keeping the best: by its name
-        ("Douglas State Forest"), by its kind ("school", weighted down), and
-        by both together ("Schloss Vaduz, castle"), which is what an
-        expression like "vaduz castle" means.
+        A key is compared four ways, keeping the best: by its spelling (a
+        typo of its name), by its name's meaning ("Douglas State Forest"), by
+        its kind ("school", weighted down), and by both together ("Schloss
+        Vaduz" and castle), which is what an expression like "vaduz castle"
+        means.
         """
+        typos = typo_matches(idx, text) if keys is None else {}
+        for key, score in word_matches(idx, text).items():
+            typos[key] = max(typos.get(key, 0.0), score)
         keys = idx.recall(text) if keys is None else keys
+        keys = list(dict.fromkeys([*typos, *keys]))
         if not keys:
-            return {}
+            return {}, {}
         names = [idx.keys[k][0] for k in keys]
         kinds = [idx.keys[k][1] for k in keys]
-        both = [f"{n}, {kd}" for n, kd in zip(names, kinds, strict=True)]
         unique_kinds = sorted(set(kinds))
-        vecs = self.encoder.encode([text, *names, *both, *unique_kinds])
+        vecs = self.vectors.encode([text, *names, *unique_kinds])
         query, n = vecs[0], len(names)
-        name_sim = vecs[1 : 1 + n] @ query
-        both_sim = vecs[1 + n : 1 + 2 * n] @ query
-        kind_vec = dict(zip(unique_kinds, vecs[1 + 2 * n :], strict=True))
-        kind_sim = np.asarray([kind_vec[kd] @ query for kd in kinds]) * _KIND_WEIGHT
-        best = np.maximum(np.maximum(name_sim, both_sim), kind_sim)
-        return {k: float(s) for k, s in zip(keys, best, strict=True)}
+        name_vecs = vecs[1 : 1 + n]
+        kind_vec = dict(zip(unique_kinds, vecs[1 + n :], strict=True))
+        kind_vecs = np.stack([kind_vec[kd] for kd in kinds])
+        ways = np.stack(
+            [
+                np.asarray([typos.get(k, 0.0) for k in keys]),
+                name_vecs @ query,
+                kind_vecs @ query * _KIND_WEIGHT,
+                normalized(name_vecs + kind_vecs) @ query,
+            ]
+        )
+        best = ways.argmax(axis=0)
+        scored = {k: float(ways[w, i]) for i, (k, w) in enumerate(zip(keys, best, strict=True))}
+        via = {k: _WAYS[w] for k, w in zip(keys, best, strict=True)}
+        return scored, via
 
     def _close_names(self, text: str) -> str:
         close = difflib.get_close_matches(
@@ -383,6 +450,7 @@ def ground_expression(
     expression: str,
     k: int = DEFAULT_K,
     threshold: float = DEFAULT_THRESHOLD,
+    near: tuple[float, float] | None = None,
 ) -> Grounding:
     """Ground ``expression`` on ``hmap`` (the map's resolver is kept for reuse).
 
@@ -391,4 +459,4 @@ def ground_expression(
     resolver = _RESOLVERS.get(hmap)
     if resolver is None:
         resolver = _RESOLVERS[hmap] = Resolver(hmap)
-    return resolver.ground(expression, k=k, threshold=threshold)
+    return resolver.ground(expression, k=k, threshold=threshold, near=near)

@@ -59,6 +59,12 @@ class Grounding:
     matched : int
         How many features in the relation matched the head (the candidates
         are the best ``k`` of them); 0 for a plain expression.
+    approximate : bool
+        True when the best feature is neither the name said nor a typo or
+        short form of it, only a look-alike ("Scituate Reservoir" → Rhodes
+        Reservoir); ``reason`` then says so.
+    reason : str
+        "no 'Scituate Reservoir' on this map; nearest name: ...", or "".
     """
 
     expression: str
@@ -68,6 +74,8 @@ class Grounding:
     relation: str = ""
     anchor: Candidate | None = None
     matched: int = 0
+    approximate: bool = False
+    reason: str = ""
 
     @property
     def features(self) -> list[Feature]:
@@ -85,6 +93,8 @@ class Grounding:
         }
         if self.relation and self.anchor is not None:
             out.update(relation=self.relation, anchor=self.anchor.to_dict(), matched=self.matched)
+        if self.approximate:
+            out.update(approximate=True, reason=self.reason)
         return out
 
     def describe_relation(self) -> str:

@@ -261,6 +261,9 @@ class HierarchicalMap:
         Build facts, e.g. ``{"closed": C, "approximated": A}`` for cities.
     warnings : list of str
         Things a user should know about the build (empty city level, ...).
+    extras : dict
+        Data other parts computed at build and the bundle keeps for them
+        (numpy arrays and JSON values by name), e.g. ``"grounding"``.
     """
 
     levels: dict[str, Level]
@@ -269,6 +272,7 @@ class HierarchicalMap:
     source: dict[str, str]
     report: dict[str, Any] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
+    extras: dict[str, Any] = field(default_factory=dict)
 
     def level(self, name: str) -> Level:
         """Return the level called ``name``."""

@@ -1,0 +1,78 @@
+"""Sentence embeddings of a map's names and kinds: read from the bundle, or made on demand.
+
+A map built through the cache (:func:`navchat.maps.store.open_map`) carries
+the embedding of every distinct name and kind, computed once at build
+(:mod:`navchat.grounding.prebuild`) and stored as float16 in the bundle, so a
+query embeds only itself. A map built in memory (tests, ``build_map``)
+has none; its names are then embedded when first recalled, and kept.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from navchat.grounding.encoder import SentenceEncoder
+
+__all__ = ["KeyVectors", "normalized"]
+
+Vectors = NDArray[np.float32]
+
+
+class KeyVectors:
+    """Unit vectors for names, kinds and queries.
+
+    Parameters
+    ----------
+    stored : dict, optional
+        ``{"names": list[str], "name_vectors": (N, 384) float16, "kinds":
+        list[str], "kind_vectors": (K, 384) float16}`` from the bundle.
+    encoder : SentenceEncoder, optional
+        Used for queries and for texts not stored; loaded on first use.
+    """
+
+    def __init__(
+        self, stored: dict[str, Any] | None = None, encoder: SentenceEncoder | None = None
+    ) -> None:
+        self._encoder = encoder
+        self._row: dict[str, tuple[NDArray[Any], int]] = {}
+        if stored:
+            for texts, vecs in (
+                (stored["names"], stored["name_vectors"]),
+                (stored["kinds"], stored["kind_vectors"]),
+            ):
+                for i, t in enumerate(texts):
+                    self._row.setdefault(t, (vecs, i))
+
+    @property
+    def encoder(self) -> SentenceEncoder:
+        """The sentence encoder (the process-wide one, loaded on first use)."""
+        if self._encoder is None:
+            self._encoder = SentenceEncoder.shared()
+        return self._encoder
+
+    @property
+    def stored(self) -> int:
+        """How many texts have a stored vector."""
+        return len(self._row)
+
+    def encode(self, texts: Sequence[str]) -> Vectors:
+        """Unit vectors for ``texts``, stored ones read, the others embedded."""
+        out = np.zeros((len(texts), 384), np.float32)
+        missing = [i for i, t in enumerate(texts) if t not in self._row]
+        for i, t in enumerate(texts):
+            hit = self._row.get(t)
+            if hit is not None:
+                out[i] = hit[0][hit[1]]
+        if missing:
+            out[missing] = self.encoder.encode([texts[i] for i in missing])
+        return out
+
+
+def normalized(vecs: Vectors) -> Vectors:
+    """Rows scaled to unit length (zero rows stay zero)."""
+    norm = np.linalg.norm(vecs, axis=1, keepdims=True)
+    return np.asarray(vecs / np.maximum(norm, 1e-9), np.float32)
