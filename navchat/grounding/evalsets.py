@@ -78,9 +78,7 @@ def _forms(name: str, rng: random.Random) -> list[tuple[str, str]]:
     return out
 
 
-def perturbed_names(
-    hmap: HierarchicalMap, level: str = "city", seed: int = 0
-) -> list[NameCase]:
+def perturbed_names(hmap: HierarchicalMap, level: str = "city", seed: int = 0) -> list[NameCase]:
     """Perturbed forms of every distinct name of ``level`` (see the module docstring)."""
     rng = random.Random(seed)
     lv = hmap.level(level)

@@ -88,9 +88,7 @@ def word_matches(idx: GroundingIndex, text: str) -> dict[int, float]:
 
 
 def _word_in(word: str, words: set[str]) -> bool:
-    return word in words or any(
-        fuzz.ratio(word, w) >= _TYPO_RATIO for w in words if len(w) >= 4
-    )
+    return word in words or any(fuzz.ratio(word, w) >= _TYPO_RATIO for w in words if len(w) >= 4)
 
 
 def is_name_like(expression: str, name: str, kind: str) -> bool:

@@ -24,16 +24,17 @@ from typing import Any
 import numpy as np
 
 from navchat.errors import BadInputError, UnknownPlaceError
+from navchat.grounding.categories import category_kinds, kind_said
 from navchat.grounding.describe import normalize_name
 from navchat.grounding.encoder import SentenceEncoder
 from navchat.grounding.index import GroundingIndex
+from navchat.grounding.matching import is_name_like, name_matches, typo_matches, word_matches
 from navchat.grounding.relation import (
     PlacedExpression,
     nearest_to_anchor,
     parse_relation,
     related_locations,
 )
-from navchat.grounding.matching import is_name_like, name_matches, typo_matches, word_matches
 from navchat.grounding.result import Candidate, Grounding
 from navchat.grounding.vectors import KeyVectors, normalized
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap, haversine_m
@@ -124,7 +125,10 @@ class Resolver:
             placed = parse_relation(text, is_name=lambda t: bool(name_matches(idx, t)[0]))
             if placed is not None and not self._like_a_placed_name(text):
                 return self._ground_placed(text, placed, k, threshold)
-            scored, via = self._similar(text, idx)
+            scored = self._category(text)
+            via = dict.fromkeys(scored, "category")
+            if not scored:
+                scored, via = self._similar(text, idx)
         origin = self.hmap.center if near is None else near
         located = self._locate(scored, threshold, origins=[origin])
         if not located:
@@ -207,15 +211,21 @@ class Resolver:
         """
         key, level, i = best[3], best[4], best[5]
         name, kind = self.index.keys[key]
-        if via.get(key) not in _WAYS[1:] or is_name_like(text, name, kind):
+        said = kind_said(text)
+        if said and via.get(key) != "category":
+            # "the hospital" on a map without one: an animal hospital is not it.
+            missing = f"no {said}"
+        elif via.get(key) not in _WAYS[1:] or is_name_like(text, name, kind):
             return ""
-        where = self._context(level, i)
+        else:
+            missing = f"no {text!r}"
+        where = f"{self._context(level, i)}"
         lv = self.hmap.level(level)
         lat, lon = origin or self.hmap.center
         d = float(haversine_m(lat, lon, lv.lat[i], lv.lon[i])) / 1000
         start = "the start" if origin is not None else "the map's centre"
         return (
-            f"no {text!r} on this map; nearest name: {name}"
+            f"{missing} on this map; nearest name: {name} ({kind})"
             f"{', ' + where if where else ''}, {d:.1f} km from {start}"
         )
 
@@ -245,8 +255,11 @@ class Resolver:
         related = {lv: np.asarray(sorted(allowed[lv]), np.int64) for lv in LEVEL_NAMES}
         idx = self.index
         exact = [key for key in idx.exact(placed.head) if self._has_location(key, allowed)]
+        category = self._category(placed.head)
         if exact:
             scored = dict.fromkeys(exact, 1.0)
+        elif category:
+            scored = {key: s for key, s in category.items() if self._has_location(key, allowed)}
         else:
             keys = self._related_keys(placed.head, related, threshold)
             scored = self._similar(placed.head, idx, keys)[0]
@@ -256,6 +269,12 @@ class Resolver:
             msg = self._no_head_message(text, placed, relation, anchor, threshold)
             raise UnknownPlaceError(msg)
         return self._grounding(text, located, k, relation=relation, anchor=anchor)
+
+    def _category(self, text: str) -> dict[int, float]:
+        """Every key of the kinds ``text`` names ("the hospital"), scored by kind; else {}."""
+        idx = self.index
+        kinds = category_kinds(text, list(idx.by_kind), self.vectors.encode)
+        return {int(key): sim for kind, sim in kinds for key in idx.by_kind[kind]}
 
     def _like_a_placed_name(self, text: str) -> bool:
         """Whether ``text`` is nearly a map name that itself has a relation word.

@@ -1,0 +1,112 @@
+"""Category references: "the hospital", "a school", "the state forest", "castles".
+
+An expression that names a kind of place rather than a place is matched
+against the kinds the map's features were described by at build (their OSM
+tags in plain words, :func:`navchat.grounding.describe.feature_kind`), not
+against their names: "the hospital" is an ``amenity=hospital``, never the
+"Milton Animal Hospital" veterinary clinic, and "the state forest" is a
+state forest, never the footpath "Forest Trail".
+
+:func:`category_kinds` reads the expression: its words without determiners,
+singular, are one of the map's kinds ("school"), or mean one closely enough
+by embedding ("train station" → railway station). The kind named comes
+first; kinds nearly as close follow, ranked below every feature of the
+kind named.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from navchat.grounding.describe import COMMON_KINDS
+from navchat.grounding.index import tokenize
+
+__all__ = ["NAMED_KIND_SIMILARITY", "category_kinds", "kind_said", "singular"]
+
+# An expression at least this similar to a kind names that kind.
+NAMED_KIND_SIMILARITY = 0.86
+# Other kinds this similar to the expression are offered after the kind named.
+RELATED_KIND_SIMILARITY = 0.72
+# Kinds a category never means (every named thing is some "place").
+_NOT_CATEGORIES = frozenset({"place", "yes"})
+# The most related kinds offered besides the one named.
+_MAX_RELATED = 4
+
+
+def singular(phrase: str) -> str:
+    """The phrase with its last word made singular ("state forests" → "state forest").
+
+    Examples
+    --------
+    >>> singular("churches"), singular("schools"), singular("bus"), singular("libraries")
+    ('church', 'school', 'bus', 'library')
+    """
+    words = phrase.split()
+    if not words:
+        return phrase
+    last = words[-1]
+    if last.endswith("ies") and len(last) > 4:
+        last = last[:-3] + "y"
+    elif last.endswith(("ches", "shes", "sses", "xes")):
+        last = last[:-2]
+    elif last.endswith("s") and not last.endswith(("ss", "us", "is")) and len(last) > 3:
+        last = last[:-1]
+    return " ".join([*words[:-1], last])
+
+
+def kind_said(text: str) -> str:
+    """The common kind of place ``text`` is a reference to ("the hospitals" → hospital), or ""."""
+    phrase = singular(" ".join(tokenize(text)))
+    return phrase if phrase in COMMON_KINDS else ""
+
+
+def category_kinds(
+    text: str,
+    kinds: Sequence[str],
+    embed: Callable[[Sequence[str]], NDArray[np.float32]],
+) -> list[tuple[str, float]]:
+    """The kinds ``text`` refers to, the kind named first, with their similarity.
+
+    Parameters
+    ----------
+    text : str
+        The expression ("the state forest").
+    kinds : sequence of str
+        The kinds present on the map.
+    embed : callable
+        Unit sentence vectors for a list of texts.
+
+    Returns
+    -------
+    list of (kind, similarity)
+        Empty when the expression names no kind of place.
+    """
+    words = tokenize(text)
+    if not words:
+        return []
+    phrase = " ".join(words)
+    candidates = sorted(set(kinds) - _NOT_CATEGORIES)
+    if not candidates:
+        return []
+    vecs = embed([phrase, *candidates])
+    sims = vecs[1:] @ vecs[0]
+    sim = dict(zip(candidates, sims.tolist(), strict=True))
+    for form in (phrase, singular(phrase)):
+        if form in sim:
+            named = form
+            break
+    else:
+        best = int(np.argmax(sims))
+        if sims[best] < NAMED_KIND_SIMILARITY:
+            return []
+        named = candidates[best]
+    related = sorted(
+        (kd for kd, s in sim.items() if kd != named and s >= RELATED_KIND_SIMILARITY),
+        key=lambda kd: (-sim[kd], kd),
+    )[:_MAX_RELATED]
+    out = [(named, max(sim[named], NAMED_KIND_SIMILARITY))]
+    # A related kind always ranks below the kind named.
+    return out + [(kd, min(sim[kd], out[0][1] - 0.01)) for kd in related]
