@@ -18,10 +18,10 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from navchat.errors import InternalError, NavChatError
+from navchat.errors import ApproximatePlaceError, InternalError, NavChatError
 from navchat.maps.hmap import Feature, HierarchicalMap
 from navchat.nl.ltl import Formula
-from navchat.planner.core import plan_ltl
+from navchat.planner.core import parse_start, plan_ltl
 from navchat.planner.record import Plan
 
 if TYPE_CHECKING:  # the translation model (torch) loads only when used
@@ -131,8 +131,18 @@ class Navigator:
             thin=thin,
         )
 
-    def ground(self, expression: str, k: int = 5, threshold: float = 0.55) -> Grounding:
+    def ground(
+        self,
+        expression: str,
+        k: int = 5,
+        threshold: float = 0.55,
+        near: tuple[float, float] | None = None,
+    ) -> Grounding:
         """Ground a referring expression to ranked features across the three levels.
+
+        Features that match equally well are ranked nearest to ``near`` (the
+        start; the map's centre by default) first. A grounding to a
+        look-alike of the name says so (``approximate`` and ``reason``).
 
         Raises
         ------
@@ -143,7 +153,7 @@ class Navigator:
         """
         from navchat.grounding.resolver import ground_expression
 
-        return ground_expression(self._map, expression, k=k, threshold=threshold)
+        return ground_expression(self._map, expression, k=k, threshold=threshold, near=near)
 
     def plan_grounded(
         self,
@@ -198,6 +208,7 @@ class Navigator:
         planner: str = "exact",
         accept_m: float = 50.0,
         thin: bool = True,
+        strict: bool = False,
     ) -> Plan:
         """Plan a plain-English command: translate, ground, plan, check.
 
@@ -205,11 +216,13 @@ class Navigator:
         ------
         BadInputError, UnknownPlaceError
             When the command or its places cannot be understood.
+        ApproximatePlaceError
+            With ``strict``, when a place is grounded only to a look-alike.
         UnsatisfiableError, UnreachableError
             When no route obeys it.
         """
         record: dict[str, Any] = {}
-        return self._plan(utterance, record, start, k, threshold, planner, accept_m, thin)
+        return self._plan(utterance, record, start, k, threshold, planner, accept_m, thin, strict)
 
     def plan_record(
         self,
@@ -221,6 +234,7 @@ class Navigator:
         planner: str = "exact",
         accept_m: float = 50.0,
         thin: bool = True,
+        strict: bool = False,
     ) -> dict[str, Any]:
         """Like :meth:`plan`, but always return a JSON record, errors included.
 
@@ -229,7 +243,9 @@ class Navigator:
         """
         partial: dict[str, Any] = {"utterance": utterance}
         try:
-            plan = self._plan(utterance, partial, start, k, threshold, planner, accept_m, thin)
+            plan = self._plan(
+                utterance, partial, start, k, threshold, planner, accept_m, thin, strict
+            )
         except NavChatError as err:
             return {**partial, "status": "error", "map": self._name, "error": err.to_dict()}
         except Exception as err:  # a bug must not end a batch run
@@ -251,16 +267,21 @@ class Navigator:
         planner: str,
         accept_m: float,
         thin: bool = True,
+        strict: bool = False,
     ) -> Plan:
         t0 = time.perf_counter()
         translation = self.translate(utterance)
         t1 = time.perf_counter()
         partial.update(lifted=translation.lifted, propositions={})
         groundings: dict[str, Grounding] = {}
+        near = parse_start(self._map, start)
         for letter, expression in translation.propositions.items():
             partial["propositions"][letter] = {"expression": expression}
-            groundings[letter] = self.ground(expression, k=k, threshold=threshold)
-            partial["propositions"][letter] = groundings[letter].to_dict()
+            g = groundings[letter] = self.ground(expression, k=k, threshold=threshold, near=near)
+            partial["propositions"][letter] = g.to_dict()
+            if strict and g.approximate:
+                msg = f"{letter} = {expression!r}: {g.reason} (--strict refuses a look-alike)"
+                raise ApproximatePlaceError(msg)
         t2 = time.perf_counter()
         plan = self.plan_grounded(
             translation, groundings, start=start, planner=planner, accept_m=accept_m, thin=thin

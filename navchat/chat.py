@@ -106,12 +106,16 @@ class ChatSession:
     threshold: float = 0.55
     history: list[Turn] = field(default_factory=list)
     done: bool = False
+    # A command waiting for a yes: some place was grounded only to a look-alike.
+    pending: tuple[str, Translation, dict[str, Grounding]] | None = None
 
     def handle(self, line: str) -> str:
         """Answer one line of input (never raises for the user's mistakes)."""
         text = line.strip()
         if not text:
             return ""
+        if self.pending is not None:
+            return self._answer(text)
         word, _, rest = text.partition(" ")
         command = getattr(self, f"_cmd_{word.lower()}", None)
         rest = rest.strip()
@@ -242,7 +246,29 @@ class ChatSession:
             letter: self.nav.ground(expr, k=self.k, threshold=self.threshold)
             for letter, expr in translation.propositions.items()
         }
+        unsure = [(letter, g) for letter, g in groundings.items() if g.approximate]
+        if unsure:
+            self.pending = (utterance, translation, groundings)
+            lines = [f"  {letter} = {g.expression!r}: {g.reason}" for letter, g in unsure]
+            return "\n".join(["I am not sure of a place:", *lines, "Use it anyway? (yes / no)"])
         return self._replan(utterance, translation, groundings)
+
+    def _answer(self, text: str) -> str:
+        """The operator's yes or no to a look-alike place; anything else asks again."""
+        if self.pending is None:
+            return ""
+        answer = text.strip().lower().rstrip(".!")
+        if answer in {"y", "yes", "ok", "sure", "use it"}:
+            utterance, translation, groundings = self.pending
+            self.pending = None
+            try:
+                return self._replan(utterance, translation, groundings)
+            except NavChatError as err:
+                return f"Sorry: {err.message}"
+        if answer in {"n", "no", "cancel", "stop"}:
+            self.pending = None
+            return "Not planned. Name the place another way."
+        return "Please answer yes (use the look-alike) or no (name the place another way)."
 
     def _replan(
         self, utterance: str, translation: Translation, groundings: dict[str, Grounding]

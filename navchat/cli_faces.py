@@ -44,6 +44,9 @@ def plan(
     as_json: bool = typer.Option(False, "--json", help="Print the JSON plan record."),
     picture: Path = typer.Option(None, "--picture", help="Also draw the plan into this PNG/HTML."),
     no_thin: bool = typer.Option(False, "--no-thin", help="Keep every landmark of the graph path."),
+    strict: bool = typer.Option(
+        False, "--strict", help="Refuse a place grounded only to a look-alike of its name."
+    ),
 ) -> int:
     """Plan one plain-English command."""
     from navchat.api import Navigator
@@ -57,7 +60,9 @@ def plan(
         planner=planner,
         accept_m=accept_m,
         thin=not no_thin,
+        strict=strict,
     )
+    _warn_approximate(record)
     if record["status"] == "ok" and picture is not None:
         nav.render(record, picture)
     if as_json:
@@ -65,6 +70,16 @@ def plan(
     elif record["status"] == "ok":
         _print_plan(record, picture)
     return _exit_code(record)
+
+
+def _warn_approximate(record: dict[str, Any]) -> None:
+    """One warning line on stderr per place grounded only to a look-alike."""
+    if record["status"] != "ok":
+        return
+    for letter, prop in record.get("propositions", {}).items():
+        if prop.get("approximate"):
+            text = f"nav-chat: warning: {letter} = {prop.get('expression')!r} is approximate: "
+            _ERR.print(text + str(prop.get("reason", "")), markup=False, highlight=False)
 
 
 def _exit_code(record: dict[str, Any]) -> int:

@@ -55,6 +55,8 @@ def ground(
         Console().print(f"{grounding.describe_relation()}; anchor {grounding.anchor.feature.ref}")
     if grounding.ambiguous:
         Console().print("[yellow]ambiguous:[/] several places match about equally well")
+    if grounding.approximate:
+        Console().print(f"[yellow]approximate:[/] {grounding.reason}", highlight=False)
 
 
 def _ground_file(nav: Navigator, file: Path, k: int, threshold: float) -> None:

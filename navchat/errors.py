@@ -7,6 +7,7 @@ the CLI exit code (0 ok, 1 no plan exists, 2 bad input, 3 internal error).
 from __future__ import annotations
 
 __all__ = [
+    "ApproximatePlaceError",
     "BadFormulaError",
     "BadInputError",
     "InternalError",
@@ -59,6 +60,12 @@ class UnknownPlaceError(BadInputError):
     code = "unknown_place"
 
 
+class ApproximatePlaceError(BadInputError):
+    """A place was grounded only to a look-alike of its name, and ``--strict`` refuses that."""
+
+    code = "approximate_place"
+
+
 class MapError(BadInputError):
     """A map source or bundle cannot be read, built or loaded."""
 
@@ -92,6 +99,7 @@ _BY_CODE: dict[str, type[NavChatError]] = {
         BadInputError,
         BadFormulaError,
         UnknownPlaceError,
+        ApproximatePlaceError,
         MapError,
         UnsatisfiableError,
         UnreachableError,

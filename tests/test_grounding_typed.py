@@ -130,3 +130,33 @@ def test_the_best_scoring_feature_is_ranked_first(li: Resolver) -> None:
 def test_singular_of_a_category() -> None:
     assert singular("state forests") == "state forest"
     assert singular("churches") == "church"
+
+
+def test_plan_warns_of_a_look_alike_and_strict_refuses_it(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from navchat.cli import main
+
+    assert main(["plan", "go to Vaduz Cathedral", "--map", "liechtenstein"]) == 0
+    err = capsys.readouterr().err
+    assert "warning: a = 'Vaduz Cathedral' is approximate: no 'Vaduz Cathedral' on this map" in err
+    argv = ["plan", "go to Vaduz Cathedral", "--map", "liechtenstein", "--strict", "--json"]
+    assert main(argv) == 2
+    assert "--strict refuses a look-alike" in capsys.readouterr().err
+    assert main(["plan", "go to Vaduz", "--map", "liechtenstein", "--strict"]) == 0
+
+
+def test_the_chat_asks_before_using_a_look_alike(liechtenstein: HierarchicalMap) -> None:
+    from navchat.api import Navigator
+    from navchat.chat import ChatSession
+
+    chat = ChatSession(Navigator.open("liechtenstein"), start=(47.06, 9.52))
+    question = chat.handle("go to Vaduz Cathedral")
+    assert "not sure" in question and question.endswith("Use it anyway? (yes / no)")
+    assert not chat.history
+    assert "Please answer yes" in chat.handle("maybe")
+    assert chat.handle("no").startswith("Not planned")
+    chat.handle("go to Vaduz Cathedral")
+    answer = chat.handle("yes")
+    assert "a = 'Vaduz Cathedral' → Vaduz" in answer and "checked against the formula" in answer
+    assert len(chat.history) == 1
