@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from navchat.grounding.categories import singular
@@ -160,3 +162,54 @@ def test_the_chat_asks_before_using_a_look_alike(liechtenstein: HierarchicalMap)
     answer = chat.handle("yes")
     assert "a = 'Vaduz Cathedral' → Vaduz" in answer and "checked against the formula" in answer
     assert len(chat.history) == 1
+
+
+class _CountingEncoder:
+    """The real encoder, recording what it is asked to embed."""
+
+    def __init__(self) -> None:
+        from navchat.grounding.encoder import SentenceEncoder
+
+        self.inner = SentenceEncoder.shared()
+        self.asked: list[str] = []
+
+    def encode(self, texts: list[str]) -> object:
+        self.asked.extend(texts)
+        return self.inner.encode(texts)
+
+
+def test_the_bundle_carries_name_embeddings_so_a_query_embeds_only_itself(
+    liechtenstein: HierarchicalMap, tmp_path: Path
+) -> None:
+    import numpy as np
+
+    from navchat.maps.bundle import load_bundle, save_bundle
+
+    stored = liechtenstein.extras["grounding"]
+    assert stored["name_vectors"].dtype == np.float16
+    assert stored["name_vectors"].shape == (len(stored["names"]), 384)
+    out = save_bundle(liechtenstein, tmp_path / "li")
+    loaded = load_bundle(out)
+    again = loaded.extras["grounding"]
+    assert again["names"] == stored["names"]
+    assert np.array_equal(again["name_vectors"], stored["name_vectors"])
+    enc = _CountingEncoder()
+    r = Resolver(loaded, encoder=enc)  # type: ignore[arg-type]
+    assert r.ground("vaduz castle").candidates[0].feature.name == "Schloss Vaduz"
+    assert r.ground("Triesenbreg").candidates[0].feature.name == "Triesenberg"
+    assert set(enc.asked) == {"vaduz castle", "Triesenbreg"}
+
+
+def test_a_damaged_embedding_file_is_refused(
+    liechtenstein: HierarchicalMap, tmp_path: Path
+) -> None:
+    from navchat.errors import MapError
+    from navchat.maps.bundle import load_bundle, save_bundle
+
+    out = save_bundle(liechtenstein, tmp_path / "li")
+    f = out / "grounding.name_vectors.npy"
+    data = bytearray(f.read_bytes())
+    data[-10] ^= 0xFF
+    f.write_bytes(bytes(data))
+    with pytest.raises(MapError, match="checksum mismatch in grounding.name_vectors.npy"):
+        load_bundle(out)

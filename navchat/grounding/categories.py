@@ -91,7 +91,8 @@ def category_kinds(
     candidates = sorted(set(kinds) - _NOT_CATEGORIES)
     if not candidates:
         return []
-    vecs = embed([phrase, *candidates])
+    # The text as said: the resolver embeds it anyway, so this costs no second query.
+    vecs = embed([text, *candidates])
     sims = vecs[1:] @ vecs[0]
     sim = dict(zip(candidates, sims.tolist(), strict=True))
     for form in (phrase, singular(phrase)):

@@ -13,8 +13,9 @@ from __future__ import annotations
 import math
 import re
 from collections import defaultdict
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -67,14 +68,13 @@ class GroundingIndex:
 
     keys: list[tuple[str, str]]
     entries: list[list[tuple[str, int]]]
-    by_exact_name: dict[str, list[int]]
-    by_word: dict[str, NDArray[np.int64]]
-    by_kind: dict[str, NDArray[np.int64]]
-    by_short: dict[str, list[int]] = field(default_factory=dict)
 
     @classmethod
     def build(cls, hmap: HierarchicalMap) -> GroundingIndex:
-        """Index every named location of ``hmap``."""
+        """Index every named location of ``hmap`` (from its stored description when it has one)."""
+        stored = hmap.extras.get("grounding")
+        if stored:
+            return cls._from_stored(hmap, stored)
         key_of: dict[tuple[str, str], int] = {}
         entries: list[list[tuple[str, int]]] = []
         for level in LEVEL_NAMES:
@@ -87,27 +87,67 @@ class GroundingIndex:
                 if k == len(entries):
                     entries.append([])
                 entries[k].append((level, i))
-        keys = list(key_of)
+        return cls._from_keys(list(key_of), entries)
+
+    @classmethod
+    def _from_stored(cls, hmap: HierarchicalMap, stored: dict[str, Any]) -> GroundingIndex:
+        """The index from the keys and locations described at map build."""
+        kinds = stored["kinds"]
+        keys = [
+            (n, kinds[j])
+            for n, j in zip(stored["names"], stored["key_kind"].tolist(), strict=False)
+        ]
+        entries: list[list[tuple[str, int]]] = [[] for _ in keys]
+        key_of = np.asarray(stored["key_of"])
+        start = 0
+        for level in LEVEL_NAMES:
+            n = len(hmap.level(level))
+            for i, key in enumerate(key_of[start : start + n].tolist()):
+                if key >= 0:
+                    entries[key].append((level, i))
+            start += n
+        return cls._from_keys(keys, entries)
+
+    @classmethod
+    def _from_keys(
+        cls, keys: list[tuple[str, str]], entries: list[list[tuple[str, int]]]
+    ) -> GroundingIndex:
+        return cls(keys=keys, entries=entries)
+
+    # The lookups are made on first use: an exact name needs only the first.
+    @cached_property
+    def by_exact_name(self) -> dict[str, list[int]]:
+        """Normalised name → keys with that name."""
         exact: dict[str, list[int]] = defaultdict(list)
+        for k, (name, _) in enumerate(self.keys):
+            exact[normalize_name(name)].append(k)
+        return dict(exact)
+
+    @cached_property
+    def by_word(self) -> dict[str, NDArray[np.int64]]:
+        """Name word → keys whose name has it."""
         words: dict[str, list[int]] = defaultdict(list)
-        kinds: dict[str, list[int]] = defaultdict(list)
-        short: dict[str, list[int]] = defaultdict(list)
-        for k, (name, kind) in enumerate(keys):
-            norm = normalize_name(name)
-            exact[norm].append(k)
-            if stem := without_direction(norm):
-                short[stem].append(k)
-            kinds[kind].append(k)
+        for k, (name, _) in enumerate(self.keys):
             for w in set(tokenize(name)):
                 words[w].append(k)
-        return cls(
-            keys=keys,
-            entries=entries,
-            by_exact_name=dict(exact),
-            by_word={w: np.asarray(v, np.int64) for w, v in words.items()},
-            by_kind={kd: np.asarray(v, np.int64) for kd, v in kinds.items()},
-            by_short=dict(short),
-        )
+        return {w: np.asarray(v, np.int64) for w, v in words.items()}
+
+    @cached_property
+    def by_kind(self) -> dict[str, NDArray[np.int64]]:
+        """Kind → keys of that kind."""
+        kinds: dict[str, list[int]] = defaultdict(list)
+        for k, (_, kind) in enumerate(self.keys):
+            kinds[kind].append(k)
+        return {kd: np.asarray(v, np.int64) for kd, v in kinds.items()}
+
+    @cached_property
+    def by_short(self) -> dict[str, list[int]]:
+        """Normalised name without its leading compass word → keys (see the class)."""
+        short: dict[str, list[int]] = defaultdict(list)
+        for norm, keys in self.by_exact_name.items():
+            if stem := without_direction(norm):
+                short[stem].extend(keys)
+        return dict(short)
 
     @cached_property
     def spelling(self) -> SpellingIndex:

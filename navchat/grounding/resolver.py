@@ -19,14 +19,13 @@ from __future__ import annotations
 
 import difflib
 import weakref
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from navchat.errors import BadInputError, UnknownPlaceError
 from navchat.grounding.categories import category_kinds, kind_said
 from navchat.grounding.describe import normalize_name
-from navchat.grounding.encoder import SentenceEncoder
 from navchat.grounding.index import GroundingIndex
 from navchat.grounding.matching import is_name_like, name_matches, typo_matches, word_matches
 from navchat.grounding.relation import (
@@ -38,6 +37,9 @@ from navchat.grounding.relation import (
 from navchat.grounding.result import Candidate, Grounding
 from navchat.grounding.vectors import KeyVectors, normalized
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap, haversine_m
+
+if TYPE_CHECKING:
+    from navchat.grounding.encoder import SentenceEncoder
 
 __all__ = ["Candidate", "Grounding", "Resolver", "ground_expression"]
 
@@ -155,17 +157,29 @@ class Resolver:
             if allowed is None or i in allowed[level]
         ]
         if origins:
-            located = [
-                (s, r, self._distance(origins, lv, i), key, lv, i)
-                for s, r, _, key, lv, i in located
-            ]
+            located = self._with_distances(located, origins)
         located.sort(key=lambda c: (-c[0], c[1], c[2], c[3], c[5]))
         return located
 
-    def _distance(self, origins: list[tuple[float, float]], level: str, index: int) -> float:
-        lv = self.hmap.level(level)
-        lat, lon = np.asarray(origins).T
-        return float(np.min(haversine_m(lat, lon, lv.lat[index], lv.lon[index])))
+    def _with_distances(
+        self, located: list[_Located], origins: list[tuple[float, float]]
+    ) -> list[_Located]:
+        """``located`` with each tie-break distance set, one array op per level."""
+        lat0, lon0 = np.asarray(origins, np.float64).T
+        out: list[_Located] = []
+        for level in LEVEL_NAMES:
+            mine = [c for c in located if c[4] == level]
+            if not mine:
+                continue
+            lv = self.hmap.level(level)
+            i = np.asarray([c[5] for c in mine], np.int64)
+            d = haversine_m(lat0[:, None], lon0[:, None], lv.lat[i][None, :], lv.lon[i][None, :])
+            near = d.min(axis=0).tolist()
+            out.extend(
+                (s, r, dist, key, lv_, j)
+                for (s, r, _, key, lv_, j), dist in zip(mine, near, strict=True)
+            )
+        return out
 
     def _candidate(self, score: float, key: int, level: str, index: int) -> Candidate:
         return Candidate(

@@ -10,12 +10,13 @@ has none; its names are then embedded when first recalled, and kept.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from navchat.grounding.encoder import SentenceEncoder
+if TYPE_CHECKING:
+    from navchat.grounding.encoder import SentenceEncoder
 
 __all__ = ["KeyVectors", "normalized"]
 
@@ -51,6 +52,9 @@ class KeyVectors:
     def encoder(self) -> SentenceEncoder:
         """The sentence encoder (the process-wide one, loaded on first use)."""
         if self._encoder is None:
+            # Imported here: torch takes seconds, and exact names never need it.
+            from navchat.grounding.encoder import SentenceEncoder
+
             self._encoder = SentenceEncoder.shared()
         return self._encoder
 

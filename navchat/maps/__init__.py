@@ -20,7 +20,7 @@ from navchat.maps.hmap import (
     haversine_m,
 )
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 
 __all__ = [
     "FORMAT_VERSION",

@@ -13,6 +13,11 @@ Layout (format version :data:`navchat.maps.FORMAT_VERSION`)::
     geometry.wkb              WKB of every geometry, concatenated
     geometry_offsets.npy      where each one starts
     text.json                 names and tags per level
+    <extra>.<field>.npy       arrays other parts computed at build
+                              (``HierarchicalMap.extras``, e.g. grounding's
+                              name embeddings), listed under ``extras`` in
+                              the manifest
+    <extra>.json              their JSON fields
 
 Few files keep loading fast even for tiny maps (a bundle loads 20x or more
 faster than it builds). Arrays larger than :data:`MMAP_BYTES` are
@@ -86,6 +91,35 @@ def _write_levels(d: Path, levels: dict[str, Level]) -> None:
         json.dump(text, fh, ensure_ascii=False, separators=(",", ":"))
 
 
+def _write_extras(d: Path, extras: dict[str, Any]) -> dict[str, dict[str, str]]:
+    """Write each extra's arrays as .npy and the rest as one JSON file; return the listing."""
+    listing: dict[str, dict[str, str]] = {}
+    for extra, fields in sorted(extras.items()):
+        listing[extra] = {}
+        plain = {}
+        for name, value in sorted(fields.items()):
+            if isinstance(value, np.ndarray):
+                np.save(d / f"{extra}.{name}.npy", np.ascontiguousarray(value), allow_pickle=False)
+                listing[extra][name] = "npy"
+            else:
+                plain[name] = value
+                listing[extra][name] = "json"
+        with open(d / f"{extra}.json", "w", encoding="utf-8") as fh:
+            json.dump(plain, fh, ensure_ascii=False, separators=(",", ":"))
+    return listing
+
+
+def _load_extras(r: _Reader, listing: dict[str, dict[str, str]]) -> dict[str, Any]:
+    extras: dict[str, Any] = {}
+    for extra, fields in listing.items():
+        plain = json.loads(r.read(f"{extra}.json"))
+        extras[extra] = {
+            name: r.array(f"{extra}.{name}.npy") if how == "npy" else plain[name]
+            for name, how in fields.items()
+        }
+    return extras
+
+
 def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
     """Write ``hmap`` as a bundle directory, replacing any bundle already there.
 
@@ -111,6 +145,7 @@ def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
         raise MapError(msg) from None
     try:
         _write_levels(tmp, hmap.levels)
+        extras = _write_extras(tmp, hmap.extras)
         files = {
             p.name: {"sha256": sha256_file(p), "bytes": p.stat().st_size}
             for p in sorted(tmp.iterdir())
@@ -126,6 +161,7 @@ def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
             "source": dict(hmap.source),
             "report": hmap.report,
             "warnings": list(hmap.warnings),
+            "extras": extras,
             "files": files,
         }
         with open(tmp / MANIFEST, "w", encoding="utf-8") as fh:
@@ -284,6 +320,7 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
     reader.check_all()
     try:
         levels = _load_levels(reader, manifest)
+        extras = _load_extras(reader, dict(manifest.get("extras", {})))
     except MapError:
         raise
     except (OSError, ValueError, KeyError, TypeError, GEOSException) as err:
@@ -298,4 +335,5 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
         source={str(k): str(v) for k, v in dict(manifest.get("source", {})).items()},
         report=dict(manifest.get("report", {})),
         warnings=[str(w) for w in manifest.get("warnings", [])],
+        extras=extras,
     )

@@ -64,7 +64,7 @@ BUILTIN_MAPS: dict[str, str] = {
     "porto": "porto_portugal.osm.pbf",
 }
 # Bump when the builder changes what it makes from the same OSM file.
-BUILD_VERSION = 1
+BUILD_VERSION = 2
 
 
 def cache_dir() -> Path:
@@ -131,7 +131,7 @@ def build_osm(
     data = read_osm(path, progress=progress)
     p = Path(path).resolve()
     with _status(f"building the map of {p.name}", progress):
-        return build_map(
+        hmap = build_map(
             data.features,
             center=center,
             radius_km=radius_km,
@@ -139,6 +139,10 @@ def build_osm(
             report=data.stats,
             warnings=data.warnings,
         )
+    # Grounding's names, kinds and their embeddings, once per build (see prebuild).
+    describe: Any = importlib.import_module("navchat.grounding.prebuild").describe_map
+    describe(hmap, progress=progress and sys.stderr.isatty())
+    return hmap
 
 
 def _load_cached(d: Path) -> HierarchicalMap | None:

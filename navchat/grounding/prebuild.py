@@ -1,0 +1,103 @@
+"""What grounding needs from a map, computed once when the map is built.
+
+:func:`describe_map` reads every named feature's kind off its OSM tags
+(:func:`navchat.grounding.describe.feature_kind`), groups the features into
+keys (distinct name and kind), and embeds every key's name and every kind
+with the sentence encoder (float16, with a progress bar). The result goes into
+``hmap.extras["grounding"]``, which the bundle stores with its checksums, so a
+loaded map grounds without describing or embedding its names again.
+
+Layout of ``extras["grounding"]``::
+
+    names, kinds          JSON lists: the keys' names, the distinct kinds
+    key_kind              int32 (K,): each key's kind, an index into kinds
+    key_of                int32 (N,): each location's key (-1 unnamed), the
+                          levels concatenated in LEVEL_NAMES order
+    name_vectors          float16 (K, 384): the keys' name embeddings
+    kind_vectors          float16 (len(kinds), 384)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from navchat.grounding.describe import feature_kind
+from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap
+
+__all__ = ["EXTRA", "describe_map", "embed_texts"]
+
+EXTRA = "grounding"
+_CHUNK = 1024
+
+
+def embed_texts(
+    texts: Sequence[str], advance: Callable[[int], None] | None = None
+) -> NDArray[np.float16]:
+    """Unit sentence vectors of ``texts`` as float16, in chunks (``advance(n)`` after each)."""
+    # Straight from the model: the shared encoder's cache would keep them all as float32.
+    from navchat.nl.minilm import sentence_embedding
+
+    out = np.zeros((len(texts), 384), np.float16)
+    # Similar lengths together over all texts, not only within a chunk: less padding.
+    order = sorted(range(len(texts)), key=lambda i: (len(texts[i]), i))
+    for start in range(0, len(order), _CHUNK):
+        idx = order[start : start + _CHUNK]
+        out[idx] = sentence_embedding([texts[i] for i in idx], batch_size=128)
+        if advance is not None:
+            advance(len(idx))
+    return out
+
+
+def _keys(hmap: HierarchicalMap) -> tuple[list[str], list[str], list[int], NDArray[np.int32]]:
+    """Keys (name, kind) of every named location, in level order, and each location's key."""
+    key_of_pair: dict[tuple[str, str], int] = {}
+    key_of: list[int] = []
+    for level in LEVEL_NAMES:
+        lv = hmap.level(level)
+        for i, name in enumerate(lv.names):
+            if not name:
+                key_of.append(-1)
+                continue
+            pair = (name, feature_kind(lv.tags[i], level))
+            key_of.append(key_of_pair.setdefault(pair, len(key_of_pair)))
+    kinds = sorted({kind for _, kind in key_of_pair})
+    kind_id = {kd: j for j, kd in enumerate(kinds)}
+    names = [name for name, _ in key_of_pair]
+    key_kind = [kind_id[kind] for _, kind in key_of_pair]
+    return names, kinds, key_kind, np.asarray(key_of, np.int32)
+
+
+def describe_map(hmap: HierarchicalMap, *, progress: bool = True) -> dict[str, Any]:
+    """Describe and embed ``hmap``'s names and kinds into ``hmap.extras["grounding"]``.
+
+    Returns the stored dictionary (see the module docstring).
+
+    Raises
+    ------
+    InternalError
+        When the sentence encoder's files are missing or damaged.
+    """
+    names, kinds, key_kind, key_of = _keys(hmap)
+    texts = [*names, *kinds]
+    if progress:
+        from rich.progress import Progress
+
+        with Progress(transient=True) as bar:
+            task = bar.add_task("embedding the map's names", total=len(texts))
+            vecs = embed_texts(texts, lambda n: bar.advance(task, n))
+    else:
+        vecs = embed_texts(texts)
+    stored = {
+        "names": names,
+        "kinds": kinds,
+        "key_kind": np.asarray(key_kind, np.int32),
+        "key_of": key_of,
+        "name_vectors": vecs[: len(names)],
+        "kind_vectors": vecs[len(names) :],
+    }
+    hmap.extras[EXTRA] = stored
+    return stored
