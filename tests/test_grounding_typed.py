@@ -211,5 +211,5 @@ def test_a_damaged_embedding_file_is_refused(
     data = bytearray(f.read_bytes())
     data[-10] ^= 0xFF
     f.write_bytes(bytes(data))
-    with pytest.raises(MapError, match="checksum mismatch in grounding.name_vectors.npy"):
+    with pytest.raises(MapError, match=r"checksum mismatch in grounding\.name_vectors\.npy"):
         load_bundle(out)
