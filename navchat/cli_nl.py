@@ -193,4 +193,7 @@ def register(app: typer.Typer) -> None:
                     console.print(f"[{r.dataset}/{r.split}] {utt!r}: gold {gold}, read {pred}")
         return 0
 
+    from navchat.cli_eval_ground import register_eval
+
+    register_eval(eval_app)
     app.add_typer(eval_app, name="eval")
