@@ -43,15 +43,19 @@ def run_figure7(
     planners: Sequence[str],
     ks: Sequence[int] = tuple(range(1, 11)),
     advance: Callable[[int], None] | None = None,
+    command: str = COMMAND,
 ) -> tuple[str, list[Figure7Row]]:
-    """Plan :data:`COMMAND` for every planner and ``k``; return the formula and the rows.
+    """Plan ``command`` (:data:`COMMAND`) for every planner and ``k``; return formula and rows.
+
+    The proposition whose expression mentions a forest gets ``k`` candidates,
+    every other one its best.
 
     Raises
     ------
     NavChatError
         When the command cannot be translated or grounded on ``nav``'s map.
     """
-    translation = nav.translate(COMMAND)
+    translation = nav.translate(command)
     forest = next(p for p, e in translation.propositions.items() if "forest" in e.lower())
     rows = []
     for k in ks:

@@ -24,13 +24,18 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from navchat.errors import BadInputError, UnknownPlaceError
-from navchat.grounding.categories import category_kinds, kind_said
+from navchat.grounding.categories import category_kinds
 from navchat.grounding.describe import normalize_name
 from navchat.grounding.index import GroundingIndex
-from navchat.grounding.matching import is_name_like, name_matches, typo_matches, word_matches
+from navchat.grounding.matching import name_matches, typo_matches, word_matches
+from navchat.grounding.messages import (
+    approximate_reason,
+    close_names,
+    no_head_message,
+    unknown_message,
+)
 from navchat.grounding.relation import (
     PlacedExpression,
-    nearest_to_anchor,
     parse_relation,
     related_locations,
 )
@@ -134,7 +139,7 @@ class Resolver:
         origin = self.hmap.center if near is None else near
         located = self._locate(scored, threshold, origins=[origin])
         if not located:
-            raise UnknownPlaceError(self._unknown_message(text, threshold))
+            raise UnknownPlaceError(unknown_message(self.index, text, threshold))
         return self._grounding(text, located, k, via=via, origin=near)
 
     def _locate(
@@ -203,7 +208,7 @@ class Resolver:
         candidates = tuple(self._candidate(c[0], c[3], level, c[5]) for c in top)
         ambiguous = len(top) > 1 and top[1][0] >= top[0][0] - _AMBIGUITY_MARGIN
         matched = sum(c[4] == level for c in located) if placed else 0
-        reason = "" if via is None else self._approximate(text, located[0], via, origin)
+        reason = "" if via is None else approximate_reason(self, text, located[0], via, origin)
         return Grounding(
             text,
             level,
@@ -213,34 +218,6 @@ class Resolver:
             approximate=bool(reason),
             reason=reason,
             **placed,
-        )
-
-    def _approximate(
-        self, text: str, best: _Located, via: dict[int, str], origin: tuple[float, float] | None
-    ) -> str:
-        """Why the best match is only a look-alike of ``text``, or "" when it is the name said.
-
-        A name matched exactly, by a typed form or by a typo is the name
-        said, and so is one whose name and kind hold every word said.
-        """
-        key, level, i = best[3], best[4], best[5]
-        name, kind = self.index.keys[key]
-        said = kind_said(text)
-        if said and via.get(key) != "category":
-            # "the hospital" on a map without one: an animal hospital is not it.
-            missing = f"no {said}"
-        elif via.get(key) not in _WAYS[1:] or is_name_like(text, name, kind):
-            return ""
-        else:
-            missing = f"no {text!r}"
-        where = f"{self._context(level, i)}"
-        lv = self.hmap.level(level)
-        lat, lon = origin or self.hmap.center
-        d = float(haversine_m(lat, lon, lv.lat[i], lv.lon[i])) / 1000
-        start = "the start" if origin is not None else "the map's centre"
-        return (
-            f"{missing} on this map; nearest name: {name} ({kind})"
-            f"{', ' + where if where else ''}, {d:.1f} km from {start}"
         )
 
     def _ground_placed(
@@ -280,7 +257,7 @@ class Resolver:
         origins = [(c.feature.lat, c.feature.lon) for c in anchors]
         located = self._locate(scored, threshold, allowed, origins=origins)
         if not located:
-            msg = self._no_head_message(text, placed, relation, anchor, threshold)
+            msg = no_head_message(self, text, placed, relation, anchor, threshold)
             raise UnknownPlaceError(msg)
         return self._grounding(text, located, k, relation=relation, anchor=anchor)
 
@@ -327,7 +304,7 @@ class Resolver:
         threshold = max(threshold, _ANCHOR_THRESHOLD)
         located = self._locate(scored, threshold)
         if not located:
-            hint = self._close_names(placed.anchor)
+            hint = close_names(self.index, placed.anchor)
             msg = (
                 f"no place on this map matches {placed.anchor!r} (in {text!r}) with similarity"
                 f" >= {threshold:g}{hint} (check the place after {placed.word!r})"
@@ -380,39 +357,6 @@ class Resolver:
             recalled += extra[: _RECALL - len(recalled)]
         return recalled
 
-    def _no_head_message(
-        self,
-        text: str,
-        placed: PlacedExpression,
-        relation: str,
-        anchor: Candidate,
-        threshold: float,
-    ) -> str:
-        """Say what the head matches elsewhere, and how far from the anchor the nearest is."""
-        a = anchor.feature
-        idx = self.index
-        exact = idx.exact(placed.head)
-        scored = dict.fromkeys(exact, 1.0) if exact else self._similar(placed.head, idx)[0]
-        located = self._locate(scored, threshold)
-        where = f"{relation} {a.name}"
-        if not located:
-            return (
-                f"no place {where} matches {placed.head!r}, nor anywhere on this map"
-                f" (in {text!r}); name the place another way"
-            )
-        kind = idx.keys[located[0][3]][1]
-        d, level, i = nearest_to_anchor(
-            self.hmap, a.level, a.index, [(c[4], c[5]) for c in located[:1000]]
-        )
-        if d == 0:
-            off = "inside"
-        else:
-            off = f"{d / 1000:.1f} km {'outside' if relation == 'in' else 'from'}"
-        return (
-            f"no {kind}-like place {where} matches {placed.head!r}"
-            f" (nearest: {self.hmap.level(level).names[i]}, {off} {a.name})"
-        )
-
     def _context(self, level: str, index: int) -> str:
         """The city (or neighbourhood) a location lies in, to tell namesakes apart."""
         lv = self.hmap.level(level)
@@ -461,18 +405,6 @@ class Resolver:
         scored = {k: float(ways[w, i]) for i, (k, w) in enumerate(zip(keys, best, strict=True))}
         via = {k: _WAYS[w] for k, w in zip(keys, best, strict=True)}
         return scored, via
-
-    def _close_names(self, text: str) -> str:
-        close = difflib.get_close_matches(
-            normalize_name(text), list(self.index.by_exact_name), n=3, cutoff=0.6
-        )
-        return f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
-
-    def _unknown_message(self, text: str, threshold: float) -> str:
-        return (
-            f"no place on this map matches {text!r} with similarity >= {threshold:g}"
-            f"{self._close_names(text)} (lower --threshold or use another name)"
-        )
 
 
 _RESOLVERS: weakref.WeakKeyDictionary[HierarchicalMap, Resolver] = weakref.WeakKeyDictionary()
