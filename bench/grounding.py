@@ -7,7 +7,9 @@ Measured in one run on the built default map (``providence-80km``):
 - per query, median of 5 after a first call, with the stored embeddings, and
   the baseline: the same map with its stored embeddings removed (names
   embedded when recalled, as before embeddings were stored), first call and
-  median; ``speed-up = baseline first call / stored first call``.
+  median; ``speed-up = baseline first call / stored first call`` (a query's
+  own embedding is cached after its first use, so the later calls of both
+  columns embed nothing).
 
 Usage::
 
@@ -73,10 +75,12 @@ def main() -> None:
     hmap = nav.map
     stored = Resolver(hmap)
     bare = Resolver(replace(hmap, extras={}))
-    # Both warm their lookups and the encoder first, so only embedding differs.
+    # Both build their lookups first (exact, typo, category, meaning paths), so
+    # only embedding differs. The query's own embedding is shared (the
+    # encoder's cache): the on-demand column pays only for the names.
     for r in (stored, bare):
-        r.ground("Pawtucket")
-        r.ground("the pond")
+        for warm in ("Pawtucket", "Cranstn", "the pond", "Rhodes Pond Reservoir"):
+            r.ground(warm)
     print(
         f"{'query':28} {'stored 1st':>10} {'median':>8} {'on-demand 1st':>14} {'median':>8} ratio"
     )

@@ -8,7 +8,8 @@ not a second one); nothing is fetched at run time.
 from __future__ import annotations
 
 import threading
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 
 import numpy as np
 from numpy.typing import NDArray
@@ -16,6 +17,26 @@ from numpy.typing import NDArray
 from navchat.nl.minilm import load_minilm, sentence_embedding
 
 __all__ = ["SentenceEncoder"]
+
+# A query or two: one thread. On a busy machine two threads wait on each other
+# (bench/grounding.py: 5 ms on one thread, 100-400 ms on two with load 3.5).
+_FEW = 8
+
+
+@contextmanager
+def _one_thread(wanted: bool) -> Iterator[None]:
+    """Run torch on one thread inside the block when ``wanted``."""
+    import torch
+
+    before = torch.get_num_threads()
+    if not wanted or before == 1:
+        yield
+        return
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
 
 
 class SentenceEncoder:
@@ -47,7 +68,8 @@ class SentenceEncoder:
         """Embed ``texts`` as unit vectors, shape ``(len(texts), 384)``."""
         missing = sorted({t for t in texts if t not in self._cache})
         if missing:
-            vecs = sentence_embedding(missing, batch_size=batch_size, folder=self._folder)
+            with _one_thread(len(missing) <= _FEW):
+                vecs = sentence_embedding(missing, batch_size=batch_size, folder=self._folder)
             for text, vec in zip(missing, vecs, strict=True):
                 self._cache[text] = vec.astype(np.float32)
         if not texts:
