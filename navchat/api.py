@@ -18,11 +18,11 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from navchat.errors import InternalError, NavChatError, error_record
+from navchat.errors import ApproximatePlaceError, InternalError, NavChatError, error_record
 from navchat.ltl.formula import Formula
 from navchat.maps.hmap import Feature, HierarchicalMap
 from navchat.planner.areas import plan_areas
-from navchat.planner.core import plan_ltl
+from navchat.planner.core import parse_start, plan_ltl
 from navchat.planner.options import PlanOptions
 from navchat.planner.record import Plan
 
@@ -118,8 +118,18 @@ class Navigator:
         areas = plan_areas(self._map, plan.lifted, plan.propositions, plan.accept_radius_m)
         return replace(plan, areas=tuple(areas))
 
-    def ground(self, expression: str, k: int = 5, threshold: float = 0.55) -> Grounding:
+    def ground(
+        self,
+        expression: str,
+        k: int = 5,
+        threshold: float = 0.55,
+        near: tuple[float, float] | None = None,
+    ) -> Grounding:
         """Ground a referring expression to ranked features across the three levels.
+
+        Features that match equally well are ranked nearest to ``near`` (the
+        start; the map's centre by default) first. A grounding to a
+        look-alike of the name says so (``approximate`` and ``reason``).
 
         Raises
         ------
@@ -130,7 +140,7 @@ class Navigator:
         """
         from navchat.grounding.resolver import ground_expression
 
-        return ground_expression(self._map, expression, k=k, threshold=threshold)
+        return ground_expression(self._map, expression, k=k, threshold=threshold, near=near)
 
     def plan_grounded(
         self,
@@ -180,6 +190,8 @@ class Navigator:
         ------
         BadInputError, UnknownPlaceError
             When the command or its places cannot be understood.
+        ApproximatePlaceError
+            With ``strict``, when a place is grounded only to a look-alike.
         UnsatisfiableError, UnreachableError
             When no route obeys it.
         """
@@ -213,10 +225,16 @@ class Navigator:
         t1 = time.perf_counter()
         partial.update(lifted=translation.lifted, propositions={})
         groundings: dict[str, Grounding] = {}
+        near = parse_start(self._map, opts.start)  # equal matches: the nearest first
         for letter, expression in translation.propositions.items():
             partial["propositions"][letter] = {"expression": expression}
-            groundings[letter] = self.ground(expression, k=opts.k, threshold=opts.threshold)
-            partial["propositions"][letter] = groundings[letter].to_dict()
+            g = groundings[letter] = self.ground(
+                expression, k=opts.k, threshold=opts.threshold, near=near
+            )
+            partial["propositions"][letter] = g.to_dict()
+            if opts.strict and g.approximate:
+                msg = f"{letter} = {expression!r}: {g.reason} (--strict refuses a look-alike)"
+                raise ApproximatePlaceError(msg)
         t2 = time.perf_counter()
         plan = self.plan_grounded(translation, groundings, opts)
         t3 = time.perf_counter()

@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 __all__ = [
+    "ApproximatePlaceError",
     "BadFormulaError",
     "BadInputError",
     "InternalError",
@@ -65,6 +66,12 @@ class UnknownPlaceError(BadInputError):
     code = "unknown_place"
 
 
+class ApproximatePlaceError(BadInputError):
+    """A place was grounded only to a look-alike of its name, and ``--strict`` refuses that."""
+
+    code = "approximate_place"
+
+
 class MapError(BadInputError):
     """A map source or bundle cannot be read, built or loaded."""
 
@@ -106,6 +113,7 @@ _BY_CODE: dict[str, type[NavChatError]] = {
         BadInputError,
         BadFormulaError,
         UnknownPlaceError,
+        ApproximatePlaceError,
         MapError,
         UnsatisfiableError,
         UnreachableError,

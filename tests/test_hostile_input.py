@@ -279,8 +279,8 @@ def test_stale_temporaries_of_a_killed_save_are_cleaned(tmp_path: Path) -> None:
 
 
 def test_a_damaged_cached_twin_file_is_regenerated(tmp_path: Path) -> None:
+    import navchat.maps.twin.generate as generate
     from navchat.maps.store import _ensure_twin_pbf
-    from navchat.maps.twin import generate
 
     pbf = tmp_path / "tiny.osm.pbf"
     _ensure_twin_pbf(generate, pbf, 6.0, False)

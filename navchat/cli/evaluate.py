@@ -1,4 +1,4 @@
-"""``nav-chat eval ...``: accuracy tables of the parts (``eval nl``: the translator)."""
+"""``nav-chat eval ...``: accuracy tables of the parts (``eval nl``, ``eval ground``)."""
 
 from __future__ import annotations
 
@@ -18,7 +18,10 @@ eval_app = typer.Typer(name="eval", help="Evaluate a part of nav-chat.", no_args
 
 
 def register(app: typer.Typer) -> None:
-    """Add the ``eval`` command group to ``app``."""
+    """Add the ``eval`` command group (``eval nl``, ``eval ground``) to ``app``."""
+    from navchat.cli.eval_ground import eval_ground
+
+    eval_app.command("ground")(eval_ground)
     app.add_typer(eval_app, name="eval")
 
 

@@ -57,6 +57,9 @@ def plan(
         Path | None, typer.Option("--picture", help="Also draw the plan into this PNG/HTML.")
     ] = None,
     no_thin: NoThinOption = False,
+    strict: Annotated[
+        bool, typer.Option("--strict", help="Refuse a place grounded only to a look-alike.")
+    ] = False,
 ) -> int:
     """Plan one plain-English command."""
     from navchat.api import Navigator
@@ -73,7 +76,9 @@ def plan(
         accept_m=accept_m,
         clearance_m=clearance_m,
         thin=not no_thin,
+        strict=strict,
     )
+    _warn_approximate(record)
     if record["status"] == "ok" and picture is not None:
         try:
             nav.render(record, picture)
@@ -85,6 +90,16 @@ def plan(
     elif record["status"] == "ok":
         _print_plan(record, picture, nav.map)
     return _exit_code(record)
+
+
+def _warn_approximate(record: dict[str, Any]) -> None:
+    """One warning line on stderr per place grounded only to a look-alike."""
+    if record["status"] != "ok":
+        return
+    for letter, prop in record.get("propositions", {}).items():
+        if prop.get("approximate"):
+            text = f"nav-chat: warning: {letter} = {prop.get('expression')!r} is approximate: "
+            _ERR.print(text + str(prop.get("reason", "")), markup=False, highlight=False)
 
 
 def _exit_code(record: dict[str, Any]) -> int:

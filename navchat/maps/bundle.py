@@ -13,6 +13,11 @@ Layout (format version :data:`FORMAT_VERSION`)::
     geometry.wkb              WKB of every geometry, concatenated
     geometry_offsets.npy      where each one starts
     text.json                 names and tags per level
+    <extra>.<field>.npy       arrays other parts computed at build
+                              (``HierarchicalMap.extras``, e.g. grounding's
+                              name embeddings), listed under ``extras`` in
+                              the manifest
+    <extra>.json              their JSON fields
 
 Few files keep loading fast even for tiny maps (a bundle loads 20x or more
 faster than it builds). Arrays larger than :data:`MMAP_BYTES` are
@@ -53,7 +58,9 @@ __all__ = [
 ]
 
 #: Bumped whenever what a bundle stores changes; older caches are rebuilt.
-FORMAT_VERSION = 3  # 2: water areas (water.wkb); 3: the manifest carries its own checksum
+# 2: water areas (water.wkb); 3: the manifest carries its own checksum;
+# 4: extras (grounding names, kinds and their float16 embeddings).
+FORMAT_VERSION = 4
 MANIFEST = "manifest.json"
 _ARRAYS = ("osm_type", "osm_id", "lat", "lon", "approximated", "edges", "edge_length_m")
 MMAP_BYTES = 16 << 20
@@ -92,6 +99,35 @@ def _write_levels(d: Path, levels: dict[str, Level]) -> None:
         json.dump(text, fh, ensure_ascii=False, separators=(",", ":"))
 
 
+def _write_extras(d: Path, extras: dict[str, Any]) -> dict[str, dict[str, str]]:
+    """Write each extra's arrays as .npy and the rest as one JSON file; return the listing."""
+    listing: dict[str, dict[str, str]] = {}
+    for extra, fields in sorted(extras.items()):
+        listing[extra] = {}
+        plain = {}
+        for name, value in sorted(fields.items()):
+            if isinstance(value, np.ndarray):
+                np.save(d / f"{extra}.{name}.npy", np.ascontiguousarray(value), allow_pickle=False)
+                listing[extra][name] = "npy"
+            else:
+                plain[name] = value
+                listing[extra][name] = "json"
+        with open(d / f"{extra}.json", "w", encoding="utf-8") as fh:
+            json.dump(plain, fh, ensure_ascii=False, separators=(",", ":"))
+    return listing
+
+
+def _load_extras(r: _Reader, listing: dict[str, dict[str, str]]) -> dict[str, Any]:
+    extras: dict[str, Any] = {}
+    for extra, fields in listing.items():
+        plain = json.loads(r.read(f"{extra}.json"))
+        extras[extra] = {
+            name: r.array(f"{extra}.{name}.npy") if how == "npy" else plain[name]
+            for name, how in fields.items()
+        }
+    return extras
+
+
 def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
     """Write ``hmap`` as a bundle directory, replacing any bundle already there.
 
@@ -120,6 +156,7 @@ def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
         _write_levels(tmp, hmap.levels)
         if hmap.water:
             (tmp / WATER_FILE).write_bytes(water_to_wkb(hmap.water))
+        extras = _write_extras(tmp, hmap.extras)
         files = {
             p.name: {"sha256": sha256_file(p), "bytes": p.stat().st_size}
             for p in sorted(tmp.iterdir())
@@ -135,6 +172,7 @@ def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
             "source": dict(hmap.source),
             "report": hmap.report,
             "warnings": list(hmap.warnings),
+            "extras": extras,
             "files": files,
         }
         manifest["manifest_sha256"] = _manifest_digest(manifest)
@@ -327,6 +365,7 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
         levels = _load_levels(reader, manifest)
         has_water = WATER_FILE in manifest["files"]
         water = water_from_wkb(reader.read(WATER_FILE)) if has_water else ()
+        extras = _load_extras(reader, dict(manifest.get("extras", {})))
     except MapError:
         raise
     except (OSError, ValueError, KeyError, TypeError, GEOSException) as err:
@@ -343,4 +382,5 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
         report=dict(manifest.get("report", {})),
         warnings=[str(w) for w in manifest.get("warnings", [])],
         water=water,
+        extras=extras,
     )

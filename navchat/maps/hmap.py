@@ -286,6 +286,9 @@ class HierarchicalMap:
         What other parts build from this map once (name indexes, the resolver).
     water : tuple of shapely Polygon
         The map's water areas (lakes, bays, the sea), for pictures only.
+    extras : dict
+        Data other parts computed at build and the bundle keeps for them
+        (numpy arrays and JSON values by name), e.g. ``"grounding"``.
     """
 
     levels: dict[str, Level]
@@ -297,6 +300,7 @@ class HierarchicalMap:
     warnings: list[str] = field(default_factory=list)
     derived: DerivedState = field(default_factory=DerivedState, repr=False, compare=False)
     water: tuple[Any, ...] = ()
+    extras: dict[str, Any] = field(default_factory=dict)
 
     def level(self, name: str) -> Level:
         """Return the level called ``name``."""

@@ -65,7 +65,7 @@ BUILTIN_MAPS: dict[str, str] = {
     "porto": "porto_portugal.osm.pbf",
 }
 # Bump when the builder changes what it makes from the same OSM file.
-BUILD_VERSION = 1
+BUILD_VERSION = 2
 
 
 def known_maps() -> list[str]:
@@ -122,7 +122,7 @@ def build_osm(
     data = read_osm(path, progress=progress)
     p = Path(path).resolve()
     with _status(f"building the map of {p.name}", progress):
-        return build_map(
+        hmap = build_map(
             data.features,
             center=center,
             radius_km=radius_km,
@@ -131,6 +131,11 @@ def build_osm(
             warnings=data.warnings,
             water=data.water,
         )
+    # Names, kinds and their embeddings for grounding, once per build (maps/embed.py).
+    from navchat.maps.embed import describe_map
+
+    describe_map(hmap, progress=progress and sys.stderr.isatty())
+    return hmap
 
 
 def _load_cached(d: Path) -> HierarchicalMap | None:

@@ -54,6 +54,9 @@ class PlanOptions:
     clearance_m : float
         Metres the flight keeps from every place while the formula requires the
         robot to be outside it (0: none).
+    strict : bool
+        Refuse (``ApproximatePlaceError``) a grounding to a look-alike of the
+        name said, instead of flying it with a warning.
 
     Raises
     ------
@@ -69,6 +72,7 @@ class PlanOptions:
     k: int = 5
     threshold: float = 0.55
     clearance_m: float = DEFAULT_CLEARANCE_M
+    strict: bool = False
 
     def __post_init__(self) -> None:
         if self.planner not in PLANNERS:
