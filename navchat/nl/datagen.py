@@ -5,8 +5,13 @@ one entry per pattern (the paper's seven templates and Lang2LTL's pattern
 types), each a list of sentence templates whose ``<macros>`` expand to verbs,
 connectors and clauses, and whose ``{slots}`` take place names from
 :class:`navchat.nl.names.NameSampler`. Reading conventions follow DESIGN.md
-section 1a: an avoidance without "always"/"never"/"at no point" holds on the
-way (``!b U a``), one with it holds throughout (``G(!b)``).
+section 1a as revised in README "How a command is read": an avoidance holds
+for the whole task (``G(!b)``) unless the sentence gives it an explicit limit
+("on the way to a", "until a", "before a": ``!b U a``); a list of avoided
+places avoids every one; "stay inside b" is ``G(b)``; a place named twice is
+one proposition visited twice. Training rows may end in a return to the start
+("and come back"), which the formula leaves out: the translator adds the
+visit of the start point by rule (:mod:`navchat.nl.roles`).
 
 Splits hold out whole things, never random rows (seeded, deterministic):
 
@@ -37,7 +42,12 @@ from navchat.nl.names import NameSampler
 
 __all__ = ["Example", "Generator", "generate", "no_place_utterances", "phrases"]
 
-_PIECE = re.compile(r"<(\w+)(?::(\w+))?>|\{(\w+)(?::(\w+))?\}")
+_PIECE = re.compile(r"<(\w+)(?::([\w+]+))?>|\{(\w+)(?::(\w+))?\}")
+# An explicit time limit on an avoidance: only these keep "!b U a".
+_LIMIT = re.compile(
+    r"<until|<on_the_way|on the way|on your way|\buntil\b|\btill\b|\bbefore\b|get there|"
+    r"prior to|along the way|en route|you arrive"
+)
 SPLITS = ("train", "val_gen", "val_family", "val_pattern")
 
 
@@ -155,9 +165,18 @@ class Generator:
             elif listkind is not None:
                 self._list(listkind, args, segs)
             else:
-                segs.append(("s", args.get(slot, slot)))
+                self._slot(args.get(slot, slot), segs)
         if pos < len(template):
             segs.append(("t", template[pos:]))
+
+    def _slot(self, value: str, segs: list[tuple[str, str]]) -> None:
+        """One place, or a list of places ("b+c": "Newport and Portsmouth")."""
+        roles = value.split("+")
+        last = self.rng.choice([" and ", ", and ", " or ", " and "])
+        for i, r in enumerate(roles):
+            if i:
+                segs.append(("t", last if i == len(roles) - 1 else ", "))
+            segs.append(("s", r))
 
     def _list(self, kind: str, args: dict[str, str], segs: list[tuple[str, str]]) -> None:
         roles = sorted(r for r in args.values() if re.fullmatch(r"p\d", r))
@@ -211,6 +230,8 @@ class Generator:
         verb = template.startswith("V:")
         template = template.removeprefix("V:")
         kind = spec["formula"]
+        if "unlimited_formula" in spec and not _LIMIT.search(template):
+            kind = spec["unlimited_formula"]  # no explicit limit: avoided throughout
         if n is not None:
             roles = [f"p{i}" for i in range(1, n + 1)]
             formula = _list_formula(kind, roles)
@@ -228,7 +249,11 @@ class Generator:
             name = next(k for k, v in pats.items() if v.get("heldout_pattern"))
         else:
             names = [k for k, v in pats.items() if not v.get("heldout_pattern")]
-            weights = [4 if k.startswith(("visit", "via", "avoid")) else 2 for k in names]
+            low = set(self.data.get("low_weight", []))
+            weights = [
+                1 if k in low else 4 if k.startswith(("visit", "via", "avoid")) else 2
+                for k in names
+            ]
             name = self.rng.choices(names, weights)[0]
         ns = pats[name].get("n")
         return name, (self.rng.choice(ns) if ns else None)
@@ -243,6 +268,11 @@ class Generator:
                 continue
             if self.split in ("train", "val_gen") and self._used_heldout:
                 continue
+            # "... and come back": the formula stays; the translator adds the
+            # start point by rule. Only trained, so held-out scores stay comparable.
+            returns = name in self.data.get("return_patterns", [])
+            if self.split == "train" and returns and self.rng.random() < 0.1:
+                segs = [*segs, ("t", self.rng.choice(self.data["return_phrases"]))]
             return self._assemble(name, segs, verb, formula)
 
     def _assemble(

@@ -1,11 +1,15 @@
 """Place names to fill generated commands: real towns and made-up landmarks.
 
 Town, village and protected-area names are real (``data/place_names.csv``,
-from GeoNames and the project's protected-area list, CC BY 4.0); landmark
-names are composed from parts (``the old mill``, ``Hope Street``,
-``St. Mary's Church``, ``Route 6/10 interchange``). Every list is split by a
-seeded shuffle into a training part (80 %) and a held-out part, so held-out
-commands name places, and name parts, never seen in training.
+from GeoNames and the project's protected-area list, CC BY 4.0); so are a
+quarter of the landmarks: every named feature of the shipped OSM extracts and
+the Providence twin (:func:`navchat.nl.real_names.real_names`, 80,000 names in
+many languages and shapes: "Barnes & Noble", "5th Street Station"). The other
+landmark names are composed from parts (``the old mill``, ``Hope Street``,
+``St. Mary's Church``, ``Route 6/10 interchange``, ``Salt and Pepper Deli``).
+Every list is split by a seeded shuffle into a training part (80 %) and a
+held-out part, so held-out commands name places, and name parts, never seen
+in training.
 """
 
 from __future__ import annotations
@@ -16,6 +20,8 @@ import random
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
+
+from navchat.nl.real_names import real_names
 
 __all__ = ["NameSampler", "load_places"]
 
@@ -31,6 +37,15 @@ def load_places() -> list[tuple[str, str]]:
     """The shipped real place names as ``(name, kind)`` pairs."""
     text = resources.files("navchat.nl").joinpath("data/place_names.csv").read_text("utf-8")
     return [(r["name"], r["kind"]) for r in csv.DictReader(text.splitlines())]
+
+
+# Words that pair up in shop and business names ("Salt and Pepper Deli").
+_PAIR_WORDS = """Salt Pepper Bread Butter Rock Roll Fish Chips Bed Breakfast Surf Turf Ham Eggs
+Rose Crown Anchor Oak Smith Sons Jones Brothers Bow Arrow Fox Hound Pen Ink Thread Needle Lock
+Key Stone Barrel Cork Bottle Grape Vine Sun Moon Salt Sea Sugar Spice Coffee Cream Tea Honey
+Oats Hops Kettle Pot Knife Fork Cup Saucer Hammer Nail""".split()
+_SHOPS = """Deli Cafe Grill Bakery Market Pub Diner Kitchen Bistro Tavern Company Supply Shop
+Store Restaurant Bar Inn Emporium Outfitters Hardware Boutique Creamery Eatery""".split()
 
 
 def _split(items: list[str], seed: int, heldout: bool) -> list[str]:
@@ -60,6 +75,9 @@ class NameSampler:
         self.brands = _split(p["brands"], s + 7, h)
         self.saints = _split(p["saints"], s + 8, h)
         self.streets = _split(p["street"], s + 9, h)
+        self.real = _split(list(real_names()), s + 10, h)
+        self.pairs = _split(_PAIR_WORDS, s + 11, h)
+        self.shops = _split(_SHOPS, s + 12, h)
 
     def _landmark(self) -> str:
         r, c = self.rng, self.rng.choice
@@ -100,13 +118,24 @@ class NameSampler:
             return f"the {c(self.surnames)} {c(self.types)}"
         return c(self.brands)
 
+    def _pair(self) -> str:
+        """A name with "and" or "&" inside ("Salt and Pepper Deli", "Smith & Sons")."""
+        c = self.rng.choice
+        first, second = c(self.pairs), c(self.pairs)
+        joiner = c([" and ", " & ", " and ", " n' "])
+        return f"{first}{joiner}{second} {c(self.shops)}"
+
     def sample(self) -> str:
         """One place name, cased as a person might type it."""
         k = self.rng.random()
-        if k < 0.42:
+        if k < 0.34:
             name = self.rng.choice(self.towns)
-        elif k < 0.50:
+        elif k < 0.40:
             name = self.rng.choice(self.areas)
+        elif k < 0.64:
+            name = self.rng.choice(self.real)
+        elif k < 0.67:
+            name = self._pair()
         else:
             name = self._landmark()
         case = self.rng.random()

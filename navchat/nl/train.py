@@ -41,7 +41,7 @@ _TOK = {t: i for i, t in enumerate(VOCAB)}
 class TrainSettings:
     """What to train on and for how long."""
 
-    generated: int = 18000
+    generated: int = 20000
     lang2ltl_copies: int = 2
     epochs: int = 8
     batch: int = 64
