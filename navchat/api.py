@@ -18,7 +18,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from navchat.errors import InternalError, NavChatError
+from navchat.errors import InternalError, NavChatError, UnsatisfiableError
 from navchat.maps.hmap import Feature, HierarchicalMap
 from navchat.nl.ltl import Formula
 from navchat.planner.core import plan_ltl
@@ -168,25 +168,82 @@ class Navigator:
         UnsatisfiableError, UnreachableError
             No plan exists.
         """
+        from navchat.nl.ltl import parse
+        from navchat.nl.words import say
+        from navchat.planner.home import close_the_loop, outside_at_start, raise_outside
+
         t0 = time.perf_counter()
-        bindings = {letter: g.features for letter, g in groundings.items()}
-        plan = self.plan_ltl(
-            translation.lifted, bindings, start=start, planner=planner, accept_m=accept_m, thin=thin
-        )
+        bindings: dict[str, Any] = {letter: g.features for letter, g in groundings.items()}
+        props: dict[str, Any] = {}
+        home = translation.start
+        if home is not None:  # "and come back": the landmark nearest the start
+            from navchat.planner.home import start_feature
+
+            feature, gap = start_feature(self._map, start)
+            bindings[home] = [feature]
+            props[home] = {"expression": translation.propositions.get(home, ""),
+                           "bound_to_start": True, "nearest_landmark_m": round(gap, 1),
+                           "candidates": [feature.to_dict()]}  # fmt: skip
+        formula = parse(translation.lifted)
+        outside = outside_at_start(self._map, formula, bindings, start)
+        if outside:
+            raise_outside([repr(translation.propositions.get(p, p)) for p in outside])
+        try:
+            plan = self.plan_ltl(
+                formula, bindings, start=start, planner=planner, accept_m=accept_m, thin=thin
+            )
+        except UnsatisfiableError as err:
+            words = say(formula, translation.propositions)
+            msg = f"{err.message}: the command asks to {words}, and no route can do all of it"
+            raise UnsatisfiableError(msg) from err
+        if home is not None:
+            plan = close_the_loop(self._map, plan, formula, bindings)
         # The ground record without its status: the plan record's proposition object.
-        props = {
-            letter: {k: v for k, v in g.to_dict().items() if k != "status"}
-            for letter, g in groundings.items()
-        }
+        for letter, g in groundings.items():
+            props[letter] = {k: v for k, v in g.to_dict().items() if k != "status"}
         reading = _describe_reading(translation, groundings)
         timing = {**plan.timing_s, "plan": round(time.perf_counter() - t0, 4)}
         return replace(
             plan,
             utterance=translation.utterance,
-            propositions=props,
+            propositions=dict(sorted(props.items())),
             explanation=f"{reading} {plan.explanation}",
             timing_s=timing,
+            reading={
+                "words": say(formula, translation.propositions),
+                "confidence": round(translation.confidence, 4),
+                "source": translation.source,
+            },
         )
+
+    def ground_translation(
+        self, translation: Translation, k: int = 5, threshold: float = 0.55
+    ) -> dict[str, Grounding]:
+        """Ground every proposition of a translation but the start point's.
+
+        Under "stay inside X" (a place held throughout, ``G(x)``) a place to
+        visit is looked for inside X ("a school" → "a school in X"): one
+        outside could never be reached.
+
+        Raises
+        ------
+        UnknownPlaceError
+            When an expression matches nothing on the map.
+        """
+        from navchat.nl.ltl import parse
+        from navchat.nl.roles import occurrences
+
+        occ = occurrences(parse(translation.lifted))
+        held = [p for p, (_, neg, always, _) in occ.items() if always and not neg]
+        within = translation.propositions.get(held[0]) if len(held) == 1 else None
+        out: dict[str, Grounding] = {}
+        for letter, expression in translation.propositions.items():
+            if letter == translation.start:
+                continue
+            if within is not None and letter not in held and occ.get(letter, (False,))[0]:
+                expression = f"{expression} in {within}"
+            out[letter] = self.ground(expression, k=k, threshold=threshold)
+        return out
 
     def plan(
         self,
@@ -256,11 +313,14 @@ class Navigator:
         translation = self.translate(utterance)
         t1 = time.perf_counter()
         partial.update(lifted=translation.lifted, propositions={})
-        groundings: dict[str, Grounding] = {}
-        for letter, expression in translation.propositions.items():
-            partial["propositions"][letter] = {"expression": expression}
-            groundings[letter] = self.ground(expression, k=k, threshold=threshold)
-            partial["propositions"][letter] = groundings[letter].to_dict()
+        partial["propositions"] = {
+            letter: {"expression": expression}
+            for letter, expression in translation.propositions.items()
+            if letter != translation.start  # bound to the start point, not grounded by name
+        }
+        groundings = self.ground_translation(translation, k=k, threshold=threshold)
+        for letter, g in groundings.items():
+            partial["propositions"][letter] = g.to_dict()
         t2 = time.perf_counter()
         plan = self.plan_grounded(
             translation, groundings, start=start, planner=planner, accept_m=accept_m, thin=thin
@@ -302,6 +362,8 @@ def _describe_reading(translation: Translation, groundings: Mapping[str, Groundi
                 f"{letter} = {g.expression!r}: {best.describe()}, similarity {best.score:.2f}"
             )
         parts[-1] += f", {g.describe_relation()}" if g.relation else ""
+    if translation.start is not None:
+        parts.append(f"{translation.start} = the start point (to come back to)")
     return (
         f"I read {translation.utterance!r} as {translation.lifted}, where " + "; ".join(parts) + "."
     )

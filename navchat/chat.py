@@ -9,7 +9,11 @@ forest on the way") or one of the session's own words:
 ``always b`` / ``enroute b`` (avoid b the whole time / only on the way),
 ``read FORMULA`` (correct the reading),
 ``start LAT,LON`` or ``start NAME`` (where the robot is), ``undo`` (back to
-the plan before), ``planner NAME``, ``export FORMAT FILE``.
+the plan before), ``planner NAME``, ``export FORMAT FILE``. After a plan,
+corrections in words change the task ("no, avoid Cumberland too", "also go
+through Smithfield", "and then come back", "instead of Warren go to
+Bristol", "not Lincoln, Cumberland"; :mod:`navchat.corrections`), and a
+question about an unclear reading is answered with its number ("1").
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from navchat.errors import BadInputError, NavChatError
+from navchat.errors import AmbiguousReadingError, BadInputError, NavChatError
 from navchat.exports import export_plan
 
 if TYPE_CHECKING:
@@ -46,7 +50,10 @@ Then:
   planner a-s      use another planner (exact, na-ns, na-s, a-s, a-ns)
   export gpx FILE  write the last plan (geojson, gpx, kml, qgc)
   undo             go back to the plan before
-  quit             leave"""
+  quit             leave
+Corrections in words change the last task:
+  no, avoid Cumberland too · also go through Smithfield · and then come back
+  instead of Warren go to Bristol · not Lincoln, Cumberland"""
 
 
 # What follows a session word when the line is that word and not a command to
@@ -60,6 +67,22 @@ _ARGUMENTS = {
     "planner": r"[a-z-]+", "export": r"\w+\s+\S+", "read": r".*[()!&|].*|[a-z]",
 }  # fmt: skip
 _COMMAND_WORDS = re.compile(r"\b(?:go|head|fly|drive|then|via|through|visit|avoid|to)\b", re.I)
+
+
+_ORDINALS = {"first": 0, "second": 1, "third": 2, "one": 0, "two": 1, "three": 2}
+
+
+def _choice(text: str, n: int) -> int | None:
+    """The option (0-based) an answer such as "2", "(1)", "the first one" picks, or None."""
+    low = text.lower().strip(" .!")
+    m = re.fullmatch(r"(?:option\s+|number\s+|yes,?\s+)?\(?([1-9])\)?", low)
+    if m is not None:
+        k = int(m.group(1)) - 1
+        return k if k < n else None
+    m = re.fullmatch(r"(?:yes,?\s+)?(?:the\s+)?(first|second|third|one|two|three)(?:\s+one)?", low)
+    if m is not None and _ORDINALS[m.group(1)] < n:
+        return _ORDINALS[m.group(1)]
+    return None
 
 
 def _is_session_word(word: str, rest: str) -> bool:
@@ -106,18 +129,33 @@ class ChatSession:
     threshold: float = 0.55
     history: list[Turn] = field(default_factory=list)
     done: bool = False
+    # The question the last command left open: (utterance, candidate readings).
+    asking: tuple[str, tuple[dict[str, object], ...]] | None = None
 
     def handle(self, line: str) -> str:
         """Answer one line of input (never raises for the user's mistakes)."""
         text = line.strip()
         if not text:
             return ""
+        if self.asking is not None:
+            choice = _choice(text, len(self.asking[1]))
+            utterance, options = self.asking
+            self.asking = None
+            if choice is not None:
+                try:
+                    return self._chosen(utterance, options[choice])
+                except NavChatError as err:
+                    return f"Sorry: {err.message}"
         word, _, rest = text.partition(" ")
         command = getattr(self, f"_cmd_{word.lower()}", None)
         rest = rest.strip()
         try:
             if command is not None and _is_session_word(word.lower(), rest):
                 return str(command(rest))
+            if self.history:
+                corrected = self._correct(text)
+                if corrected is not None:
+                    return corrected
             return self._plan(text)
         except NavChatError as err:
             return f"Sorry: {err.message}"
@@ -237,11 +275,54 @@ class ChatSession:
         return self.history[-1]
 
     def _plan(self, utterance: str) -> str:
-        translation = self.nav.translate(utterance)
+        try:
+            translation = self.nav.translate(utterance)
+        except AmbiguousReadingError as err:
+            if not err.candidates:
+                raise
+            self.asking = (utterance, err.candidates)
+            said = " or ".join(f"({i}) {c['words']}" for i, c in enumerate(err.candidates, 1))
+            numbers = " or ".join(str(i) for i in range(1, len(err.candidates) + 1))
+            return f"Did you mean {said}? Say {numbers}, or rephrase the command."
+        groundings = self.nav.ground_translation(translation, k=self.k, threshold=self.threshold)
+        return self._replan(utterance, translation, groundings)
+
+    def _correct(self, text: str) -> str | None:
+        """Change the current task by a correction in words, or None for a new command."""
+        from navchat.corrections import correct
+
+        turn = self._last()
+        result = correct(text, turn.translation)
+        if result is None:
+            return None
+        translation, said = result
         groundings = {
-            letter: self.nav.ground(expr, k=self.k, threshold=self.threshold)
-            for letter, expr in translation.propositions.items()
+            k: g
+            for k, g in turn.groundings.items()
+            if translation.propositions.get(k) == turn.translation.propositions.get(k)
         }
+        fresh = self.nav.ground_translation(translation, k=self.k, threshold=self.threshold)
+        groundings.update({k: g for k, g in fresh.items() if k not in groundings})
+        answer = self._replan(turn.utterance, translation, groundings)
+        return f"Changed: {said} ('undo' to go back).\n{answer}"
+
+    def _chosen(self, utterance: str, option: dict[str, object]) -> str:
+        """Plan the reading the user picked from the question."""
+        from types import MappingProxyType
+
+        from navchat.nl.translate import Translation
+
+        props = dict(option["propositions"])  # type: ignore[call-overload]
+        start = option.get("start")
+        translation = Translation(
+            utterance,
+            str(option["lifted"]),
+            MappingProxyType(props),
+            confidence=float(option["confidence"]),  # type: ignore[arg-type]
+            source="chosen",
+            start=str(start) if start else None,
+        )
+        groundings = self.nav.ground_translation(translation, k=self.k, threshold=self.threshold)
         return self._replan(utterance, translation, groundings)
 
     def _replan(

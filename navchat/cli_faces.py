@@ -157,6 +157,12 @@ def chat(
     from navchat.api import Navigator
     from navchat.chat import ChatSession
 
+    if sys.stdin.isatty():
+        import contextlib
+
+        # Line editing and history (Up arrow) for input(); absent on some platforms.
+        with contextlib.suppress(ImportError):
+            import readline  # noqa: F401
     console = Console()
     console.print("nav-chat: loading the map and the language model …")
     nav = Navigator.open(map_spec, progress=sys.stderr.isatty())

@@ -74,7 +74,13 @@ def register(app: typer.Typer) -> None:
         if utterance is None:
             msg = 'give an UTTERANCE (nav-chat translate "go to Boston") or --file FILE'
             raise BadInputError(msg)
-        t = _translator(model).translate(utterance)
+        try:
+            t = _translator(model).translate(utterance)
+        except NavChatError as err:
+            if as_json:  # the record too, with the readings to choose from
+                record = {"status": "error", "utterance": utterance, "error": err.to_dict()}
+                typer.echo(json.dumps(record, ensure_ascii=False))
+            raise
         if as_json:
             typer.echo(json.dumps(t.to_dict(), ensure_ascii=False))
         else:
@@ -135,8 +141,11 @@ def register(app: typer.Typer) -> None:
         seed: int = typer.Option(0, "--seed"),
         as_json: bool = typer.Option(False, "--json", help="Print the rows as JSON."),
         errors: bool = typer.Option(False, "--errors", help="Also print a few misreadings."),
+        unchecked: bool = typer.Option(
+            False, "--unchecked", help="Read as before issue 10: greedy, no roles check."
+        ),
     ) -> int:
-        """Equivalence accuracy, span F1 and latency per dataset and split."""
+        """Accuracy (strict and planner-equivalent), flips, asked, span F1, latency per set."""
         import time
 
         from rich.console import Console
@@ -150,6 +159,8 @@ def register(app: typer.Typer) -> None:
             raise BadInputError(msg)
         t0 = time.perf_counter()
         tr = _translator(model)
+        tr.check_roles = not unchecked
+        tr.beam = 1 if unchecked else tr.beam
         load = time.perf_counter() - t0
         cold = _cold_start_seconds(model)
         sets = eval_sets(seed, size)
@@ -169,13 +180,19 @@ def register(app: typer.Typer) -> None:
             typer.echo(json.dumps(out))
             return 0
         console = Console()
-        table = Table("dataset", "split", "n", "equivalence", "span F1", "mean ms", "p95 ms")
+        table = Table(
+            "dataset", "split", "n", "equivalence", "planner-equiv.", "flips", "asked",
+            "span F1", "mean ms", "p95 ms",
+        )  # fmt: skip
         for r in rows:
             table.add_row(
                 r.dataset,
                 r.split,
                 str(r.n),
                 f"{100 * r.accuracy:.1f}%",
+                f"{100 * r.planner_accuracy:.1f}%",
+                str(r.flips),
+                f"{100 * r.ambiguous:.1f}%",
                 f"{100 * r.span_f1:.1f}%",
                 f"{r.mean_ms:.1f}",
                 f"{r.p95_ms:.1f}",

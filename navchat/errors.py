@@ -7,6 +7,7 @@ the CLI exit code (0 ok, 1 no plan exists, 2 bad input, 3 internal error).
 from __future__ import annotations
 
 __all__ = [
+    "AmbiguousReadingError",
     "BadFormulaError",
     "BadInputError",
     "InternalError",
@@ -65,6 +66,26 @@ class MapError(BadInputError):
     code = "map_error"
 
 
+class AmbiguousReadingError(BadInputError):
+    """The command has more than one plausible reading, or none that fits its words.
+
+    Nothing is planned: a misread command must not be flown. ``candidates``
+    holds the readings to choose from, best first, each a dict with
+    ``lifted``, ``propositions``, ``words`` (the reading in English) and
+    ``confidence``.
+    """
+
+    code = "ambiguous_reading"
+
+    def __init__(self, message: str, candidates: tuple[dict[str, object], ...] = ()) -> None:
+        super().__init__(message)
+        self.candidates = candidates
+
+    def to_dict(self) -> dict[str, object]:  # type: ignore[override]
+        """The ``error`` object, with the candidate readings."""
+        return {"code": self.code, "message": self.message, "candidates": list(self.candidates)}
+
+
 class UnsatisfiableError(NavChatError):
     """The formula has no satisfying finite trace at all."""
 
@@ -91,6 +112,7 @@ _BY_CODE: dict[str, type[NavChatError]] = {
     for cls in (
         BadInputError,
         BadFormulaError,
+        AmbiguousReadingError,
         UnknownPlaceError,
         MapError,
         UnsatisfiableError,
@@ -105,7 +127,7 @@ def exit_code_of(code: str) -> int:
 
     Examples
     --------
-    >>> exit_code_of("unreachable"), exit_code_of("unknown_place"), exit_code_of("???")
+    >>> exit_code_of("unreachable"), exit_code_of("ambiguous_reading"), exit_code_of("???")
     (1, 2, 3)
     """
     return _BY_CODE.get(code, InternalError).exit_code

@@ -49,7 +49,7 @@ def test_chat_pick_undo_export_and_mistakes(nav: Navigator, tmp_path: Path) -> N
 
 def test_chat_corrects_how_an_avoidance_was_read(nav: Navigator) -> None:
     chat = ChatSession(nav, start=(47.06, 9.52))
-    first = chat.handle("go to Vaduz but avoid Triesen")
+    first = chat.handle("go to Vaduz but avoid Triesen on the way")
     assert "!b U a" in first and "say 'always b'" in first
     always = chat.handle("always b")
     assert "I read this as F(a) & G(!b)" in always and "say 'always b'" not in always

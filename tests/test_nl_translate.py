@@ -56,10 +56,10 @@ def _canon(text: str) -> str:
     [
         ("go to Boston and go through the state forest on the way", "F(b & F(a))",
          {"a": "Boston", "b": "the state forest"}),
-        ("Please head over to North Smithfield, but stay clear of Cumberland!", "!b U a",
+        ("Please head over to North Smithfield, but stay clear of Cumberland!", "F(a) & G(!b)",
          {"a": "North Smithfield", "b": "Cumberland"}),
         ("I need you to make your way to the old cemetery without passing through Hope Street",
-         "!b U a", {"a": "the old cemetery", "b": "Hope Street"}),
+         "F(a) & G(!b)", {"a": "the old cemetery", "b": "Hope Street"}),
         ("swing by St. Mary's Church, then head to woonsocket. at no point enter lincoln",
          "F(b & F(a)) & G(!c)", {"a": "woonsocket", "b": "St. Mary's Church", "c": "lincoln"}),
         ("first visit pawtucket, then warwick, and finally bristol",
@@ -105,7 +105,12 @@ def test_translation_record_and_immutability(tr: Translator) -> None:
         "utterance": "go to Providence and always avoid Pawtucket",
         "lifted": "F(a) & G(!b)",
         "propositions": {"a": "Providence", "b": "Pawtucket"},
+        "words": "go to Providence; never enter Pawtucket",
+        "confidence": t.to_dict()["confidence"],
+        "reading_source": "model",
+        "roles": {"a": ["goal"], "b": ["avoid"]},
     }
+    assert 0.5 < t.confidence <= 1.0
     with pytest.raises(TypeError):
         t.propositions["a"] = "Boston"  # type: ignore[index]
 

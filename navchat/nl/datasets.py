@@ -30,7 +30,7 @@ from navchat.nl.lifting import canonical, mention, to_tokens
 from navchat.nl.ltl import Formula, parse, parse_prefix, propositions, substitute, to_str
 from navchat.nl.names import NameSampler
 
-__all__ = ["HELD_OUT_PATTERN", "cleanup", "lang2ltl", "paper_tasks", "people"]
+__all__ = ["HELD_OUT_PATTERN", "START", "checkset", "cleanup", "lang2ltl", "paper_tasks", "people"]
 
 # Lang2LTL's name for the pattern the generator holds out (``future_avoid``).
 HELD_OUT_PATTERN = "future_avoidance"
@@ -40,6 +40,8 @@ _SKIP = {
     "exact_restricted_avoidance",
 }
 _MAX_TOKENS = 40
+# The gold proposition of the start point ("and come back"): it has no span.
+START = "start_point"
 
 
 def _read(name: str) -> str:
@@ -65,7 +67,7 @@ def _example(
             return None
     except BadFormulaError:
         return None
-    names = set(propositions(target))
+    names = set(propositions(target)) - {START}
     if not names <= set(mapping.values()) or len(names) != len(mapping):
         return None
     return Example(text, tuple(spans), to_str(target), pattern, src)
@@ -178,8 +180,20 @@ def people(split: str = "dev") -> list[Example]:
     if split not in ("dev", "test"):
         msg = f"unknown people split {split!r}: use dev or test"
         raise ValueError(msg)
+    return _marked(f"people_{split}.tsv")
+
+
+def checkset() -> list[Example]:
+    """Issue 10's held-out check set (``data/people_check.tsv``): never trained or tuned on.
+
+    A letter ``s`` with no span in a formula is the start point (:data:`START`).
+    """
+    return _marked("people_check.tsv")
+
+
+def _marked(name: str) -> list[Example]:
     out: list[Example] = []
-    for line in _read(f"people_{split}.tsv").splitlines():
+    for line in _read(name).splitlines():
         if not line.strip() or line.startswith("#"):
             continue
         marked, formula = line.split("\t")
@@ -191,9 +205,12 @@ def people(split: str = "dev") -> list[Example]:
             text += m.group(2)
             pos = m.end()
         text += marked[pos:]
-        ex = _example(text, spans, keys, parse(formula), "people", "people")
+        f = parse(formula)
+        if "s" in propositions(f) and "s" not in keys:
+            f = substitute(f, {"s": START})
+        ex = _example(text, spans, keys, f, "people", "people")
         if ex is None:
-            msg = f"people_{split}.tsv line cannot be converted: {line!r}"
+            msg = f"{name} line cannot be converted: {line!r}"
             raise ValueError(msg)
         out.append(ex)
     return out

@@ -4,7 +4,12 @@ Accuracy is semantic: the predicted and the gold formula are grounded (each
 letter replaced by the words of its referring expression) and compared for
 equivalence (DFA-based, :func:`navchat.planner.dfa.equivalent`), so letter
 names and conjunct order never matter, while a wrong or missing place does.
-Span F1 counts exact character spans.
+Span F1 counts exact character spans. Beside strict equivalence each row
+has planner-equivalent accuracy (:mod:`navchat.nl.equivalence`: readings a
+planner stopping at the goal cannot tell apart), the number of avoid/visit
+flips (the harmful misreadings), and the share of utterances the translator
+asked about (``ambiguous_reading``) instead of reading; an ambiguous reading
+counts as a miss in both accuracies, never as a flip.
 """
 
 from __future__ import annotations
@@ -14,9 +19,10 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from navchat.errors import NavChatError
+from navchat.errors import AmbiguousReadingError, NavChatError
 from navchat.nl.datagen import Example, generate
-from navchat.nl.datasets import cleanup, lang2ltl, paper_tasks, people
+from navchat.nl.datasets import checkset, cleanup, lang2ltl, paper_tasks, people
+from navchat.nl.equivalence import flips, planner_equivalent
 from navchat.nl.features import mention_numbers
 from navchat.nl.ltl import Formula, parse, substitute
 from navchat.nl.translate import Translation, Translator
@@ -36,6 +42,9 @@ class EvalRow:
     mean_ms: float
     p95_ms: float
     errors: tuple[tuple[str, str, str], ...]  # (utterance, gold, predicted), a few
+    planner_accuracy: float = 0.0
+    flips: int = 0
+    ambiguous: float = 0.0
 
 
 def _key(text: str) -> str:
@@ -78,10 +87,21 @@ def _grounded(ex: Example) -> tuple[Formula, dict[str, str]]:
     return substitute(parse(ex.target), mapping), ids
 
 
-def _score(ex: Example, t: Translation | None) -> tuple[bool, int, int, int, str]:
+@dataclass(frozen=True)
+class _Score:
+    strict: bool
+    planner: bool
+    flips: int
+    tp: int
+    npred: int
+    ngold: int
+    shown: str
+
+
+def _score(ex: Example, t: Translation | None) -> _Score:
     gold_spans = set(ex.spans)
     if t is None:
-        return False, 0, 0, len(gold_spans), "(error)"
+        return _Score(False, False, 0, 0, 0, len(gold_spans), "(error)")
     pred_spans = {(s, e) for _, s, e in t.spans}
     tp = len(gold_spans & pred_spans)
     gold_f, ids = _grounded(ex)
@@ -96,8 +116,13 @@ def _score(ex: Example, t: Translation | None) -> tuple[bool, int, int, int, str
             mapping.setdefault(letter, best)
         else:
             mapping.setdefault(letter, f"x_{letter}")
+    if t.start is not None:
+        mapping[t.start] = "start_point"
     pred_f = substitute(parse(t.lifted), mapping)
-    return same_meaning(gold_f, pred_f), tp, len(pred_spans), len(gold_spans), t.lifted
+    strict = same_meaning(gold_f, pred_f)
+    planner = strict or planner_equivalent(gold_f, pred_f)
+    flipped = len(flips(gold_f, pred_f))
+    return _Score(strict, planner, flipped, tp, len(pred_spans), len(gold_spans), t.lifted)
 
 
 def eval_sets(seed: int = 0, size: int = 1000) -> dict[tuple[str, str], list[Example]]:
@@ -115,6 +140,7 @@ def eval_sets(seed: int = 0, size: int = 1000) -> dict[tuple[str, str], list[Exa
         ("paper", "readme"): paper_tasks()[:size],
         ("people", "dev"): people("dev")[:size],
         ("people", "test"): people("test")[:size],
+        ("people", "check"): checkset()[:size],
     }
 
 
@@ -126,36 +152,43 @@ def evaluate(
     """Score ``tr`` on every set (``progress`` is called once per utterance)."""
     rows: list[EvalRow] = []
     for (name, split), examples in sets.items():
-        ok = tp = npred = ngold = 0
+        ok = ok_planner = flipped = asked = tp = npred = ngold = 0
         times: list[float] = []
         errors: list[tuple[str, str, str]] = []
         for ex in examples:
             t0 = time.perf_counter()
             try:
                 t: Translation | None = tr.translate(ex.utterance)
+            except AmbiguousReadingError:
+                t = None
+                asked += 1
             except NavChatError:
                 t = None
             times.append((time.perf_counter() - t0) * 1000)
-            good, a, b, c, shown = _score(ex, t)
-            ok += good
-            tp, npred, ngold = tp + a, npred + b, ngold + c
-            if not good and len(errors) < 8:
-                errors.append((ex.utterance, ex.target, shown))
+            sc = _score(ex, t)
+            ok, ok_planner, flipped = ok + sc.strict, ok_planner + sc.planner, flipped + sc.flips
+            tp, npred, ngold = tp + sc.tp, npred + sc.npred, ngold + sc.ngold
+            if not sc.strict and len(errors) < 8:
+                errors.append((ex.utterance, ex.target, sc.shown))
             if progress is not None:
                 progress(1)
         prec = tp / npred if npred else 0.0
         rec = tp / ngold if ngold else 0.0
         f1 = 2 * prec * rec / (prec + rec) if prec + rec else 0.0
+        n = max(1, len(examples))
         rows.append(
             EvalRow(
                 name,
                 split,
                 len(examples),
-                ok / max(1, len(examples)),
+                ok / n,
                 f1,
                 statistics.fmean(times) if times else 0.0,
                 _p95(times),
                 tuple(errors),
+                planner_accuracy=ok_planner / n,
+                flips=flipped,
+                ambiguous=asked / n,
             )
         )
     return rows

@@ -39,13 +39,21 @@ def load_places() -> list[tuple[str, str]]:
     return [(r["name"], r["kind"]) for r in csv.DictReader(text.splitlines())]
 
 
+def _words(text: str) -> list[str]:
+    return text.split()
+
+
 # Words that pair up in shop and business names ("Salt and Pepper Deli").
-_PAIR_WORDS = """Salt Pepper Bread Butter Rock Roll Fish Chips Bed Breakfast Surf Turf Ham Eggs
+_PAIR_WORDS = _words(
+    """Salt Pepper Bread Butter Rock Roll Fish Chips Bed Breakfast Surf Turf Ham Eggs
 Rose Crown Anchor Oak Smith Sons Jones Brothers Bow Arrow Fox Hound Pen Ink Thread Needle Lock
 Key Stone Barrel Cork Bottle Grape Vine Sun Moon Salt Sea Sugar Spice Coffee Cream Tea Honey
-Oats Hops Kettle Pot Knife Fork Cup Saucer Hammer Nail""".split()
-_SHOPS = """Deli Cafe Grill Bakery Market Pub Diner Kitchen Bistro Tavern Company Supply Shop
-Store Restaurant Bar Inn Emporium Outfitters Hardware Boutique Creamery Eatery""".split()
+Oats Hops Kettle Pot Knife Fork Cup Saucer Hammer Nail"""
+)
+_SHOPS = _words(
+    """Deli Cafe Grill Bakery Market Pub Diner Kitchen Bistro Tavern Company Supply Shop
+Store Restaurant Bar Inn Emporium Outfitters Hardware Boutique Creamery Eatery"""
+)
 
 
 def _split(items: list[str], seed: int, heldout: bool) -> list[str]:

@@ -59,7 +59,7 @@ def extract_names(paths: Iterable[Path]) -> list[str]:
 
     names: set[str] = set()
 
-    class _Names(osmium.SimpleHandler):  # type: ignore[misc]
+    class _Names(osmium.SimpleHandler):
         def _take(self, obj: object) -> None:
             name = obj.tags.get("name")  # type: ignore[attr-defined]
             if name and keep_name(name):

@@ -22,7 +22,7 @@ from collections.abc import Sequence
 from functools import cache
 from importlib import resources
 
-__all__ = ["GENERIC_WORDS", "MODIFIER_WORDS", "tidy_spans"]
+__all__ = ["GENERIC_WORDS", "MODIFIER_WORDS", "VERB_PHRASES", "tidy_spans"]
 
 
 def _set(words: str) -> frozenset[str]:
@@ -81,6 +81,31 @@ def _generic_phrases() -> frozenset[str]:
 
 _NOT_PLACES |= frozenset(
     ("all costs", "all times", "any time", "any cost", "no point", "the way", "the whole way")
+)
+# Verbs of moving and searching: never a place, and never the start of one
+# ("Find the pharmacy" names "the pharmacy").
+VERB_PHRASES = _set(
+    """
+    find locate reach hit visit search seek explore survey inspect patrol scout tour check
+    go head fly drive travel walk get come return leave enter pass cross avoid skip bypass
+    stop swing drop pop make take bring deliver navigate proceed continue move ride run
+    """
+) | frozenset(
+    w.strip()
+    for w in """find me|go find|go and find|look for|search for|track down|swing by|stop by|
+    stop at|drop by|pop over to|pop by|make your way to|make it to|head over to|head to|
+    head for|get over to|
+    get to|go to|go over to|fly to|fly over to|drive to|travel to|walk to|come to|check out|
+    scout out|pay a visit to|find your way to|get yourself to|navigate to|proceed to|
+    continue to|move to|ride to|run to|swing over to|zip over to|go past|go through""".split(  # noqa: SIM905
+        "|"
+    )
+)
+_LEADING_VERB = re.compile(
+    r"(?:"
+    + "|".join(sorted((re.escape(v.strip()) for v in VERB_PHRASES), key=len, reverse=True))
+    + r")\s+(?=(?:the|a|an|my|our|your|some|any|this|that)\s|(?-i:[A-Z0-9]))",
+    re.IGNORECASE,
 )
 _ABBREVIATIONS = _set(
     """
@@ -192,8 +217,11 @@ def tidy_spans(text: str, spans: Sequence[tuple[int, int]]) -> list[tuple[int, i
     merged = [_extend(text, s, e) for s, e in merged]
     out = []
     for s, e in merged:
+        m = _LEADING_VERB.match(text, s, e)
+        if m is not None and (text[s].islower() or s == 0):
+            s = m.end()  # "find the pharmacy", "Swing by Dunkin'" at the start
         words = _words(text[s:e])
-        if not words or " ".join(words) in _NOT_PLACES:
+        if not words or " ".join(words) in _NOT_PLACES or " ".join(words) in VERB_PHRASES:
             continue
         if all(w in MODIFIER_WORDS for w in words):
             continue

@@ -22,7 +22,8 @@ from typing import Any
 import torch
 from safetensors.torch import load_file
 
-from navchat.errors import BadInputError, InternalError
+from navchat.errors import AmbiguousReadingError, BadInputError, InternalError
+from navchat.nl.beam import Candidate, beam_decode
 from navchat.nl.decode import IncrementalDecoder
 from navchat.nl.features import (
     MAX_PIECES,
@@ -32,13 +33,18 @@ from navchat.nl.features import (
     spans_from_tags,
 )
 from navchat.nl.inputs import MAX_CHARS, check_english, check_utterance
-from navchat.nl.lifting import EOS, VOCAB, Grammar, from_tokens, relabel
-from navchat.nl.ltl import parse, substitute, to_str
+from navchat.nl.lifting import EOS, VOCAB, Grammar, canonical, from_tokens, relabel
+from navchat.nl.ltl import Formula, parse, substitute, to_str
 from navchat.nl.model import ModelConfig, NLModel, import_minilm_code, load_minilm
+from navchat.nl.reading import Reading, add_return, choose
+from navchat.nl.roles import read_roles
 from navchat.nl.spans import tidy_spans
+from navchat.nl.words import say
 
 __all__ = [
+    "BEAM",
     "MAX_CHARS",
+    "START_EXPRESSION",
     "Translation",
     "Translator",
     "check_utterance",
@@ -47,6 +53,9 @@ __all__ = [
 ]
 
 _TOK = {t: i for i, t in enumerate(VOCAB)}
+BEAM = 5  # readings the decoder proposes per utterance
+# The expression of the proposition bound to the start point ("and come back").
+START_EXPRESSION = "the start point"
 _DEICTIC = {
     "there", "here", "it", "that", "this", "them", "home", "somewhere", "anywhere", "everywhere",
     "that place", "this place", "the place", "there and back", "over there", "it at all times",
@@ -67,21 +76,43 @@ class Translation:
         Letter → referring expression, as written in the utterance.
     spans : tuple of (letter, start, end)
         Every place mention's character span (a place named twice has two).
+    confidence : float
+        The reading's share of the decoder's probability over its n-best
+        readings (1.0 for a reading given by hand).
+    source : str
+        ``model`` (the decoder's reading), ``roles`` (the reading the words'
+        roles give, see :mod:`navchat.nl.reading`) or ``given``.
+    start : str or None
+        The letter bound to the start point ("and come back"), if any; its
+        expression is :data:`START_EXPRESSION` and it is not grounded.
+    roles : mapping
+        Letter → the roles of its mentions (:mod:`navchat.nl.roles`).
     """
 
     utterance: str
     lifted: str
     propositions: Mapping[str, str]
     spans: tuple[tuple[str, int, int], ...] = field(default=())
+    confidence: float = 1.0
+    source: str = "given"
+    start: str | None = None
+    roles: Mapping[str, tuple[str, ...]] = field(default_factory=lambda: MappingProxyType({}))
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``translate`` record of DESIGN.md section 4."""
-        return {
+        """The ``translate`` record of DESIGN.md section 4, with the reading's confidence."""
+        out = {
             "status": "ok",
             "utterance": self.utterance,
             "lifted": self.lifted,
             "propositions": dict(self.propositions),
+            "words": say(parse(self.lifted), self.propositions),
+            "confidence": round(self.confidence, 4),
+            "reading_source": self.source,
+            "roles": {k: list(v) for k, v in self.roles.items()},
         }
+        if self.start is not None:
+            out["start"] = self.start
+        return out
 
 
 def default_model_path() -> Path:
@@ -107,6 +138,10 @@ class Translator:
         self.path = path
         self.tokenizer, self.encoder = load_minilm()
         self.load_seconds = 0.0  # weights and MiniLM, after imports
+        # False reads as before the safety net (the decoder's best, never asking):
+        # only for measuring what the net is worth (``nav-chat eval nl --unchecked``).
+        self.check_roles = True
+        self.beam = BEAM  # 1 is greedy decoding
         self.import_seconds = 0.0  # MiniLM's libraries (tokenizers, safetensors), once per process
 
     @classmethod
@@ -205,16 +240,41 @@ class Translator:
         mem, mem_pad, slots = self.model.memory(
             h, torch.from_numpy(ment)[None], torch.from_numpy(keep)[None]
         )
-        tokens = self._decode(mem, mem_pad, slots, n)
-        lifted, mapping = relabel(from_tokens(tokens))
         texts: dict[str, str] = {}
         for (s, e), k in zip(spans, numbers, strict=True):
             texts.setdefault(f"p{k}", text[s:e])
+        found = read_roles(text, spans)
+        roles: dict[str, list[str]] = {}
+        for k, role in zip(numbers, found.roles, strict=True):
+            roles.setdefault(f"p{k}", []).append(role)
+        if self.beam == 1:  # greedy decoding, exactly as before the beam
+            cands = [Candidate(tuple(self._decode(mem, mem_pad, slots, n)), 0.0)]
+        else:
+            cands = beam_decode(self.model, mem, mem_pad, slots, n, self.beam)
+        reading, options = choose(cands, roles, text)
+        if not self.check_roles:
+            reading, options = Reading(canonical(from_tokens(list(cands[0].tokens))), 1.0), []
+        start = f"p{n + 1}" if found.returns else None
+        if start is not None:
+            texts[start] = START_EXPRESSION
+        if reading is None:
+            raise _ambiguous(utterance, options, texts, start)
+        formula = reading.formula if start is None else add_return(reading.formula, start)
+        lifted, mapping = relabel(formula)
         props = {mapping[p]: t for p, t in texts.items() if p in mapping}
         letters = tuple((mapping[f"p{k}"], s, e) for (s, e), k in zip(spans, numbers, strict=True))
         out = to_str(lifted)
         parse(out)  # the grammar guarantees this; keep the guarantee checked
-        return Translation(utterance, out, MappingProxyType(dict(sorted(props.items()))), letters)
+        return Translation(
+            utterance,
+            out,
+            MappingProxyType(dict(sorted(props.items()))),
+            letters,
+            confidence=reading.confidence,
+            source=reading.source,
+            start=mapping.get(start) if start else None,
+            roles=MappingProxyType({mapping[p]: tuple(r) for p, r in sorted(roles.items())}),
+        )
 
     def _lifted(
         self, text: str, spans: list[tuple[int, int]], numbers: list[int]
@@ -246,6 +306,42 @@ class Translator:
             if not grammar.done():
                 logits = decoder.step(_TOK[best])
         return out
+
+
+def _in_words(
+    r: Reading, texts: Mapping[str, str], start: str | None
+) -> tuple[Formula, dict[str, str], str, str | None]:
+    formula = r.formula if start is None else add_return(r.formula, start)
+    lifted, mapping = relabel(formula)
+    props = {mapping[p]: t for p, t in texts.items() if p in mapping}
+    letter = mapping.get(start) if start is not None else None
+    return lifted, dict(sorted(props.items())), say(lifted, props), letter
+
+
+def _ambiguous(
+    utterance: str, options: list[Reading], texts: Mapping[str, str], start: str | None
+) -> AmbiguousReadingError:
+    """The error that asks which reading was meant."""
+    shown = []
+    for r in options:
+        lifted, props, words, letter = _in_words(r, texts, start)
+        option: dict[str, object] = {
+            "lifted": to_str(lifted),
+            "propositions": props,
+            "words": words,
+            "confidence": round(r.confidence, 4),
+        }
+        if letter is not None:
+            option["start"] = letter
+        shown.append(option)
+    said = " or ".join(f"({i}) {c['words']}" for i, c in enumerate(shown, 1))
+    if not shown:
+        said = "(no reading fits the command's words)"
+    msg = (
+        f"the command {utterance!r} is unclear: did you mean {said}? "
+        "Say which, or rephrase the command"
+    )
+    return AmbiguousReadingError(msg, tuple(shown))
 
 
 @cache

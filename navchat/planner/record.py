@@ -62,6 +62,9 @@ class Plan:
     trace : tuple of tuple of str
         The checked trace (label sets along the flight, collapsed): the proof.
     utterance : str or None
+    reading : dict or None
+        How the command was read: ``words``, ``confidence`` (the reading's
+        share of the translator's n-best probability) and ``source``.
     """
 
     lifted: str
@@ -77,10 +80,11 @@ class Plan:
     trace: tuple[tuple[str, ...], ...] = ()
     utterance: str | None = None
     status: str = field(default="ok")
+    reading: dict[str, Any] | None = None  # the reading in words, its confidence and source
 
     def to_dict(self) -> dict[str, Any]:
         """The plan record of DESIGN.md section 4."""
-        return {
+        out = {
             "status": self.status,
             "utterance": self.utterance,
             "lifted": self.lifted,
@@ -94,6 +98,9 @@ class Plan:
             "timing_s": dict(self.timing_s),
             "explanation": self.explanation,
         }
+        if self.reading is not None:
+            out["reading"] = dict(self.reading)
+        return out
 
     def to_geojson(self) -> dict[str, Any]:
         """The route as a GeoJSON FeatureCollection (see :func:`navchat.exports.geojson_dict`)."""

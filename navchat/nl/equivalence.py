@@ -1,0 +1,76 @@
+"""Two ways to call readings the same, and the harmful way to call them different.
+
+* **strict**: the formulas accept the same finite traces
+  (:func:`navchat.planner.dfa.equivalent`).
+* **planner-equivalent**: they accept the same *minimal* traces, those no
+  proper prefix of which is accepted. A planner stops at the first point the
+  task is done, so it cannot tell such readings apart: ``!b U a`` and
+  ``F(a) & G(!b)`` both mean "reach a without entering b first", and the
+  flight ends at a.
+* a **flip** (:func:`flips`): a place the gold reading only avoids that the
+  predicted reading visits, or one the gold only visits that the prediction
+  only avoids; the worst misreading there is.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Mapping
+
+from navchat.errors import NavChatError
+from navchat.nl.ltl import Formula
+from navchat.nl.roles import occurrences
+
+__all__ = ["flips", "planner_equivalent"]
+
+
+def planner_equivalent(f: Formula, g: Formula) -> bool:
+    """Whether ``f`` and ``g`` accept the same minimal non-empty finite traces.
+
+    False when MONA is missing or a formula cannot be compiled.
+    """
+    try:
+        from navchat.planner.dfa import to_dfa
+
+        df, dg = to_dfa(f), to_dfa(g)
+    except (ImportError, NavChatError):
+        return False
+    union = tuple(dict.fromkeys(df.props + dg.props))
+    letters = [
+        frozenset(p for i, p in enumerate(union) if m >> i & 1) for m in range(1 << len(union))
+    ]
+    lf = [df.letter(s) for s in letters]
+    lg = [dg.letter(s) for s in letters]
+    start = (df.initial, dg.initial)
+    seen = {start}
+    todo = deque([start])
+    while todo:
+        a, b = todo.popleft()
+        for x, y in zip(lf, lg, strict=True):
+            nxt = (int(df.table[a, x]), int(dg.table[b, y]))
+            done_f, done_g = nxt[0] in df.accepting, nxt[1] in dg.accepting
+            if done_f != done_g:
+                return False
+            if not done_f and nxt not in seen:  # both done: the flight ends here
+                seen.add(nxt)
+                todo.append(nxt)
+    return True
+
+
+def flips(gold: Formula, pred: Formula, places: Mapping[str, str] | None = None) -> list[str]:
+    """Places (proposition names) whose avoid/visit sense ``pred`` turns round.
+
+    A gold place that only ever occurs negated (avoided) but occurs positively
+    in ``pred``, or one that gold visits and never avoids but ``pred`` only
+    avoids. ``places`` maps gold names to predicted ones (identity when None).
+    """
+    og, op = occurrences(gold), occurrences(pred)
+    out = []
+    for name, (pos, neg, _, _) in og.items():
+        other = (places or {}).get(name, name)
+        p_pos, p_neg, _, _ = op.get(other, (False, False, False, False))
+        avoided_only = neg and not pos
+        visited_only = pos and not neg
+        if (avoided_only and p_pos) or (visited_only and p_neg and not p_pos):
+            out.append(name)
+    return out
