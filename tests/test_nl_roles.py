@@ -153,3 +153,17 @@ def test_ambiguous_reading_is_bad_input_with_its_candidates() -> None:
     err = AmbiguousReadingError("unclear", ({"lifted": "F(a)", "words": "go to X"},))
     assert err.exit_code == 2 and exit_code_of("ambiguous_reading") == 2
     assert err.to_dict()["candidates"] == [{"lifted": "F(a)", "words": "go to X"}]
+
+
+def test_planner_equivalence_and_flips() -> None:
+    from navchat.nl.equivalence import flips, planner_equivalent
+
+    # a planner stopping at the goal cannot tell these apart
+    assert planner_equivalent(parse("!b U a"), parse("F(a) & G(!b)"))
+    assert planner_equivalent(parse("(!b U a) & (!c U a)"), parse("F(a) & G(!b) & G(!c)"))
+    # but after a waypoint the difference shows, and a missing avoidance is no reading
+    assert not planner_equivalent(parse("(!c U b) & F(b & F(a))"), parse("F(b & F(a)) & G(!c)"))
+    assert not planner_equivalent(parse("F(a)"), parse("F(a) & G(!b)"))
+    assert flips(parse("F(a) & G(!b) & G(!c)"), parse("F(a) & F(b) & F(c)")) == ["b", "c"]
+    assert flips(parse("F(a)"), parse("G(!a)")) == ["a"]
+    assert flips(parse("!b U a"), parse("F(a) & G(!b)")) == []

@@ -3,10 +3,11 @@
 * **strict**: the formulas accept the same finite traces
   (:func:`navchat.planner.dfa.equivalent`).
 * **planner-equivalent**: they accept the same *minimal* traces, those no
-  proper prefix of which is accepted. A planner stops at the first point the
-  task is done, so it cannot tell such readings apart: ``!b U a`` and
+  proper prefix of which is accepted, over places that do not overlap (at
+  most one proposition true at a time). A planner stops at the first point
+  the task is done, so it cannot tell such readings apart: ``!b U a`` and
   ``F(a) & G(!b)`` both mean "reach a without entering b first", and the
-  flight ends at a.
+  flight ends at a. (They differ only where a and b overlap.)
 * a **flip** (:func:`flips`): a place the gold reading only avoids that the
   predicted reading visits, or one the gold only visits that the prediction
   only avoids; the worst misreading there is.
@@ -27,7 +28,8 @@ __all__ = ["flips", "planner_equivalent"]
 def planner_equivalent(f: Formula, g: Formula) -> bool:
     """Whether ``f`` and ``g`` accept the same minimal non-empty finite traces.
 
-    False when MONA is missing or a formula cannot be compiled.
+    Letters are the empty set and single propositions (places that do not
+    overlap). False when MONA is missing or a formula cannot be compiled.
     """
     try:
         from navchat.planner.dfa import to_dfa
@@ -36,9 +38,7 @@ def planner_equivalent(f: Formula, g: Formula) -> bool:
     except (ImportError, NavChatError):
         return False
     union = tuple(dict.fromkeys(df.props + dg.props))
-    letters = [
-        frozenset(p for i, p in enumerate(union) if m >> i & 1) for m in range(1 << len(union))
-    ]
+    letters = [frozenset(), *(frozenset([p]) for p in union)]
     lf = [df.letter(s) for s in letters]
     lg = [dg.letter(s) for s in letters]
     start = (df.initial, dg.initial)
