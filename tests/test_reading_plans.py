@@ -88,7 +88,7 @@ def test_an_unclear_reading_is_asked_about(
     chat = ChatSession(nav, start=VADUZ)
     question = chat.handle(text)
     assert question.startswith("Did you mean (1)")
-    assert "I read this as" in chat.handle("1")
+    assert "I read this as F(a) & G(!b)," in chat.handle("the second one")
 
 
 @pytest.mark.slow

@@ -19,8 +19,8 @@ from collections import deque
 from collections.abc import Mapping
 
 from navchat.errors import NavChatError
-from navchat.nl.ltl import Formula
-from navchat.nl.roles import occurrences
+from navchat.nl.ltl import Equiv, Formula, Implies, Prop
+from navchat.nl.roles import children, occurrences
 
 __all__ = ["flips", "planner_equivalent"]
 
@@ -60,17 +60,38 @@ def planner_equivalent(f: Formula, g: Formula) -> bool:
 def flips(gold: Formula, pred: Formula, places: Mapping[str, str] | None = None) -> list[str]:
     """Places (proposition names) whose avoid/visit sense ``pred`` turns round.
 
-    A gold place that only ever occurs negated (avoided) but occurs positively
-    in ``pred``, or one that gold visits and never avoids but ``pred`` only
-    avoids. ``places`` maps gold names to predicted ones (identity when None).
+    A gold place that only ever occurs negated (avoided; not the condition of
+    an implication, "whenever you visit a") but occurs positively in ``pred``,
+    or one that gold visits and never avoids but ``pred`` only avoids.
+    ``places`` maps gold names to predicted ones (identity when None).
     """
     og, op = occurrences(gold), occurrences(pred)
+    conditions = _conditions(gold)
     out = []
     for name, (pos, neg, _, _) in og.items():
         other = (places or {}).get(name, name)
         p_pos, p_neg, _, _ = op.get(other, (False, False, False, False))
-        avoided_only = neg and not pos
+        avoided_only = neg and not pos and name not in conditions
         visited_only = pos and not neg
         if (avoided_only and p_pos) or (visited_only and p_neg and not p_pos):
             out.append(name)
+    return out
+
+
+def _conditions(f: Formula) -> set[str]:
+    """Propositions on the left of an implication (conditions, not avoidances)."""
+    out: set[str] = set()
+
+    def walk(g: Formula, left: bool) -> None:
+        if isinstance(g, Prop):
+            if left:
+                out.add(g.name)
+        elif isinstance(g, Implies | Equiv):
+            walk(g.left, True)
+            walk(g.right, left or isinstance(g, Equiv))
+        else:
+            for child in children(g):
+                walk(child, left)
+
+    walk(f, False)
     return out

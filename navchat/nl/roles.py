@@ -71,6 +71,7 @@ __all__ = [
     "CONSTRAINING",
     "Roles",
     "agrees",
+    "children",
     "disagreements",
     "limited",
     "occurrences",
@@ -354,14 +355,15 @@ def _positive_count(f: Formula, name: str) -> int:
             walk(g.left, not pos)
             walk(g.right, pos)
         else:
-            for child in _children(g):
+            for child in children(g):
                 walk(child, pos)
 
     walk(f, True)
     return count
 
 
-def _children(g: Formula) -> tuple[Formula, ...]:
+def children(g: Formula) -> tuple[Formula, ...]:
+    """The direct subformulas of ``g``."""
     if isinstance(g, And | Or):
         return tuple(g.args)
     if isinstance(g, Until | WeakUntil | Release | StrongRelease | Equiv):
