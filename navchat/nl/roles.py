@@ -31,7 +31,8 @@ previous mention, or the start, and this one):
      "swing by", ...), "to", "then", "first", "finally", "until", "before".
 
 3. After the mention, "is off limits", "is a no-go zone", "must be avoided"
-   make it **avoid**.
+   make it **avoid**; after a list ("X and Y are a no-fly zone"), every
+   place of the list that has no other cue.
 4. No cue: **unknown** (no constraint).
 
 A return to the start with no place named ("and come back", "return home",
@@ -144,8 +145,9 @@ _CUES: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
     )
 )  # fmt: skip
 _AFTER_AVOID = re.compile(
-    r"\s*(?:is|are|'s)\s+(?:strictly\s+|totally\s+|completely\s+)?(?:off[- ]?limits|forbidden|"
-    r"out of bounds|a no[- ](?:fly|go)\b|not allowed|prohibited|closed|restricted|to be avoided)"
+    r"\s*(?:is|are|'s)\s+(?:strictly\s+|totally\s+|completely\s+|both\s+)?"
+    r"(?:off[- ]?limits|forbidden|out of bounds|a no[- ](?:fly|go)\b|not allowed|prohibited|"
+    r"closed|restricted|to be avoided)"
     r"|\s*must be avoided|\s*should be avoided|\s*as\s+(?:an?\s+)?(?:no[- ](?:go|fly)|"
     r"off[- ]?limits|forbidden|exclusion)"
 )
@@ -237,6 +239,12 @@ def read_roles(text: str, spans: Sequence[tuple[int, int]]) -> Roles:
             role = "return"
         roles.append(role)
         prev_end = e
+    # "Cumberland and Pawtucket are a no-fly zone": the cue after a list covers all of it.
+    for i in range(len(spans) - 2, -1, -1):
+        gap = low[spans[i][1] : spans[i + 1][0]]
+        after = low[spans[i + 1][1] : spans[i + 2][0] if i + 2 < len(spans) else len(text)]
+        if roles[i] == "unknown" and _LIST_ONLY.fullmatch(gap) and _AFTER_AVOID.match(after):
+            roles[i] = "avoid"
     return Roles(tuple(roles), returns_to_start(text, spans))
 
 
