@@ -54,6 +54,8 @@ def _roles(text: str, places: list[str]) -> tuple[str, ...]:
         ("Go to Johnston, but not before you've gone to Smithfield", ["Johnston", "Smithfield"],
          ("goal", "goal")),
         ("go to Warwick via Cranston", ["Warwick", "Cranston"], ("goal", "through")),
+        ("bring it to Lincoln; Cumberland and Pawtucket are a no-fly zone",
+         ["Lincoln", "Cumberland", "Pawtucket"], ("goal", "avoid", "avoid")),
     ],
 )  # fmt: skip
 def test_roles_come_from_the_words_around_each_place(
