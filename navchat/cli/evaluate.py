@@ -52,8 +52,11 @@ def eval_nl(
     seed: Annotated[int, typer.Option("--seed")] = 0,
     as_json: Annotated[bool, typer.Option("--json", help="Print the rows as JSON.")] = False,
     errors: Annotated[bool, typer.Option("--errors", help="Also print a few misreadings.")] = False,
+    unchecked: Annotated[
+        bool, typer.Option("--unchecked", help="Read as before: greedy, no roles check.")
+    ] = False,
 ) -> int:
-    """Equivalence accuracy, span F1 and latency per dataset and split."""
+    """Accuracy (strict and planner-equivalent), flips, asked, span F1, latency per set."""
     import time
 
     from rich.console import Console
@@ -67,6 +70,8 @@ def eval_nl(
         raise BadInputError(msg)
     t0 = time.perf_counter()
     tr = translator(model)
+    tr.check_roles = not unchecked
+    tr.beam = 1 if unchecked else tr.beam
     load = time.perf_counter() - t0
     cold = _cold_start_seconds(model)
     sets = eval_sets(seed, size)
@@ -86,13 +91,19 @@ def eval_nl(
         typer.echo(json.dumps(out))
         return 0
     console = Console()
-    table = Table("dataset", "split", "n", "equivalence", "span F1", "mean ms", "p95 ms")
+    table = Table(
+        "dataset", "split", "n", "equivalence", "planner-equiv.", "flips", "asked",
+        "span F1", "mean ms", "p95 ms",
+    )  # fmt: skip
     for r in rows:
         table.add_row(
             r.dataset,
             r.split,
             str(r.n),
             f"{100 * r.accuracy:.1f}%",
+            f"{100 * r.planner_accuracy:.1f}%",
+            str(r.flips),
+            f"{100 * r.ambiguous:.1f}%",
             f"{100 * r.span_f1:.1f}%",
             f"{r.mean_ms:.1f}",
             f"{r.p95_ms:.1f}",

@@ -83,7 +83,12 @@ def translate(
     if utterance is None:
         msg = 'give an UTTERANCE (nav-chat translate "go to Boston") or --file FILE'
         raise BadInputError(msg)
-    t = translator(model).translate(utterance)
+    try:
+        t = translator(model).translate(utterance)
+    except NavChatError as err:
+        if as_json:  # the record too, with the readings to choose from
+            typer.echo(json.dumps(error_record(err, utterance=utterance), ensure_ascii=False))
+        raise
     if as_json:
         typer.echo(json.dumps(t.to_dict(), ensure_ascii=False))
     else:

@@ -9,7 +9,11 @@ forest on the way") or one of the session's own words:
 ``always b`` / ``enroute b`` (avoid b the whole time / only on the way),
 ``read FORMULA`` (correct the reading),
 ``start LAT,LON`` or ``start NAME`` (where the robot is), ``undo`` (back to
-the plan before), ``planner NAME``, ``export FORMAT FILE``.
+the plan before), ``planner NAME``, ``export FORMAT FILE``. After a plan,
+corrections in words change the task ("no, avoid Cumberland too", "also go
+through Smithfield", "and then come back", "instead of Warren go to
+Bristol", "not Lincoln, Cumberland"; :mod:`navchat.faces.corrections`), and a
+question about an unclear reading is answered with its number ("1").
 """
 
 from __future__ import annotations
@@ -19,8 +23,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from navchat.errors import BadInputError, NavChatError
-from navchat.faces.milestones import holding_feature, place_name
+from navchat.errors import AmbiguousReadingError, BadInputError, NavChatError
+from navchat.faces.turns import Turn, describe_turn
 from navchat.output.exports import export_plan
 
 if TYPE_CHECKING:
@@ -47,7 +51,10 @@ Then:
   planner a-s      use another planner (exact, na-ns, na-s, a-s, a-ns)
   export gpx FILE  write the last plan (geojson, gpx, kml, qgc, waypoints)
   undo             go back to the plan before
-  quit             leave"""
+  quit             leave
+Corrections in words change the last task:
+  no, avoid Cumberland too · also go through Smithfield · and then come back
+  instead of Warren go to Bristol · not Lincoln, Cumberland"""
 
 
 # What follows a session word when the line is that word and not a command to
@@ -63,6 +70,22 @@ _ARGUMENTS = {
 _COMMAND_WORDS = re.compile(r"\b(?:go|head|fly|drive|then|via|through|visit|avoid|to)\b", re.I)
 
 
+_ORDINALS = {"first": 0, "second": 1, "third": 2, "one": 0, "two": 1, "three": 2}
+
+
+def _choice(text: str, n: int) -> int | None:
+    """The option (0-based) an answer such as "2", "(1)", "the first one" picks, or None."""
+    low = text.lower().strip(" .!")
+    m = re.fullmatch(r"(?:option\s+|number\s+|yes,?\s+)?\(?([1-9])\)?", low)
+    if m is not None:
+        k = int(m.group(1)) - 1
+        return k if k < n else None
+    m = re.fullmatch(r"(?:yes,?\s+)?(?:the\s+)?(first|second|third|one|two|three)(?:\s+one)?", low)
+    if m is not None and _ORDINALS[m.group(1)] < n:
+        return _ORDINALS[m.group(1)]
+    return None
+
+
 def _is_session_word(word: str, rest: str) -> bool:
     pattern = _ARGUMENTS.get(word)
     if pattern is None or not re.fullmatch(pattern, rest):
@@ -72,17 +95,6 @@ def _is_session_word(word: str, rest: str) -> bool:
         or re.fullmatch(r"[-\d.,\s]+", rest) is not None
         or not (_COMMAND_WORDS.search(rest))
     )
-
-
-@dataclass
-class Turn:
-    """What the robot understood and planned for one command."""
-
-    utterance: str
-    translation: Translation
-    groundings: dict[str, Grounding]
-    plan: Plan
-    picture: Path | None = None
 
 
 @dataclass
@@ -112,6 +124,8 @@ class ChatSession:
     done: bool = False
     # A command waiting for a yes: some place was grounded only to a look-alike.
     pending: tuple[str, Translation, dict[str, Grounding]] | None = None
+    # The question the last command left open: (utterance, candidate readings).
+    asking: tuple[str, tuple[dict[str, object], ...]] | None = None
 
     def handle(self, line: str) -> str:
         """Answer one line of input (never raises for the user's mistakes)."""
@@ -120,12 +134,25 @@ class ChatSession:
             return ""
         if self.pending is not None:
             return self._answer(text)
+        if self.asking is not None:
+            choice = _choice(text, len(self.asking[1]))
+            utterance, options = self.asking
+            self.asking = None
+            if choice is not None:
+                try:
+                    return self._chosen(utterance, options[choice])
+                except NavChatError as err:
+                    return f"Sorry: {err.message}"
         word, _, rest = text.partition(" ")
         command = getattr(self, f"_cmd_{word.lower()}", None)
         rest = rest.strip()
         try:
             if command is not None and _is_session_word(word.lower(), rest):
                 return str(command(rest))
+            if self.history:
+                corrected = self._correct(text)
+                if corrected is not None:
+                    return corrected
             return self._plan(text)
         except NavChatError as err:
             return f"Sorry: {err.message}"
@@ -156,7 +183,7 @@ class ChatSession:
             self.history.clear()
             return "Nothing before this; the plan is cleared."
         self.history.pop()
-        return "Back to the plan before:\n" + self._describe(self.history[-1])
+        return "Back to the plan before:\n" + describe_turn(self.history[-1], self.nav.map)
 
     def _cmd_start(self, rest: str) -> str:
         m = re.fullmatch(r"(-?\d+(?:\.\d+)?)\s*,\s*(-?\d+(?:\.\d+)?)", rest)
@@ -260,17 +287,66 @@ class ChatSession:
         return self.history[-1]
 
     def _plan(self, utterance: str) -> str:
-        translation = self.nav.translate(utterance)
-        groundings = {
-            letter: self.nav.ground(expr, k=self.k, threshold=self.threshold)
-            for letter, expr in translation.propositions.items()
-        }
+        try:
+            translation = self.nav.translate(utterance)
+        except AmbiguousReadingError as err:
+            if not err.candidates:
+                raise
+            self.asking = (utterance, err.candidates)
+            said = " or ".join(f"({i}) {c['words']}" for i, c in enumerate(err.candidates, 1))
+            numbers = " or ".join(str(i) for i in range(1, len(err.candidates) + 1))
+            return f"Did you mean {said}? Say {numbers}, or rephrase the command."
+        groundings = self.nav.ground_translation(translation, k=self.k, threshold=self.threshold)
+        return self._ask_or_plan(utterance, translation, groundings)
+
+    def _ask_or_plan(
+        self, utterance: str, translation: Translation, groundings: dict[str, Grounding]
+    ) -> str:
+        """Plan, unless a place was grounded only to a look-alike: then ask first."""
         unsure = [(letter, g) for letter, g in groundings.items() if g.approximate]
         if unsure:
             self.pending = (utterance, translation, groundings)
             lines = [f"  {letter} = {g.expression!r}: {g.reason}" for letter, g in unsure]
             return "\n".join(["I am not sure of a place:", *lines, "Use it anyway? (yes / no)"])
         return self._replan(utterance, translation, groundings)
+
+    def _correct(self, text: str) -> str | None:
+        """Change the current task by a correction in words, or None for a new command."""
+        from navchat.faces.corrections import correct
+
+        turn = self._last()
+        result = correct(text, turn.translation)
+        if result is None:
+            return None
+        translation, said = result
+        groundings = {
+            k: g
+            for k, g in turn.groundings.items()
+            if translation.propositions.get(k) == turn.translation.propositions.get(k)
+        }
+        fresh = self.nav.ground_translation(translation, k=self.k, threshold=self.threshold)
+        groundings.update({k: g for k, g in fresh.items() if k not in groundings})
+        answer = self._replan(turn.utterance, translation, groundings)
+        return f"Changed: {said} ('undo' to go back).\n{answer}"
+
+    def _chosen(self, utterance: str, option: dict[str, object]) -> str:
+        """Plan the reading the user picked from the question."""
+        from types import MappingProxyType
+
+        from navchat.nl.translate import Translation
+
+        props = dict(option["propositions"])  # type: ignore[call-overload]
+        start = option.get("start")
+        translation = Translation(
+            utterance,
+            str(option["lifted"]),
+            MappingProxyType(props),
+            confidence=float(option["confidence"]),  # type: ignore[arg-type]
+            source="chosen",
+            start=str(start) if start else None,
+        )
+        groundings = self.nav.ground_translation(translation, k=self.k, threshold=self.threshold)
+        return self._ask_or_plan(utterance, translation, groundings)
 
     def _answer(self, text: str) -> str:
         """The operator's yes or no to a look-alike place; anything else asks again."""
@@ -299,7 +375,7 @@ class ChatSession:
         picture, warning = self._picture(plan)
         turn = Turn(utterance, translation, groundings, plan, picture)
         self.history.append(turn)
-        return self._describe(turn) + warning
+        return describe_turn(turn, self.nav.map) + warning
 
     def _picture(self, plan: Plan) -> tuple[Path | None, str]:
         """Draw the plan; a folder that cannot be written costs the picture, not the plan."""
@@ -313,64 +389,3 @@ class ChatSession:
             why = err.message if isinstance(err, NavChatError) else (err.strerror or str(err))
             return None, f"\n(No picture: cannot write to {self.picture_dir}: {why}.)"
         return picture, ""
-
-    def _describe(self, turn: Turn) -> str:
-        lines = [f"I read this as {turn.translation.lifted}, where"]
-        for letter, g in turn.groundings.items():
-            best = g.candidates[0]
-            kind = "" if best.kind == g.level else f", {best.kind}"
-            if len(g.candidates) == 1:
-                lines.append(
-                    f"  {letter} = {g.expression!r} → {best.feature.name} "
-                    f"({g.level}{kind}, similarity {best.score:.2f})"
-                )
-                continue
-            lines.append(f"  {letter} = {g.expression!r} → any of {len(g.candidates)} places:")
-            options = "; ".join(
-                f"{i}. {c.describe()} {c.score:.2f}" for i, c in enumerate(g.candidates, 1)
-            )
-            lines.append(f"    {options}")
-            if g.ambiguous:
-                lines.append(
-                    f"    (they fit about equally well; say 'pick {letter} N' to choose one)"
-                )
-        from navchat.ltl.formula import parse
-        from navchat.ltl.rewrite import avoided_on_the_way
-
-        for letter in avoided_on_the_way(parse(turn.translation.lifted)):
-            lines.append(
-                f"  ({letter} is avoided only on the way; say 'always {letter}' to avoid it "
-                "for the whole flight)"
-            )
-        plan = turn.plan
-        km, n = plan.length_m / 1000, len(plan.waypoints)
-        if n == 0:
-            lines.append(
-                f"Plan ({plan.planner}): nothing to fly, the start already satisfies the formula."
-            )
-        else:
-            lines.append(
-                f"Plan ({plan.planner}): {km:.1f} km, {n} waypoint{'s' if n != 1 else ''}, "
-                "checked against the formula."
-            )
-        marks: list[str] = []
-        seen: tuple[str, ...] = ()
-        for w in plan.waypoints:  # where a proposition starts to hold: the milestones
-            if w.labels and w.labels != seen:
-                where = place_name(self.nav.map, w.lat, w.lon, w.name)
-                held = []
-                for letter in w.labels:
-                    name = holding_feature(
-                        self.nav.map, plan.propositions.get(letter, {}), w.lat, w.lon,
-                        plan.accept_radius_m,
-                    )  # fmt: skip
-                    shown = name and name not in where
-                    held.append(f"{letter} ({name})" if shown else letter)
-                marks.append(f"{where}: {', '.join(held)}")
-            seen = w.labels
-        if marks:
-            lines.append("Milestones: " + " → ".join(marks))
-        if turn.picture is not None:
-            lines.append(f"Picture: {turn.picture}")
-        lines.append("Ask 'why' for the reasoning.")
-        return "\n".join(lines)

@@ -73,6 +73,9 @@ class Plan:
     min_clearance_m : float or None
         The smallest such distance the checker measured along the flight
         (None when the formula forbids no place along it).
+    reading : dict or None
+        How the command was read: ``words``, ``confidence`` (the reading's
+        share of the translator's n-best probability) and ``source``.
     """
 
     lifted: str
@@ -91,10 +94,11 @@ class Plan:
     areas: tuple[dict[str, Any], ...] = ()
     clearance_m: float = 0.0
     min_clearance_m: float | None = None
+    reading: dict[str, Any] | None = None  # the reading in words, its confidence and source
 
     def to_dict(self) -> dict[str, Any]:
         """The plan record (docs/contract.md)."""
-        return {
+        out = {
             "status": self.status,
             "utterance": self.utterance,
             "lifted": self.lifted,
@@ -111,3 +115,6 @@ class Plan:
             "explanation": self.explanation,
             "areas": list(self.areas),
         }
+        if self.reading is not None:
+            out["reading"] = dict(self.reading)
+        return out
