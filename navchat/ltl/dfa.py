@@ -40,6 +40,7 @@ from navchat.ltl.formula import Formula, parse, propositions, to_ltlf2dfa, to_st
 
 __all__ = [
     "DFA",
+    "agree_on",
     "equivalent",
     "to_dfa",
 ]
@@ -304,6 +305,17 @@ def equivalent(f: Formula, g: Formula) -> bool:
     letters = [
         frozenset(p for i, p in enumerate(union) if m >> i & 1) for m in range(1 << len(union))
     ]
+    return agree_on(df, dg, letters)
+
+
+def agree_on(
+    df: DFA, dg: DFA, letters: list[frozenset[str]], *, end_on_acceptance: bool = False
+) -> bool:
+    """Whether two automata accept the same words over ``letters`` (product breadth-first).
+
+    With ``end_on_acceptance`` a word stops at its first accepted prefix: the
+    two must agree on when a task is done, not on what could follow it.
+    """
     lf = [df.letter(s) for s in letters]
     lg = [dg.letter(s) for s in letters]
     start = (df.initial, dg.initial)
@@ -313,8 +325,11 @@ def equivalent(f: Formula, g: Formula) -> bool:
         a, b = todo.popleft()
         for x, y in zip(lf, lg, strict=True):
             nxt = (int(df.table[a, x]), int(dg.table[b, y]))
-            if (nxt[0] in df.accepting) != (nxt[1] in dg.accepting):
+            done_f, done_g = nxt[0] in df.accepting, nxt[1] in dg.accepting
+            if done_f != done_g:
                 return False
+            if end_on_acceptance and done_f:
+                continue  # both done: the flight ends here
             if nxt not in seen:
                 seen.add(nxt)
                 todo.append(nxt)

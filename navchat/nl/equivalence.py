@@ -15,7 +15,6 @@
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Mapping
 
 from navchat.errors import NavChatError
@@ -32,29 +31,14 @@ def planner_equivalent(f: Formula, g: Formula) -> bool:
     overlap). False when MONA is missing or a formula cannot be compiled.
     """
     try:
-        from navchat.ltl.dfa import to_dfa
+        from navchat.ltl.dfa import agree_on, to_dfa
 
         df, dg = to_dfa(f), to_dfa(g)
     except (ImportError, NavChatError):
         return False
     union = tuple(dict.fromkeys(df.props + dg.props))
     letters = [frozenset(), *(frozenset([p]) for p in union)]
-    lf = [df.letter(s) for s in letters]
-    lg = [dg.letter(s) for s in letters]
-    start = (df.initial, dg.initial)
-    seen = {start}
-    todo = deque([start])
-    while todo:
-        a, b = todo.popleft()
-        for x, y in zip(lf, lg, strict=True):
-            nxt = (int(df.table[a, x]), int(dg.table[b, y]))
-            done_f, done_g = nxt[0] in df.accepting, nxt[1] in dg.accepting
-            if done_f != done_g:
-                return False
-            if not done_f and nxt not in seen:  # both done: the flight ends here
-                seen.add(nxt)
-                todo.append(nxt)
-    return True
+    return agree_on(df, dg, letters, end_on_acceptance=True)
 
 
 def flips(gold: Formula, pred: Formula, places: Mapping[str, str] | None = None) -> list[str]:
