@@ -28,7 +28,6 @@ __all__ = [
     "StartOption",
     "ThresholdOption",
     "check_output_path",
-    "read_lines",
     "read_records",
     "write_text",
 ]
@@ -69,24 +68,6 @@ ACCEPT_DEFAULT = _DEFAULTS.accept_m
 CLEARANCE_DEFAULT = _DEFAULTS.clearance_m
 
 
-def read_lines(file: Path) -> list[str]:
-    """The lines of a UTF-8 text file.
-
-    Raises
-    ------
-    BadInputError
-        When the file is missing or unreadable.
-    """
-    try:
-        return file.read_text(encoding="utf-8").splitlines()
-    except FileNotFoundError:
-        msg = f"no such file: {file}"
-        raise BadInputError(msg) from None
-    except (OSError, UnicodeDecodeError) as err:
-        msg = f"cannot read {file} as UTF-8 text: {err}"
-        raise BadInputError(msg) from err
-
-
 #: A plan file larger than this is not a plan file (a batch of 10,000 plans is ~100 MB).
 MAX_RECORDS_BYTES = 256 << 20
 
@@ -100,15 +81,10 @@ def read_records(file: Path) -> list[dict[str, Any]]:
         When the file is missing, too large, not UTF-8, or holds no JSON objects.
     """
     hint = "write one with 'nav-chat plan --json > plan.json' or 'nav-chat batch -o plans.jsonl'"
-    try:
-        with file.open("rb") as fh:
-            data = fh.read(MAX_RECORDS_BYTES + 1)
-    except FileNotFoundError:
-        msg = f"no such file: {file}"
-        raise BadInputError(msg) from None
-    except OSError as err:
-        msg = f"cannot read {file}: {err.strerror or err}"
-        raise BadInputError(msg) from None
+    from navchat.faces.lines import open_lines
+
+    with open_lines(file) as fh:
+        data = fh.read(MAX_RECORDS_BYTES + 1)
     if len(data) > MAX_RECORDS_BYTES:
         msg = f"{file} is over {MAX_RECORDS_BYTES >> 20} MB: not a file of plan records"
         raise BadInputError(msg)

@@ -21,7 +21,7 @@ from typing import Any
 from xml.sax.saxutils import escape
 
 from navchat.errors import BadInputError
-from navchat.output.records import check_plan_record, printable, route_points
+from navchat.output.records import check_plan_record, checked_points, printable, route_points
 
 __all__ = [
     "EXPORT_FORMATS",
@@ -45,8 +45,8 @@ def geojson_dict(record: Mapping[str, Any]) -> dict[str, Any]:
     start (``role: start``) and each waypoint (``role: waypoint``, ``order`` from
     1) with its name, OSM reference, level and labels.
     """
-    points = route_points(record)
     record = check_plan_record(record)
+    points = checked_points(record)
     coords = [[lon, lat] for lat, lon, _ in points]
     route = (
         {"type": "LineString", "coordinates": coords}

@@ -25,7 +25,7 @@ from typing import Any
 
 from navchat.errors import BadInputError
 
-__all__ = ["check_on_map", "check_plan_record", "printable", "route_points"]
+__all__ = ["check_on_map", "check_plan_record", "checked_points", "printable", "route_points"]
 
 _CONTROL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f-\x9f]")
 _AGAIN = "the plan record is malformed; make it again with 'nav-chat plan --json'"
@@ -140,7 +140,11 @@ def route_points(record: Mapping[str, Any]) -> list[tuple[float, float, str]]:
     BadInputError
         When the record is not a successful plan (no ``start`` or waypoints).
     """
-    checked = check_plan_record(record)
+    return checked_points(check_plan_record(record))
+
+
+def checked_points(checked: Mapping[str, Any]) -> list[tuple[float, float, str]]:
+    """:func:`route_points` of a record that :func:`check_plan_record` already returned."""
     start = checked["start"]
     points = [(start["lat"], start["lon"], "start")]
     for i, wp in enumerate(checked["waypoints"]):
