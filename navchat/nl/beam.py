@@ -19,6 +19,7 @@ import torch
 from torch import Tensor
 from torch.nn import functional as F  # noqa: N812
 
+from navchat.nl.decode import cross_memory
 from navchat.nl.lifting import EOS, VOCAB, Grammar
 from navchat.nl.model import NLModel
 
@@ -44,13 +45,7 @@ class _Batch:
         self.layers = list(model.dec.layers)
         self.h = self.layers[0].self_attn.num_heads
         self.slots = slots[0]
-        self.cross: list[tuple[Tensor, Tensor]] = []
-        for layer in self.layers:
-            w, b = layer.multihead_attn.in_proj_weight, layer.multihead_attn.in_proj_bias
-            d = w.shape[1]
-            k = F.linear(mem[0], w[d : 2 * d], b[d : 2 * d])
-            v = F.linear(mem[0], w[2 * d :], b[2 * d :])
-            self.cross.append((self._heads(k)[None], self._heads(v)[None]))
+        self.cross = [(k[None], v[None]) for k, v in cross_memory(self.layers, mem[0], self.h)]
         self.mem_mask = ~mem_pad[0][None, None, None, :]  # True where attended
         self.keys: list[Tensor | None] = [None] * len(self.layers)
         self.values: list[Tensor | None] = [None] * len(self.layers)
@@ -58,10 +53,6 @@ class _Batch:
         self.absent = self.slots.abs().sum(-1) == 0
         self.scale = float(self.slots.shape[-1]) ** -0.5
         self.t = 0
-
-    def _heads(self, x: Tensor) -> Tensor:
-        """``(T, d)`` → ``(h, T, d / h)``."""
-        return x.view(x.shape[0], self.h, -1).transpose(0, 1)
 
     def reorder(self, rows: list[int]) -> None:
         """Keep (and repeat) the cached rows ``rows``, in that order."""

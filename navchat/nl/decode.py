@@ -12,6 +12,8 @@ logits to float rounding (``tests/test_nl_decode.py``).
 
 from __future__ import annotations
 
+from typing import Any
+
 import torch
 from torch import Tensor
 from torch.nn import functional as F  # noqa: N812
@@ -24,6 +26,21 @@ __all__ = ["IncrementalDecoder"]
 def _heads(x: Tensor, n: int) -> Tensor:
     """``(T, d)`` → ``(n, T, d / n)``."""
     return x.view(x.shape[0], n, -1).transpose(0, 1)
+
+
+def cross_memory(layers: list[Any], mem: Tensor, n_heads: int) -> list[tuple[Tensor, Tensor]]:
+    """Each decoder layer's cross-attention keys and values of ``mem`` (``(T, d)``), per head.
+
+    They depend on the utterance only, so they are computed once per utterance.
+    """
+    out = []
+    for layer in layers:
+        w, b = layer.multihead_attn.in_proj_weight, layer.multihead_attn.in_proj_bias
+        d = w.shape[1]
+        k = F.linear(mem, w[d : 2 * d], b[d : 2 * d])
+        v = F.linear(mem, w[2 * d :], b[2 * d :])
+        out.append((_heads(k, n_heads), _heads(v, n_heads)))
+    return out
 
 
 class IncrementalDecoder:
@@ -42,13 +59,7 @@ class IncrementalDecoder:
         self.layers = list(model.dec.layers)
         self.n_heads = self.layers[0].self_attn.num_heads
         self.slots = slots[0]
-        self.cross: list[tuple[Tensor, Tensor]] = []
-        for layer in self.layers:
-            w, b = layer.multihead_attn.in_proj_weight, layer.multihead_attn.in_proj_bias
-            d = w.shape[1]
-            k = F.linear(mem[0], w[d : 2 * d], b[d : 2 * d])
-            v = F.linear(mem[0], w[2 * d :], b[2 * d :])
-            self.cross.append((_heads(k, self.n_heads), _heads(v, self.n_heads)))
+        self.cross = cross_memory(self.layers, mem[0], self.n_heads)
         self.mem_mask = mem_pad[0][None, None, :]  # True at padding
         self.self_kv: list[tuple[list[Tensor], list[Tensor]]] = [([], []) for _ in self.layers]
         self.ptr_k = model.ptr_k(self.slots)
