@@ -47,7 +47,10 @@ class Terminal:
         while text not in self.seen:
             left = end - time.monotonic()
             if left <= 0 or (self.proc.poll() is not None and not self._ready(0)):
-                msg = f"{text!r} never appeared; the screen so far:\n{self.seen[-2000:]}"
+                msg = (
+                    f"{text!r} never appeared (exit code {self.proc.poll()}); "
+                    f"the screen so far:\n{self.seen[-2000:]}"
+                )
                 raise AssertionError(msg)
             if self._ready(min(left, 0.5)):
                 try:
@@ -92,6 +95,9 @@ def test_the_chat_survives_mistakes_and_ctrl_c(terminal: Terminal) -> None:
     assert "Sorry: cannot write /no/such/dir/route.gpx" in terminal.expect("you> ")
     terminal.send("read " + "!" * 200 + "a\n")
     assert "Sorry: the formula nests too deeply" in terminal.expect("you> ")
+    # The prompt is on screen once input() has written it; let it reach the read itself, as a
+    # person's Ctrl-C would, before interrupting (a loaded machine may lag between the two).
+    time.sleep(0.5)
     terminal.send("\x03")  # Ctrl-C at the prompt: a fresh line, the session goes on
     terminal.expect("(Ctrl-D or 'quit' to leave)")
     terminal.expect("you> ")
