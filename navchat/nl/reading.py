@@ -8,8 +8,10 @@ flown only when
 1. it agrees with the roles the words give its places
    (:func:`navchat.nl.roles.agrees`: an avoided place only ever negated, a
    goal visited, a stay-within place held), and
-2. it is clearly the most probable: at least :data:`MARGIN` times as
-   probable as every other reading, agreeing or not.
+2. it is clearly the most probable of the readings that agree: at least
+   :data:`MARGIN` times as probable as every other agreeing reading (a
+   reading the words rule out is no rival), and at least :data:`FLOOR` as
+   probable as the model's best reading, agreeing or not.
 
 Otherwise :func:`choose` returns no reading but the options to ask about: the
 agreeing readings and, for a command made only of goals, avoidances and
@@ -34,11 +36,15 @@ from dataclasses import dataclass
 from navchat.ltl.formula import Always, And, Eventually, Formula, Not, Prop, propositions, to_str
 from navchat.nl.beam import Candidate
 from navchat.nl.lifting import canonical, from_tokens
+from navchat.nl.order import OrderCues, choice_reading, order_disagreements, ordered_reading
 from navchat.nl.roles import agrees, limited
 
-__all__ = ["MARGIN", "Reading", "add_return", "choose", "role_reading"]
+__all__ = ["FLOOR", "MARGIN", "Reading", "add_return", "choose", "role_reading", "sure_alone"]
 
 MARGIN = 2.0
+#: A reading the words agree with is not flown when the model finds a reading
+#: the words rule out this many times more probable: they disagree too much.
+FLOOR = 1.0 / 20.0
 # Words that give order or time to a command: then a role reading would lose them.
 _ORDER = re.compile(
     r"\b(?:then|before|after|afterwards?|until|till|first|finally|lastly|next|once|when|"
@@ -103,8 +109,20 @@ def _groups(cands: Sequence[Candidate]) -> list[tuple[Formula, float]]:
     return [(formulas[k], probs[k] / total) for k in ranked]
 
 
+def _fits(
+    f: Formula, roles: Mapping[str, Sequence[str]], text: str, order: OrderCues | None
+) -> bool:
+    """Whether reading ``f`` agrees with the roles and keeps the order the words state."""
+    if not agrees(f, roles, not limited(text)):
+        return False
+    return order is None or not order_disagreements(f, order)
+
+
 def choose(
-    cands: Sequence[Candidate], roles: Mapping[str, Sequence[str]], text: str
+    cands: Sequence[Candidate],
+    roles: Mapping[str, Sequence[str]],
+    text: str,
+    order: OrderCues | None = None,
 ) -> tuple[Reading | None, list[Reading]]:
     """The reading to fly, or None and the readings to ask about (best first).
 
@@ -116,18 +134,25 @@ def choose(
         Mention name (``p1``…) → the roles of its mentions.
     text : str
         The utterance (for its words of order and time).
+    order : OrderCues, optional
+        The orders the words state (:func:`navchat.nl.order.order_cues`).
     """
     groups = _groups(cands)
     share = {to_str(f): p for f, p in groups}
     by_roles = role_reading(roles, text)
+    if order is not None and order.either:
+        by_roles = choice_reading(roles, order)  # "X or Y" is a choice, not a list
+    elif by_roles is None and order is not None:
+        by_roles = ordered_reading(roles, order)
     if by_roles is not None and _contradiction(roles, text):
         return Reading(by_roles, share.get(to_str(by_roles), 0.0), "roles"), []
-    unlimited = not limited(text)
-    fitting = [Reading(f, p) for f, p in groups if agrees(f, roles, unlimited)]
+    fitting = [Reading(f, p) for f, p in groups if _fits(f, roles, text, order)]
     if fitting:
         best = fitting[0]
-        others = [p for f, p in groups if to_str(f) != to_str(best.formula)]
-        if best.confidence >= MARGIN * max(others, default=0.0):
+        others = [r.confidence for r in fitting[1:]]
+        if best.confidence >= MARGIN * max(others, default=0.0) and (
+            best.confidence >= FLOOR * groups[0][1]
+        ):
             return best, []
     options = list(fitting[:3])
     if by_roles is not None and all(to_str(o.formula) != to_str(by_roles) for o in options):
@@ -136,6 +161,30 @@ def choose(
         seen = {to_str(o.formula) for o in options}
         options += [Reading(f, p) for f, p in groups if to_str(f) not in seen][: 2 - len(options)]
     return None, options[:3]
+
+
+def sure_alone(
+    cand: Candidate,
+    roles: Mapping[str, Sequence[str]],
+    text: str,
+    order: OrderCues | None = None,
+) -> Reading | None:
+    """The greedy reading when no n-best could change :func:`choose`'s answer, else None.
+
+    A formula sequence of probability ``p >= MARGIN / (1 + MARGIN)`` leaves at
+    most ``1 - p <= p / MARGIN`` to every other sequence together, so no other
+    reading can come within :data:`MARGIN` of it. When it also agrees with the
+    roles and is no contradiction, :func:`choose` over any n-best would fly it;
+    the beam is then skipped. The confidence is its absolute probability (the
+    beam's share of the same reading is never smaller).
+    """
+    p = math.exp(cand.logp)
+    if p < MARGIN / (1.0 + MARGIN):
+        return None
+    if role_reading(roles, text) is not None and _contradiction(roles, text):
+        return None
+    f = canonical(from_tokens(list(cand.tokens)))
+    return Reading(f, p) if _fits(f, roles, text, order) else None
 
 
 def add_return(f: Formula, start: str) -> Formula:

@@ -21,12 +21,15 @@ previous mention, or the start, and this one):
      negation ("never", "don't", "do not", "without", "no", "not", "can't")
      followed only by words of moving ("never *go through*", "without *ever
      passing through*", "at no point should you *enter*");
-   - **condition** (no constraint; "whenever you visit X" makes X an
-     antecedent): "whenever", "if", "every time", "once", "as soon as",
-     "right after";
+   - **condition** ("whenever you visit X" makes X an antecedent, which a
+     reading must not make an obligation): "whenever", "if", "every time",
+     "each time", "should you", "in case", "right after", "immediately after";
+   - **after** (no constraint: "after you visit X" is mostly a sequence,
+     sometimes a condition): "after you", "once", "when", "as soon as";
    - **return**: "back to", "return to", "again" after the name;
    - **start** (no constraint): "from", "starting at";
-   - **through**: "via", "through", "by way of", "passing";
+   - **through**: "via", "through", "by way of", "passing", "use", "take"
+     ("use the bridge to get to X");
    - **goal**: a verb of going or searching ("go to", "find", "reach",
      "swing by", ...), "to", "then", "first", "finally", "until", "before".
 
@@ -127,14 +130,16 @@ _CUES: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
                   r"around\b"),
         ("avoid", r"\bstay(?:ing)?\s+outside(?:\s+of)?\b"),
         ("avoid", r"\bother than\b"),
-        ("condition", r"\b(?:whenever|if|every time|each time|as soon as|after (?:you|we|it)|"
-                      r"(?<!at )any ?time|"
-                      r"right after|immediately after|once|when|should you|in case|provided|"
-                      r"(?:every|each|any) visit to)\b"),
+        ("condition", r"\b(?:whenever|(?<!only )(?<!even )if|every time|each time|"
+                      r"(?<!at )any ?time|should you|in case|provided|right after|"
+                      r"immediately after|(?:every|each|any) visit to)\b"),
+        ("after", r"\b(?:as soon as|(?<!right )(?<!immediately )after (?:you|we|it)|once|"
+                  r"when)\b"),
         ("return", r"\b(?:back to|return to|returning to|come back to|go back to|head back to|"
                    r"fly back to|back at)\b"),
         ("start", r"\b(?:from|starting (?:at|from|in)|leaving from|departing from)\s*$"),
-        ("through", r"\b(?:via|through|thru|by way of|passing|pass|cutting|across|over)\b"),
+        ("through", r"\b(?:via|through|thru|by way of|passing|pass|cutting|across|over|use|using|"
+                    r"take|taking)\b"),
         ("goal", r"\b(?:to|towards?|visit\w*|find\w*|locate\w*|reach\w*|search\w*|look\w* for|"
                  r"hit|at|for|by|into|then|first|finally|lastly|next|until|till|before|after|"
                  r"survey\w*|inspect\w*|patrol\w*|explore\w*|check out|see|tour|deliver\w*|"
@@ -208,8 +213,9 @@ def _role(gap: str, after: str, prev: str | None) -> str:
     # "whenever you visit X": X is an antecedent, whatever verb follows the
     # condition in the same clause.
     clause = max((m.end() for m in re.finditer(r"[,;.:]", gap)), default=0)
-    if any(role == "condition" and end > clause for end, role in cues):
-        return "condition"
+    for kind in ("condition", "after"):
+        if any(role == kind and end > clause for end, role in cues):
+            return kind
     if not cues:
         return "unknown"
     last = max(end for end, _ in cues)
@@ -294,6 +300,8 @@ def disagreements(
             why.append(f"{name} is to be stayed inside but the reading lets the route leave it")
         if "within" in kinds and neg and "avoid" not in kinds:
             why.append(f"{name} is to be stayed inside but the reading keeps out of it")
+        if kinds == {"condition"} and _required(f, name):
+            why.append(f"{name} is a condition ('if you visit it') but the reading must go there")
         visits = sum(1 for r in rs if r in ("goal", "through", "return"))
         if "return" in kinds and visits >= 2 and _positive_count(f, name) < 2:
             why.append(f"{name} is to be visited twice but the reading visits it once")
@@ -303,6 +311,28 @@ def disagreements(
 def agrees(f: Formula, roles: Mapping[str, Sequence[str]], unlimited: bool = False) -> bool:
     """Whether reading ``f`` agrees with the ``roles`` (see :func:`disagreements`)."""
     return not disagreements(f, roles, unlimited)
+
+
+def _required(f: Formula, name: str) -> bool:
+    """Whether ``name`` occurs positively outside the condition of an implication."""
+    found = False
+
+    def walk(g: Formula, pos: bool) -> None:
+        nonlocal found
+        if isinstance(g, Prop):
+            found = found or (g.name == name and pos)
+        elif isinstance(g, Not):
+            walk(g.arg, not pos)
+        elif isinstance(g, Implies):
+            walk(g.right, pos)  # the condition itself obliges nothing
+        elif isinstance(g, Equiv):
+            return  # each side is the other's condition
+        else:
+            for child in children(g):
+                walk(child, pos)
+
+    walk(f, True)
+    return found
 
 
 def _positive_count(f: Formula, name: str) -> int:

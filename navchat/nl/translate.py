@@ -12,18 +12,15 @@ import json
 import os
 import re
 import time
-from collections.abc import Mapping
-from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
-from types import MappingProxyType
 from typing import Any
 
 import torch
 from safetensors.torch import load_file
 
-from navchat.errors import AmbiguousReadingError, BadInputError, InternalError
-from navchat.ltl.formula import Formula, parse, substitute, to_str
+from navchat.errors import BadInputError, InternalError
+from navchat.ltl.formula import parse, substitute, to_str
 from navchat.nl.beam import Candidate, beam_decode
 from navchat.nl.decode import IncrementalDecoder
 from navchat.nl.features import (
@@ -34,85 +31,31 @@ from navchat.nl.features import (
     spans_from_tags,
 )
 from navchat.nl.inputs import MAX_CHARS, check_english, check_utterance
-from navchat.nl.lifting import EOS, VOCAB, Grammar, canonical, from_tokens, relabel
+from navchat.nl.lifting import EOS, VOCAB, Grammar
 from navchat.nl.model import ModelConfig, NLModel, import_minilm_code, load_minilm
-from navchat.nl.reading import Reading, add_return, choose
-from navchat.nl.roles import read_roles
+from navchat.nl.reading import sure_alone
 from navchat.nl.spans import tidy_spans
-from navchat.nl.words import say
+from navchat.nl.translation import START_EXPRESSION, Proposal, Translation, settle
 
 __all__ = [
     "BEAM",
     "MAX_CHARS",
     "START_EXPRESSION",
+    "Proposal",
     "Translation",
     "Translator",
     "check_utterance",
     "default_model_path",
     "default_translator",
+    "settle",
 ]
 
 _TOK = {t: i for i, t in enumerate(VOCAB)}
 BEAM = 5  # readings the decoder proposes per utterance
-# The expression of the proposition bound to the start point ("and come back").
-START_EXPRESSION = "the start point"
 _DEICTIC = {
     "there", "here", "it", "that", "this", "them", "home", "somewhere", "anywhere", "everywhere",
     "that place", "this place", "the place", "there and back", "over there", "it at all times",
 }  # fmt: skip
-
-
-@dataclass(frozen=True)
-class Translation:
-    """A lifted reading of one utterance.
-
-    Attributes
-    ----------
-    utterance : str
-        The text as given.
-    lifted : str
-        Canonical lifted formula (``a`` the goal, then ``b``, ``c``, ``d``).
-    propositions : Mapping[str, str]
-        Letter → referring expression, as written in the utterance.
-    spans : tuple of (letter, start, end)
-        Every place mention's character span (a place named twice has two).
-    confidence : float
-        The reading's share of the decoder's probability over its n-best
-        readings (1.0 for a reading given by hand).
-    source : str
-        ``model`` (the decoder's reading), ``roles`` (the reading the words'
-        roles give, see :mod:`navchat.nl.reading`) or ``given``.
-    start : str or None
-        The letter bound to the start point ("and come back"), if any; its
-        expression is :data:`START_EXPRESSION` and it is not grounded.
-    roles : mapping
-        Letter → the roles of its mentions (:mod:`navchat.nl.roles`).
-    """
-
-    utterance: str
-    lifted: str
-    propositions: Mapping[str, str]
-    spans: tuple[tuple[str, int, int], ...] = field(default=())
-    confidence: float = 1.0
-    source: str = "given"
-    start: str | None = None
-    roles: Mapping[str, tuple[str, ...]] = field(default_factory=lambda: MappingProxyType({}))
-
-    def to_dict(self) -> dict[str, Any]:
-        """The ``translate`` record (docs/contract.md, section 4), with the reading's confidence."""
-        out = {
-            "status": "ok",
-            "utterance": self.utterance,
-            "lifted": self.lifted,
-            "propositions": dict(self.propositions),
-            "words": say(parse(self.lifted), self.propositions),
-            "confidence": round(self.confidence, 4),
-            "reading_source": self.source,
-            "roles": {k: list(v) for k, v in self.roles.items()},
-        }
-        if self.start is not None:
-            out["start"] = self.start
-        return out
 
 
 def default_model_path() -> Path:
@@ -202,13 +145,31 @@ class Translator:
             torch.set_num_threads(threads)
 
     def _translate(self, utterance: str) -> Translation:
-        """Read one command.
+        """Read one command: the model proposes, the words decide (:func:`settle`).
 
         Raises
         ------
         BadInputError
             When the utterance is unusable (see :func:`check_utterance`), names
             no place, or is not English.
+        """
+        return settle(self.propose(utterance), self.check_roles)
+
+    def propose(self, utterance: str, n_best: bool = False) -> Proposal:
+        """The model's part of a reading: the places, their roles and its reading(s).
+
+        Parameters
+        ----------
+        utterance : str
+            The command.
+        n_best : bool
+            Always decode the n-best (else only when the greedy reading is not
+            sure on its own, see :func:`navchat.nl.reading.sure_alone`).
+
+        Raises
+        ------
+        BadInputError
+            As :meth:`translate`.
         """
         text = check_utterance(utterance)
         enc = self.tokenizer.encode([text], max_length=MAX_PIECES)
@@ -240,41 +201,14 @@ class Translator:
         mem, mem_pad, slots = self.model.memory(
             h, torch.from_numpy(ment)[None], torch.from_numpy(keep)[None]
         )
-        texts: dict[str, str] = {}
-        for (s, e), k in zip(spans, numbers, strict=True):
-            texts.setdefault(f"p{k}", text[s:e])
-        found = read_roles(text, spans)
-        roles: dict[str, list[str]] = {}
-        for k, role in zip(numbers, found.roles, strict=True):
-            roles.setdefault(f"p{k}", []).append(role)
-        if self.beam == 1:  # greedy decoding, exactly as before the beam
-            cands = [Candidate(tuple(self._decode(mem, mem_pad, slots, n)), 0.0)]
-        else:
-            cands = beam_decode(self.model, mem, mem_pad, slots, n, self.beam)
-        reading, options = choose(cands, roles, text)
-        if not self.check_roles:
-            reading, options = Reading(canonical(from_tokens(list(cands[0].tokens))), 1.0), []
-        start = f"p{n + 1}" if found.returns else None
-        if start is not None:
-            texts[start] = START_EXPRESSION
-        if reading is None:
-            raise _ambiguous(utterance, options, texts, start)
-        formula = reading.formula if start is None else add_return(reading.formula, start)
-        lifted, mapping = relabel(formula)
-        props = {mapping[p]: t for p, t in texts.items() if p in mapping}
-        letters = tuple((mapping[f"p{k}"], s, e) for (s, e), k in zip(spans, numbers, strict=True))
-        out = to_str(lifted)
-        parse(out)  # the grammar guarantees this; keep the guarantee checked
-        return Translation(
-            utterance,
-            out,
-            MappingProxyType(dict(sorted(props.items()))),
-            letters,
-            confidence=reading.confidence,
-            source=reading.source,
-            start=mapping.get(start) if start else None,
-            roles=MappingProxyType({mapping[p]: tuple(r) for p, r in sorted(roles.items())}),
-        )
+        first = self._decode(mem, mem_pad, slots, n)
+        cands: tuple[Candidate, ...] = ()
+        if self.beam > 1 and self.check_roles:
+            pre = Proposal(utterance, text, tuple(spans), tuple(numbers), first)
+            roles, order = pre.cues()
+            if n_best or sure_alone(first, roles, text, order) is None:
+                cands = tuple(beam_decode(self.model, mem, mem_pad, slots, n, self.beam))
+        return Proposal(utterance, text, tuple(spans), tuple(numbers), first, cands)
 
     def _lifted(
         self, text: str, spans: list[tuple[int, int]], numbers: list[int]
@@ -293,55 +227,24 @@ class Translator:
 
     def _decode(
         self, mem: torch.Tensor, mem_pad: torch.Tensor, slots: torch.Tensor, n: int
-    ) -> list[str]:
+    ) -> Candidate:
+        """The greedy reading and its log-probability under the grammar-constrained softmax."""
         grammar = Grammar(n, max_len=self.model.cfg.max_len)
         decoder = IncrementalDecoder(self.model, mem, mem_pad, slots)
         logits = decoder.step(_TOK["<s>"])
         out: list[str] = []
+        logp = 0.0
         while not grammar.done():
             allowed = [t for t in grammar.allowed() if t != EOS]
-            best = max(allowed, key=lambda t: float(logits[_TOK[t]]))
+            scores = torch.log_softmax(logits[[_TOK[t] for t in allowed]], -1)
+            i = int(scores.argmax())
+            best = allowed[i]
+            logp += float(scores[i])
             grammar.push(best)
             out.append(best)
             if not grammar.done():
                 logits = decoder.step(_TOK[best])
-        return out
-
-
-def _in_words(
-    r: Reading, texts: Mapping[str, str], start: str | None
-) -> tuple[Formula, dict[str, str], str, str | None]:
-    formula = r.formula if start is None else add_return(r.formula, start)
-    lifted, mapping = relabel(formula)
-    props = {mapping[p]: t for p, t in texts.items() if p in mapping}
-    letter = mapping.get(start) if start is not None else None
-    return lifted, dict(sorted(props.items())), say(lifted, props), letter
-
-
-def _ambiguous(
-    utterance: str, options: list[Reading], texts: Mapping[str, str], start: str | None
-) -> AmbiguousReadingError:
-    """The error that asks which reading was meant."""
-    shown = []
-    for r in options:
-        lifted, props, words, letter = _in_words(r, texts, start)
-        option: dict[str, object] = {
-            "lifted": to_str(lifted),
-            "propositions": props,
-            "words": words,
-            "confidence": round(r.confidence, 4),
-        }
-        if letter is not None:
-            option["start"] = letter
-        shown.append(option)
-    said = " or ".join(f"({i}) {c['words']}" for i, c in enumerate(shown, 1))
-    if not shown:
-        said = "(no reading fits the command's words)"
-    msg = (
-        f"the command {utterance!r} is unclear: did you mean {said}? "
-        "Say which, or rephrase the command"
-    )
-    return AmbiguousReadingError(msg, tuple(shown))
+        return Candidate(tuple(out), logp)
 
 
 @cache
