@@ -13,7 +13,9 @@ from navchat.nl.order import (
     ordered_reading,
     precedences,
 )
+from navchat.nl.reading import condition_reading
 from navchat.nl.roles import disagreements, read_roles
+from navchat.nl.words import say
 
 
 def _cues(text: str, places: list[str]):  # type: ignore[no-untyped-def]
@@ -104,3 +106,13 @@ def test_a_condition_is_not_an_obligation() -> None:
     # "after you visit X" is mostly a sequence, and stays unconstrained
     roles, _ = _cues("go to Cumberland after you have been to Lincoln", ["Cumberland", "Lincoln"])
     assert roles["p2"] == ["after"]
+
+
+def test_a_condition_is_offered_as_a_condition_and_said_in_words() -> None:
+    text = "If you visit Marion, never go to Fiskdale afterwards"
+    roles, _ = _cues(text, ["Marion", "Fiskdale"])
+    reading = condition_reading(roles, text)
+    assert reading is not None and to_str(reading) == "G(p1 -> X(G(!p2)))"
+    names = {"p1": "Marion", "p2": "Fiskdale"}
+    assert say(reading, names) == "once you have been to Marion, never enter Fiskdale again"
+    assert say(parse("F(p1 | p2)"), names) == "go to Marion or Fiskdale"

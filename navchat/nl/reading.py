@@ -33,13 +33,33 @@ import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from navchat.ltl.formula import Always, And, Eventually, Formula, Not, Prop, propositions, to_str
+from navchat.ltl.formula import (
+    Always,
+    And,
+    Eventually,
+    Formula,
+    Implies,
+    Next,
+    Not,
+    Prop,
+    propositions,
+    to_str,
+)
 from navchat.nl.beam import Candidate
 from navchat.nl.lifting import canonical, from_tokens
 from navchat.nl.order import OrderCues, choice_reading, order_disagreements, ordered_reading
 from navchat.nl.roles import agrees, limited
 
-__all__ = ["FLOOR", "MARGIN", "Reading", "add_return", "choose", "role_reading", "sure_alone"]
+__all__ = [
+    "FLOOR",
+    "MARGIN",
+    "Reading",
+    "add_return",
+    "choose",
+    "condition_reading",
+    "role_reading",
+    "sure_alone",
+]
 
 MARGIN = 2.0
 #: A reading the words agree with is not flown when the model finds a reading
@@ -87,6 +107,35 @@ def role_reading(roles: Mapping[str, Sequence[str]], text: str) -> Formula | Non
     if not parts:
         return None
     return canonical(parts[0] if len(parts) == 1 else And(tuple(parts)))
+
+
+_AFTERWARDS = re.compile(
+    r"\b(?:afterwards?|after that|again|for good|from then on|anymore|any more|thereafter|"
+    r"ever again|from that point on)\b",
+    re.IGNORECASE,
+)
+
+
+def condition_reading(roles: Mapping[str, Sequence[str]], text: str) -> Formula | None:
+    """The reading of "if / whenever you visit X, ..." with one condition and one other place.
+
+    "whenever you visit X, go to Y" → ``G(x -> F(y))``; "if you visit X,
+    never enter Y afterwards" → ``G(x -> X(G(!y)))``. None for other
+    commands. Offered when asking, never flown on its own.
+    """
+    if len(roles) != 2:
+        return None
+    cond = [p for p, r in roles.items() if set(r) == {"condition"}]
+    other = [p for p, r in roles.items() if p not in cond]
+    if len(cond) != 1 or len(other) != 1:
+        return None
+    x, y = Prop(cond[0]), Prop(other[0])
+    kinds = set(roles[other[0]])
+    if kinds == {"goal"}:
+        return Always(Implies(x, Eventually(y)))
+    if kinds == {"avoid"} and _AFTERWARDS.search(text):
+        return Always(Implies(x, Next(Always(Not(y)))))
+    return None
 
 
 def _contradiction(roles: Mapping[str, Sequence[str]], text: str) -> bool:
@@ -144,6 +193,8 @@ def choose(
         by_roles = choice_reading(roles, order)  # "X or Y" is a choice, not a list
     elif by_roles is None and order is not None:
         by_roles = ordered_reading(roles, order)
+    if by_roles is None:
+        by_roles = condition_reading(roles, text)
     if by_roles is not None and _contradiction(roles, text):
         return Reading(by_roles, share.get(to_str(by_roles), 0.0), "roles"), []
     fitting = [Reading(f, p) for f, p in groups if _fits(f, roles, text, order)]

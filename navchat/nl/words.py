@@ -53,6 +53,8 @@ def _part(f: Formula, names: Mapping[str, str]) -> str:
         return names.get(g.name, g.name) if isinstance(g, Prop) else None
 
     chain = _chain(f)
+    if isinstance(f, Eventually) and isinstance(f.arg, Or) and all(n(a) for a in f.arg.args):
+        return "go to " + " or ".join(n(a) or "" for a in f.arg.args)
     if chain is not None:
         return "go to " + ", then ".join(names.get(c, c) for c in chain)
     if isinstance(f, Always):
@@ -69,6 +71,10 @@ def _part(f: Formula, names: Mapping[str, str]) -> str:
                 return f"whenever you reach {n(g.left)}, go to {n(right.arg)} later"
             if isinstance(right, Next) and n(right.arg):
                 return f"whenever you reach {n(g.left)}, go to {n(right.arg)} next"
+            if isinstance(right, Next) and isinstance(right.arg, Always):
+                inner = right.arg.arg
+                if isinstance(inner, Not) and n(inner.arg):
+                    return f"once you have been to {n(g.left)}, never enter {n(inner.arg)} again"
     if isinstance(f, Until) and n(f.right):
         if isinstance(f.left, Not) and n(f.left.arg):
             return f"avoid {n(f.left.arg)} until you reach {n(f.right)}"
