@@ -33,10 +33,12 @@ previous mention, or the start, and this one):
    - **goal**: a verb of going or searching ("go to", "find", "reach",
      "swing by", ...), "to", "then", "first", "finally", "until", "before".
 
-3. After the mention, "is off limits", "is a no-go zone", "must be avoided"
+3. A place named by what it is not ("the room that is not yellow", "the
+   non red room", "the opposite of the red room") is **avoid**.
+4. After the mention, "is off limits", "is a no-go zone", "must be avoided"
    make it **avoid**; after a list ("X and Y are a no-fly zone"), every
    place of the list that has no other cue.
-4. No cue: **unknown** (no constraint).
+5. No cue: **unknown** (no constraint).
 
 A return to the start with no place named ("and come back", "return home",
 "back to where you started") is found separately (:func:`returns_to_start`).
@@ -196,8 +198,16 @@ def _negated(gap: str) -> int:
     return best
 
 
+# A place named by what it is not, right before its name: "the room that is not yellow",
+# "the non red room", "any room other than the kitchen".
+_NOT_DESCRIBED = re.compile(
+    r"(?:\bnon-?\s*|\b(?:that|which|who)\s+(?:is|are)\s+not\s+(?:the\s+)?|"
+    r"\b(?:that|which)\s+(?:isn'?t|aren'?t)\s+(?:the\s+)?|\bopposite\s+of\s+(?:the\s+)?)$"
+)
+
+
 def _role(gap: str, after: str, prev: str | None) -> str:
-    if _AFTER_AVOID.match(after):
+    if _AFTER_AVOID.match(after) or _NOT_DESCRIBED.search(gap):
         return "avoid"
     if re.match(r"\s*means\b", after):
         return "condition"  # "going to X means you must ..."

@@ -55,6 +55,7 @@ MODIFIER_WORDS = _set(
 _NOT_PLACES = _set(
     """
     ok okay right alright so now asap thanks thank please tracks route en steering traversing
+    not non
     there here which who whom whose
     first then next later soon today tonight tomorrow immediately quickly directly straight
     robot drone truck van car rover uav quadcopter vehicle package parcel delivery cargo me us
@@ -101,6 +102,7 @@ VERB_PHRASES = _set(
         "|"
     )
 )
+_LEADING_NOT = re.compile(r"(?-i:not|non)(?:\s+|-)(?=\S)")
 _LEADING_VERB = re.compile(
     r"(?:"
     + "|".join(sorted((re.escape(v.strip()) for v in VERB_PHRASES), key=len, reverse=True))
@@ -220,6 +222,9 @@ def tidy_spans(text: str, spans: Sequence[tuple[int, int]]) -> list[tuple[int, i
         m = _LEADING_VERB.match(text, s, e)
         if m is not None and (text[s].islower() or s == 0):
             s = m.end()  # "find the pharmacy", "Swing by Dunkin'" at the start
+        m = _LEADING_NOT.match(text, s, e)
+        if m is not None:
+            s = m.end()  # "not yellow": the place is yellow; the words before it say not
         words = _words(text[s:e])
         if not words or " ".join(words) in _NOT_PLACES or " ".join(words) in VERB_PHRASES:
             continue
