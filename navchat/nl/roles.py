@@ -128,8 +128,8 @@ _CUES: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
         ("avoid", r"\b(?:keep|keeping)\s+(?:off|your distance from|a distance from)\b"),
         ("avoid", r"\b(?:skip|skipping|skips|bypass|bypassing|skirt|skirting|circumvent|"
                   r"circumventing|dodge|dodging|shun|shunning|exclude|excluding|except)\b"),
-        ("avoid", r"\b(?:go|going|route|routing|fly|flying|drive|driving|steer|detour)\s+"
-                  r"around\b"),
+        ("avoid", r"\b(?:go|going|goes|route|routing|fly|flying|flies|drive|driving|steer|detour|"
+                  r"head|heading|work|make your way|swing|skirt)\s+(?:a)?round\b"),
         ("avoid", r"\bstay(?:ing)?\s+outside(?:\s+of)?\b"),
         ("avoid", r"\bother than\b"),
         ("condition", r"\b(?:whenever|(?<!only )(?<!even )if|every time|each time|"
@@ -145,7 +145,8 @@ _CUES: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
         ("goal", r"\b(?:to|towards?|visit\w*|find\w*|locate\w*|reach\w*|search\w*|look\w* for|"
                  r"hit|at|for|by|into|then|first|finally|lastly|next|until|till|before|after|"
                  r"survey\w*|inspect\w*|patrol\w*|explore\w*|check out|see|tour|deliver\w*|"
-                 r"end up|onward|on|track\w* down|seek|pick up)\b"),
+                 r"end up|onward|on|track\w* down|seek|pick up|land(?:s|ing)?(?: in| on| at)?|"
+                 r"destination(?: is)?|(?:goal|target|objective) is)\b"),
     )
 )  # fmt: skip
 _AFTER_AVOID = re.compile(
