@@ -91,6 +91,18 @@ def test_an_unclear_reading_is_asked_about(
     assert "I read this as F(a) & G(!b)," in chat.handle("the second one")
 
 
+def test_a_choice_is_asked_about_and_flown_as_a_choice(nav: Navigator) -> None:
+    # "or" between two goals is a choice; the model reads it as visiting both, so it asks.
+    chat = ChatSession(nav, start=VADUZ)
+    question = chat.handle("go to Schaan or Triesen")
+    assert question.startswith("Did you mean (1) go to Schaan or Triesen")
+    answer = chat.handle("1")
+    assert "I read this as F(a | b)" in answer
+    turn = chat.history[-1]
+    assert turn.translation.lifted == "F(a | b)"
+    assert set(turn.plan.waypoints[-1].labels) & {"a", "b"}  # it ends in one of the two
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "command",
