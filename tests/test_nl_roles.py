@@ -58,6 +58,13 @@ def _roles(text: str, places: list[str]) -> tuple[str, ...]:
         ("go to Warwick via Cranston", ["Warwick", "Cranston"], ("goal", "through")),
         ("bring it to Lincoln; Cumberland and Pawtucket are a no-fly zone",
          ["Lincoln", "Cumberland", "Pawtucket"], ("goal", "avoid", "avoid")),
+        ("go to Lincoln; Pawtucket and Central Falls are dangerous, stay away",
+         ["Lincoln", "Pawtucket", "Central Falls"], ("goal", "avoid", "avoid")),
+        ("Lincoln please, and no Pawtucket", ["Lincoln", "Pawtucket"], ("goal", "avoid")),
+        ("Pawtucket. Avoid it, and go to Lincoln", ["Pawtucket", "Lincoln"], ("avoid", "goal")),
+        ("go round Pawtucket and land in Central Falls", ["Pawtucket", "Central Falls"],
+         ("avoid", "goal")),
+        ("enter the room that is not yellow", ["yellow"], ("avoid",)),
     ],
 )  # fmt: skip
 def test_roles_come_from_the_words_around_each_place(

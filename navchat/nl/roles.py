@@ -152,10 +152,20 @@ _CUES: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
 _AFTER_AVOID = re.compile(
     r"\s*(?:is|are|'s)\s+(?:strictly\s+|totally\s+|completely\s+|both\s+)?"
     r"(?:off[- ]?limits|forbidden|out of bounds|a no[- ](?:fly|go)\b|not allowed|prohibited|"
-    r"closed|restricted|to be avoided)"
+    r"closed|restricted|to be avoided|dangerous|unsafe|hazardous|blocked|a hazard|"
+    r"(?:a\s+)?danger(?:ous)?\s+zone|under construction|a no[- ]go)"
     r"|\s*must be avoided|\s*should be avoided|\s*as\s+(?:an?\s+)?(?:no[- ](?:go|fly)|"
     r"off[- ]?limits|forbidden|exclusion)"
+    r"|\W*(?:\w+\W+){0,3}?(?:stay|keep|steer)\s+(?:well\s+|far\s+)?(?:away|clear|out)"
+    r"(?:\s+(?:of|from)\s+(?:it|them|there|both|those|these))?\W*$"
+    r"|\W*(?:so\s+|please\s+)?avoid\s+(?:it|them|both|those|these|there)\b"
 )
+# Before the first place, nothing but these: a bare name first ("Lincoln please") is a goal.
+_OPENING = re.compile(
+    r"^\W*(?:(?:ok|okay|alright|right|so|now|hey|hi|please|robot|drone|truck|rover|next|"
+    r"new task|task|first)\W+)*$"
+)
+_BARE_AFTER = re.compile(r"^\s*(?:please\b|[.!]|,\s*(?:please|thanks|then)\b)")
 # An explicit time limit: only these make an avoidance hold for a while (README).
 _LIMIT = re.compile(
     r"\b(?:on (?:the|your|its) way|until|till|til|before|beforehand|en route|along the way|"
@@ -249,6 +259,8 @@ def read_roles(text: str, spans: Sequence[tuple[int, int]]) -> Roles:
         nxt = spans[i + 1][0] if i + 1 < len(spans) else len(text)
         gap, after = low[prev_end:s], low[e:nxt]
         role = _role(gap, after, roles[-1] if roles else None)
+        if not roles and role == "unknown" and _OPENING.match(gap) and _BARE_AFTER.match(after):
+            role = "goal"  # "Lincoln please, and no Pawtucket"; "Lincoln. Avoid Pawtucket."
         if role in ("goal", "through", "unknown") and _AGAIN.match(after):
             role = "return"
         roles.append(role)
