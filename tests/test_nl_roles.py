@@ -61,6 +61,8 @@ def _roles(text: str, places: list[str]) -> tuple[str, ...]:
         ("go to Lincoln; Pawtucket and Central Falls are dangerous, stay away",
          ["Lincoln", "Pawtucket", "Central Falls"], ("goal", "avoid", "avoid")),
         ("Lincoln please, and no Pawtucket", ["Lincoln", "Pawtucket"], ("goal", "avoid")),
+        ("Lincoln and Cumberland yes, Pawtucket no", ["Lincoln", "Cumberland", "Pawtucket"],
+         ("goal", "goal", "avoid")),
         ("Pawtucket. Avoid it, and go to Lincoln", ["Pawtucket", "Lincoln"], ("avoid", "goal")),
         ("go round Pawtucket and land in Central Falls", ["Pawtucket", "Central Falls"],
          ("avoid", "goal")),

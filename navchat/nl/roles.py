@@ -159,6 +159,7 @@ _AFTER_AVOID = re.compile(
     r"|\W*(?:\w+\W+){0,3}?(?:stay|keep|steer)\s+(?:well\s+|far\s+)?(?:away|clear|out)"
     r"(?:\s+(?:of|from)\s+(?:it|them|there|both|those|these))?\W*$"
     r"|\W*(?:so\s+|please\s+)?avoid\s+(?:it|them|both|those|these|there)\b"
+    r"|\W*(?:no|nope|never|not there|not that one)\W*$"  # "Lincoln yes, Pawtucket no"
 )
 # Before the first place, nothing but these: a bare name first ("Lincoln please") is a goal.
 _OPENING = re.compile(
