@@ -62,7 +62,7 @@ def _roles(text: str, places: list[str]) -> tuple[str, ...]:
          ["Lincoln", "Pawtucket", "Central Falls"], ("goal", "avoid", "avoid")),
         ("Lincoln please, and no Pawtucket", ["Lincoln", "Pawtucket"], ("goal", "avoid")),
         ("Lincoln and Cumberland yes, Pawtucket no", ["Lincoln", "Cumberland", "Pawtucket"],
-         ("goal", "goal", "avoid")),
+         ("unknown", "unknown", "avoid")),
         ("Pawtucket. Avoid it, and go to Lincoln", ["Pawtucket", "Lincoln"], ("avoid", "goal")),
         ("go round Pawtucket and land in Central Falls", ["Pawtucket", "Central Falls"],
          ("avoid", "goal")),

@@ -57,14 +57,16 @@ _VISIT = frozenset({"goal", "through", "after"})
 _FORWARD = re.compile(
     r"\b(?:then|after that|after this|afterwards?|next|finally|lastly|subsequently|"
     r"followed by|later|(?<!not )before(?! that| this|hand)|on (?:the|your|its) way to|"
-    r"en route to|on the road to|to get to|to reach|to make it to)\b"
+    r"en route to|on the road to|to get to|to reach|to make it to|"
+    r"on (?:the|your|its) way (?:back|home))\b"
 )
 _BACKWARD = re.compile(
     r"\b(?:after (?:you|we|it|visiting|going|having|reaching|passing|stopping|checking|hitting|"
     r"seeing|touring|swinging|dropping|getting|picking|searching|finding|exploring|surveying|"
     r"inspecting)|(?:but|and|,)\s+first\b(?!\s*,?\s*(?:and )?then)|first,? though|only after|"
     r"once you(?:'ve| have| visit| reach| get)|before (?:that|this)|beforehand|"
-    r"not before|no sooner than|via|through|thru|by way of|on (?:the|your|its) way(?! to)|"
+    r"not before|no sooner than|via|through|thru|by way of|"
+    r"on (?:the|your|its) way(?! to| back| home)|"
     r"en route(?! to))\b"
 )
 _OPEN_BEFORE = re.compile(r"^\W*(?:\w+\W+){0,3}?before\b")

@@ -183,6 +183,8 @@ _RETURN_HOME = re.compile(
     r"|\breturn(?:ing)?\s*(?:[.!?,]|$|\s+(?:afterwards|after that|at the end|when done|"
     r"after|asap|please|thanks|now))"
     r"|\bback\s+(?:home|to\s+(?:the\s+)?(?:start|starting point|beginning|base|where))"
+    r"|\b(?:come|coming|go|going|fly|flying|head|heading|get|drive|travel|return)\s+(?:right\s+)?"
+    r"(?:home|to base)\b"
     r"|\bround[- ]trip\b|\band\s+back\s*(?:[.!?,]|$)"
 )
 
