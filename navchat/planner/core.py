@@ -31,6 +31,7 @@ from navchat.planner.record import Plan, Waypoint
 from navchat.planner.search import product_search
 from navchat.planner.task import Task, parse_start, prepare
 from navchat.planner.thin import thin_route
+from navchat.planner.visibility import visibility_route
 
 __all__ = ["PLANNERS", "PlanOptions", "Task", "parse_start", "plan_ltl"]
 
@@ -52,6 +53,7 @@ def _exact(task: Task) -> Route:
         task.cand_node,
         task.cand_q,
         task.cand_cost,
+        staged=True,
     )
     if not res.nodes:
         msg = f"no route on this map satisfies {to_str(task.formula)!r} with these places"
@@ -198,6 +200,8 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
         nodes = [graph_nodes[k] for k in thin_route(task.regions, task.start, lm.lat[idx],
                                                     lm.lon[idx])]  # fmt: skip
         nodes = refine_corners(lm, task.regions, task.start, nodes)
+        if planner == "exact":
+            nodes = visibility_route(lm, task.regions, task.start, nodes)
     thin_s = time.perf_counter() - t_thin
     verdict = _check(task, nodes)
     fallback = 0

@@ -1,4 +1,4 @@
-"""Great-circle distance on radians, for the planner's search kernels.
+"""Great-circle distance on radians, and point clusters, for the planner's search kernels.
 
 :func:`navchat.maps.hmap.haversine_m` takes degrees and serves everything
 else; the A* kernels keep coordinates in radians and need a scalar form that
@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from navchat.maps.hmap import EARTH_RADIUS_M
 
-__all__ = ["distance_m", "spread_m"]
+__all__ = ["cluster_points", "distance_m", "spread_m", "unit_m"]
 
 
 @numba.njit(cache=True, inline="always")
@@ -36,3 +36,34 @@ def spread_m(
     """Metres from one point to many, all in radians (numpy)."""
     a = np.sin((lats - lat) / 2) ** 2 + np.cos(lat) * np.cos(lats) * np.sin((lons - lon) / 2) ** 2
     return np.asarray(2 * EARTH_RADIUS_M * np.arcsin(np.sqrt(np.clip(a, 0.0, 1.0))))
+
+
+def unit_m(lat: NDArray[np.float64], lon: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Points (radians) on the sphere of the Earth's radius, as (n, 3) metres."""
+    c = np.cos(lat)
+    return np.ascontiguousarray(
+        np.stack([c * np.cos(lon), c * np.sin(lon), np.sin(lat)], axis=1) * EARTH_RADIUS_M
+    )
+
+
+def cluster_points(
+    lat: NDArray[np.float64], lon: NDArray[np.float64]
+) -> tuple[list[float], list[float], list[float]]:
+    """Grid clusters (fewer than 96) of points in radians: centres and radii (m) holding them."""
+    cell = np.radians(0.02)
+    while True:
+        key = np.stack([np.floor(lat / cell), np.floor(lon / cell)], axis=1)
+        _, inv = np.unique(key, axis=0, return_inverse=True)
+        inv = inv.ravel()
+        if inv.max() < 96:
+            break
+        cell *= 2
+    out_lat, out_lon, out_rad = [], [], []
+    for c in range(int(inv.max()) + 1):
+        sel = inv == c
+        clat, clon = float(lat[sel].mean()), float(lon[sel].mean())
+        r = float(spread_m(clat, clon, lat[sel], lon[sel]).max())
+        out_lat.append(clat)
+        out_lon.append(clon)
+        out_rad.append(r * (1 + 1e-9) + 1e-6)
+    return out_lat, out_lon, out_rad

@@ -30,6 +30,7 @@ from navchat.planner.regions import DEG_M, Region, RegionKey, region_of
 __all__ = [
     "EdgeLetters",
     "Region",
+    "boundary_landmarks",
     "edge_letters",
     "point_mask",
     "region_of",
@@ -215,6 +216,14 @@ def _bulk_crossings(level: Level, regs: Sequence[Region]) -> None:
             found[r.key].append(ei[(ri == k) & close])
     for key, parts in found.items():
         cache[key] = np.unique(np.concatenate(parts)) if parts else np.zeros(0, np.int64)
+
+
+def boundary_landmarks(level: Level, reg: Region) -> NDArray[np.int64]:
+    """Locations at the ends of the edges of ``level`` that meet the region's boundary."""
+    cache: dict[RegionKey, NDArray[np.int64]] = level.derived.get("planner.boundary", dict)
+    if reg.key not in cache:
+        cache[reg.key] = np.unique(level.edges[_crossing_edges(level, reg)].ravel())
+    return cache[reg.key]
 
 
 def lon_order(level: Level) -> tuple[NDArray[np.int64], NDArray[np.float64]]:

@@ -25,10 +25,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from navchat.ltl.dfa import DFA
-from navchat.maps.hmap import EARTH_RADIUS_M, Level
+from navchat.maps.hmap import Level
 from navchat.planner.graph import Graph, graph_of
-from navchat.planner.greatcircle import spread_m
+from navchat.planner.greatcircle import cluster_points, unit_m
 from navchat.planner.labels import EdgeLetters
+from navchat.planner.staged import staged_clusters
 
 __all__ = ["Graph", "SearchResult", "graph_of", "product_search", "progress_clusters"]
 
@@ -123,7 +124,7 @@ def progress_clusters(
         moves = _progress(q, bnd, g.src, g.indices, letter, seqs[0], seqs[1], flat, delta, live)
         tails = np.unique(g.src[bnd[moves]])
         if tails.size:
-            c_lat, c_lon, c_rad = _clusters(g.lat[tails], g.lon[tails])
+            c_lat, c_lon, c_rad = cluster_points(g.lat[tails], g.lon[tails])
             lat.extend(c_lat)
             lon.extend(c_lon)
             rad.extend(c_rad)
@@ -136,30 +137,8 @@ def progress_clusters(
     )
 
 
-def _clusters(
-    lat: NDArray[np.float64], lon: NDArray[np.float64]
-) -> tuple[list[float], list[float], list[float]]:
-    cell = np.radians(0.02)
-    while True:
-        key = np.stack([np.floor(lat / cell), np.floor(lon / cell)], axis=1)
-        _, inv = np.unique(key, axis=0, return_inverse=True)
-        inv = inv.ravel()
-        if inv.max() < 96:
-            break
-        cell *= 2
-    out_lat, out_lon, out_rad = [], [], []
-    for c in range(int(inv.max()) + 1):
-        sel = inv == c
-        clat, clon = float(lat[sel].mean()), float(lon[sel].mean())
-        r = float(spread_m(clat, clon, lat[sel], lon[sel]).max())
-        out_lat.append(clat)
-        out_lon.append(clon)
-        out_rad.append(r * (1 + 1e-9) + 1e-6)
-    return out_lat, out_lon, out_rad
-
-
 @numba.njit(cache=True, inline="always")
-def _h(w, q, accepting, cl_ptr, cl_xyz, cl_rad, xyz):
+def _h(w, q, accepting, cl_ptr, cl_xyz, cl_rad, cl_k, xyz):
     # the chord through the Earth is never longer than the great circle and obeys the
     # triangle inequality, so (chord to a cluster's centre) - (its radius) is admissible
     # and consistent, and it costs no trigonometry
@@ -169,25 +148,17 @@ def _h(w, q, accepting, cl_ptr, cl_xyz, cl_rad, xyz):
     x, y, z = xyz[w, 0], xyz[w, 1], xyz[w, 2]
     for c in range(cl_ptr[q], cl_ptr[q + 1]):
         dx, dy, dz = x - cl_xyz[c, 0], y - cl_xyz[c, 1], z - cl_xyz[c, 2]
-        d = np.sqrt(dx * dx + dy * dy + dz * dz) - cl_rad[c]
+        d = max(np.sqrt(dx * dx + dy * dy + dz * dz) - cl_rad[c], 0.0) + cl_k[c]
         if d < best:
             best = d
-    return max(best, 0.0)
-
-
-def _unit_m(lat: NDArray[np.float64], lon: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Points (radians) on the sphere of the Earth's radius, as (n, 3) metres."""
-    c = np.cos(lat)
-    return np.ascontiguousarray(
-        np.stack([c * np.cos(lon), c * np.sin(lon), np.sin(lat)], axis=1) * EARTH_RADIUS_M
-    )
+    return best
 
 
 def _xyz(g: Graph) -> NDArray[np.float64]:
     # Kept on the graph object (which lives on its level): built once per map.
     xyz: NDArray[np.float64] | None = getattr(g, "_xyz_m", None)
     if xyz is None:
-        xyz = _unit_m(g.lat, g.lon)
+        xyz = unit_m(g.lat, g.lon)
         object.__setattr__(g, "_xyz_m", xyz)
     return xyz
 
@@ -195,33 +166,34 @@ def _xyz(g: Graph) -> NDArray[np.float64]:
 @numba.njit(cache=True)
 def _astar(
     indptr, indices, weight, letter, seq_ptr, seq_len, seq_flat, delta, live, accepting,
-    cl_ptr, cl_xyz, cl_rad, xyz, src_node, src_q, src_cost, node_ok,
+    cl_ptr, cl_xyz, cl_rad, cl_k, xyz, src_node, src_q, src_cost, node_ok, g, pred, state,
 ):  # fmt: skip
-    n = indptr.shape[0] - 1
+    # g and pred come uninitialised and state (0 new, 1 open, 2 closed) zeroed by calloc, so
+    # a search pays for the pages of the states it touches, not for the whole product
     nq = delta.shape[0]
-    g = np.full(n * nq, np.inf)
-    pred = np.full(n * nq, -1, np.int64)
-    closed = np.zeros(n * nq, np.bool_)
     heap = [(0.0, np.int64(0))]
     heap.pop()
+    touched = 0
     for i in range(src_node.shape[0]):
         s = src_node[i] * nq + src_q[i]
-        if src_cost[i] < g[s]:
+        if state[s] == 0 or src_cost[i] < g[s]:
+            touched += state[s] == 0
+            state[s] = 1
             g[s] = src_cost[i]
             pred[s] = -2 - i
-            hh = _h(src_node[i], src_q[i], accepting, cl_ptr, cl_xyz, cl_rad, xyz)
+            hh = _h(src_node[i], src_q[i], accepting, cl_ptr, cl_xyz, cl_rad, cl_k, xyz)
             heapq.heappush(heap, (g[s] + hh, np.int64(s)))
     expanded = 0
     while len(heap) > 0:
         _, s = heapq.heappop(heap)
-        if closed[s]:
+        if state[s] == 2:
             continue
-        closed[s] = True
+        state[s] = 2
         expanded += 1
         v = s // nq
         q = s % nq
         if accepting[q]:
-            return s, g, pred, expanded
+            return s, expanded, touched
         for e in range(indptr[v], indptr[v + 1]):
             w = indices[e]
             if not node_ok[w]:
@@ -236,15 +208,17 @@ def _astar(
             if not live[q2]:
                 continue
             t = w * nq + q2
-            if closed[t]:
+            if state[t] == 2:
                 continue
             ng = g[s] + weight[e]
-            if ng < g[t]:
+            if state[t] == 0 or ng < g[t]:
+                touched += state[t] == 0
+                state[t] = 1
                 g[t] = ng
                 pred[t] = s
-                hh = _h(w, q2, accepting, cl_ptr, cl_xyz, cl_rad, xyz)
+                hh = _h(w, q2, accepting, cl_ptr, cl_xyz, cl_rad, cl_k, xyz)
                 heapq.heappush(heap, (ng + hh, np.int64(t)))
-    return np.int64(-1), g, pred, expanded
+    return np.int64(-1), expanded, touched
 
 
 @dataclass(frozen=True)
@@ -286,6 +260,7 @@ def product_search(
     *,
     accepting: frozenset[int] | None = None,
     node_ok: NDArray[np.bool_] | None = None,
+    staged: bool = False,
 ) -> SearchResult:
     """Shortest path in the product from any start candidate to an accepting state.
 
@@ -305,24 +280,34 @@ def product_search(
         Goal states instead of the DFA's accepting states (one subtask).
     node_ok : ndarray of bool, optional
         Landmarks that may be entered (a projection); all when omitted.
+    staged : bool
+        Use the heuristic that bounds every remaining stage of the task
+        (:mod:`navchat.planner.staged`), not only the distance to the next;
+        both are consistent, so the path is as short either way.
     """
     g = graph_of(level)
     seqs, bnd = labelled_entries(g, el)
-    clusters = progress_clusters(g, el, dfa, live, seqs, accepting, bnd)
+    if staged and accepting is None:
+        cl_ptr, cl_xyz, cl_rad, cl_k = staged_clusters(g, el, dfa, live, seqs, bnd)
+    else:
+        ptr, lat, lon, rad = progress_clusters(g, el, dfa, live, seqs, accepting, bnd)
+        cl_ptr, cl_xyz, cl_rad, cl_k = ptr, unit_m(lat, lon), rad, np.zeros(rad.shape[0])
     acc = np.zeros(dfa.n_states, np.bool_)
     acc[list(dfa.accepting if accepting is None else accepting)] = True
     if node_ok is None:
         node_ok = np.ones(len(level), np.bool_)
-    goal, cost, pred, expanded = _astar(
+    size = len(level) * dfa.n_states
+    cost, pred = np.empty(size), np.empty(size, np.int64)
+    state = np.zeros(size, np.int8)
+    goal, expanded, touched = _astar(
         g.indptr, g.indices, g.weight, el.node.astype(np.int64), seqs[0], seqs[1],
         seqs[2].astype(np.int64), dfa.table.astype(np.int64), live.astype(np.bool_), acc,
-        clusters[0], _unit_m(clusters[1], clusters[2]), clusters[3], _xyz(g),
-        src_node.astype(np.int64), src_q.astype(np.int64),
-        src_cost.astype(np.float64), node_ok.astype(np.bool_),
+        cl_ptr, cl_xyz, cl_rad, cl_k, _xyz(g), src_node.astype(np.int64),
+        src_q.astype(np.int64), src_cost.astype(np.float64), node_ok.astype(np.bool_),
+        cost, pred, state,
     )  # fmt: skip
-    touched = int(np.isfinite(cost).sum())
     if goal < 0:
-        return SearchResult([], [], -1, float("inf"), int(expanded), touched)
+        return SearchResult([], [], -1, float("inf"), int(expanded), int(touched))
     nq = dfa.n_states
     nodes, states = [], []
     s = int(goal)
@@ -332,5 +317,5 @@ def product_search(
         s = int(pred[s])
     source = -2 - s
     return SearchResult(
-        nodes[::-1], states[::-1], source, float(cost[goal]), int(expanded), touched
+        nodes[::-1], states[::-1], source, float(cost[goal]), int(expanded), int(touched)
     )

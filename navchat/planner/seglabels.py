@@ -184,22 +184,36 @@ def _cuts(ax, ay, bx, by, r, kind, ring_ptr, ring_start, x, y, cx, cy, rad, out,
 
 @numba.njit(cache=True)
 def _letters_one(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_start, x, y,
-                 cx, cy, rad, seq, cuts):  # fmt: skip
-    """Collapsed letters of one segment into ``seq``; returns the count (-1: too many)."""
+                 cx, cy, rad, seq, cuts, near):  # fmt: skip
+    """Collapsed letters of one segment into ``seq``; returns the count (-1: too many).
+
+    ``seq``, ``cuts`` and ``near`` (one flag per region) are scratch buffers:
+    the search kernels call this for every edge they relax.
+    """
     lo_x, hi_x = min(ax, bx), max(ax, bx)
     lo_y, hi_y = min(ay, by), max(ay, by)
     n = 0
-    near = np.zeros(box.shape[0], np.bool_)
+    any_near = False
     for r in range(box.shape[0]):
-        if box[r, 0] <= hi_x and box[r, 2] >= lo_x and box[r, 1] <= hi_y and box[r, 3] >= lo_y:
-            near[r] = True
+        near[r] = (
+            box[r, 0] <= hi_x and box[r, 2] >= lo_x and box[r, 1] <= hi_y and box[r, 3] >= lo_y
+        )
+        if near[r]:
+            any_near = True
             n = _cuts(ax, ay, bx, by, r, kind, ring_ptr, ring_start, x, y, cx, cy, rad, cuts, n)
-    m = 1
     seq[0] = first
-    ts = np.sort(cuts[:n])
+    m = 1
+    if not any_near:  # no region near: the one stretch reads the empty letter
+        for letter in (0, last):
+            if letter != seq[m - 1]:
+                seq[m] = letter
+                m += 1
+        return m
+    if n > 1:
+        cuts[:n].sort()
     prev = 0.0
     for k in range(n + 1):
-        t = ts[k] if k < n else 1.0
+        t = cuts[k] if k < n else 1.0
         if t - prev > 1e-12:
             mid = 0.5 * (prev + t)
             px, py = ax + mid * (bx - ax), ay + mid * (by - ay)
@@ -233,9 +247,10 @@ def _letters_many(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_st
     count = np.zeros(n, np.int64)
     cuts = np.empty(4096)
     seq = np.empty(_CAP, np.int64)
+    near = np.zeros(box.shape[0], np.bool_)
     for s in range(n):
         m = _letters_one(ax[s], ay[s], bx[s], by[s], first[s], last[s], box, bit, kind, ring_ptr,
-                         ring_start, x, y, cx, cy, rad, seq, cuts)  # fmt: skip
+                         ring_start, x, y, cx, cy, rad, seq, cuts, near)  # fmt: skip
         count[s] = m
         for k in range(max(m, 0)):
             out[s, k] = seq[k]
@@ -271,10 +286,10 @@ def segment_letters(
 
 @numba.njit(cache=True)
 def _valid(i, j, lon, lat, node, route, a, b, box, bit, kind, ring_ptr, ring_start, x, y,
-           cx, cy, rad, seq, cuts):  # fmt: skip
+           cx, cy, rad, seq, cuts, near):  # fmt: skip
     """Whether the straight segment ``i → j`` reads ``route[a[i] : b[j - 1] + 1]``."""
     m = _letters_one(lon[i], lat[i], lon[j], lat[j], node[i], node[j], box, bit, kind, ring_ptr,
-                     ring_start, x, y, cx, cy, rad, seq, cuts)  # fmt: skip
+                     ring_start, x, y, cx, cy, rad, seq, cuts, near)  # fmt: skip
     lo, hi = a[i], b[j - 1]
     if m != hi - lo + 1:
         return False
@@ -300,6 +315,7 @@ def shortest_shortcuts(lon, lat, node, route, a, b, box, bit, kind, ring_ptr, ri
     best[0] = 0.0
     seq = np.empty(_CAP, np.int64)
     cuts = np.empty(4096)
+    near = np.zeros(box.shape[0], np.bool_)
     for j in range(1, n):
         for i in range(j):
             d = best[i] + distance_m(rlat[i], rlon[i], rlat[j], rlon[j])
@@ -307,6 +323,6 @@ def shortest_shortcuts(lon, lat, node, route, a, b, box, bit, kind, ring_ptr, ri
             if not better:
                 continue
             if i == j - 1 or _valid(i, j, lon, lat, node, route, a, b, box, bit, kind, ring_ptr,
-                                    ring_start, x, y, cx, cy, rad, seq, cuts):  # fmt: skip
+                                    ring_start, x, y, cx, cy, rad, seq, cuts, near):  # fmt: skip
                 best[j], hops[j], pred[j] = d, hops[i] + 1, i
     return pred

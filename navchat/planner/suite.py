@@ -96,7 +96,7 @@ def run_tasks(
         job = bar.add_task("paper benchmark", total=len(tasks) * len(planners))
         for task in tasks:
             for planner in planners:
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 info = {"template": task.template_index, "formula": task.formula,
                         "goal": task.goal, "distance_km": task.distance_km}  # fmt: skip
                 try:
@@ -109,7 +109,8 @@ def run_tasks(
                     rec = error_record(err, lifted=task.formula)
                     code = "time_cap" if isinstance(err, TimeCapError) else err.code
                     res = {"ok": False, "error": code, "message": err.message}
-                res.update(task=task, planner=planner, time_s=time.perf_counter() - t0)
+                res.update(task=task, planner=planner, time_s=time.perf_counter() - t0,
+                           cpu_s=time.process_time() - c0)  # fmt: skip
                 results.append(res)
                 if records is not None:
                     records.write(json.dumps({**rec, "task": info, "planner": planner}) + "\n")
@@ -153,9 +154,13 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
         1 for d in flown.values() if "exact" in d and any(d["exact"] > v + 1e-6 for v in d.values())
     )
     per = {p: [r["time_s"] for r in results if r["planner"] == p] for p in planners}
+    cpu = {p: [r["cpu_s"] for r in results if r["planner"] == p and "cpu_s" in r] for p in planners}
     out: dict[str, Any] = {
         "times_s": {
             p: {"median": statistics.median(ts), "max": max(ts)} for p, ts in per.items() if ts
+        },
+        "cpu_s": {
+            p: {"median": statistics.median(ts), "max": max(ts)} for p, ts in cpu.items() if ts
         },
         "templates": {},
         "exact_longer_than_a_paper_planner": longer,
@@ -277,17 +282,23 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
 
 
 def _overall_times(summary: dict[str, Any], planners: list[str]) -> str:
-    """Exact's median and largest time per task against every other planner's, same run."""
-    times = summary.get("times_s", {})
-    if "exact" not in times:
-        return ""
-    ex = times["exact"]
-    text = f"exact: median {ex['median']:.3f} s, max {ex['max']:.3f} s per task"
-    for p in planners:
-        if p != "exact" and p in times and times[p]["median"]:
-            ratio = ex["median"] / times[p]["median"]
-            text += f"; {ratio:.2f}× {p}'s median ({times[p]['median']:.3f} s)"
-    return text
+    """Exact's median and largest time per task against every other planner's, same run.
+
+    Wall time, and CPU time of the process (the fairer one on a busy machine).
+    """
+    lines = []
+    for key, what in (("times_s", "wall"), ("cpu_s", "CPU")):
+        times = summary.get(key, {})
+        if "exact" not in times:
+            continue
+        ex = times["exact"]
+        text = f"exact ({what}): median {ex['median']:.3f} s, max {ex['max']:.3f} s per task"
+        for p in planners:
+            if p != "exact" and p in times and times[p]["median"]:
+                ratio = ex["median"] / times[p]["median"]
+                text += f"; {ratio:.2f}× {p}'s median ({times[p]['median']:.3f} s)"
+        lines.append(text)
+    return "\n".join(lines)
 
 
 def run_paper_bench(

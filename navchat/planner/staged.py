@@ -1,0 +1,113 @@
+"""A heuristic for the any-angle search that sees every stage of a task, not only the next.
+
+The graph search's heuristic (:func:`navchat.planner.search.progress_clusters`)
+bounds the distance to the nearest landmark where the DFA can move on. For
+``F(b & F(a))`` that is the distance to ``b`` alone, so the search floods
+every state closer to ``b`` than the whole trip. Here each cluster of
+progress landmarks of a state ``q`` also knows the state ``q2`` it moves to
+and a lower bound ``K`` of the distance still to fly from it: the chord from
+the cluster to a progress cluster of ``q2``, less both radii, plus that
+cluster's own bound (0 where ``q2`` accepts), the smallest over all chains.
+A state's heuristic is then the smallest ``(chord to a cluster) - radius + K``
+(:func:`navchat.planner.search._h`).
+
+It stays consistent: ``K`` of a cluster is at most the gap to any cluster of
+the next state plus that cluster's ``K``, and a landmark of the cluster is
+no closer to the next clusters than the cluster's gap, so a move that
+changes the state never lowers the bound by more than the move's length.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from navchat.ltl.dfa import DFA
+from navchat.planner.graph import Graph
+from navchat.planner.greatcircle import cluster_points, unit_m
+from navchat.planner.labels import EdgeLetters
+
+__all__ = ["Staged", "staged_clusters"]
+
+Staged = tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
+Seqs = tuple[NDArray[np.int32], NDArray[np.int32], NDArray[np.int32]]  # as in search.py
+
+
+@numba.njit(cache=True)
+def _next_states(q, bnd, src, dst, letter, seq_ptr, seq_len, seq_flat, delta, live):
+    """For each entry among ``bnd``, the live state it moves ``q`` on to (-1: none)."""
+    out = np.full(bnd.shape[0], -1, np.int64)
+    for k in range(bnd.shape[0]):
+        e = bnd[k]
+        if seq_ptr[e] < 0:
+            lw = letter[dst[e]]
+            q2 = q if lw == letter[src[e]] else delta[q, lw]
+        else:
+            q2 = q
+            for i in range(seq_len[e]):
+                q2 = delta[q2, seq_flat[seq_ptr[e] + i]]
+        if q2 != q and live[q2]:
+            out[k] = q2
+    return out
+
+
+def staged_clusters(
+    g: Graph,
+    el: EdgeLetters,
+    dfa: DFA,
+    live: NDArray[np.bool_],
+    seqs: Seqs,
+    bnd: NDArray[np.int64],
+) -> Staged:
+    """Per DFA state, its progress clusters as ``(ptr, xyz, radius, K)`` (metres, chords)."""
+    letter = el.node.astype(np.int64)
+    delta = dfa.table.astype(np.int64)
+    flat = seqs[2].astype(np.int64)
+    ptr, lat, lon, rad, nxt = [0], [], [], [], []
+    for q in range(dfa.n_states):
+        if q not in dfa.accepting and live[q]:
+            q2 = _next_states(q, bnd, g.src, g.indices, letter, seqs[0], seqs[1], flat, delta,
+                              live)  # fmt: skip
+            for target in np.unique(q2[q2 >= 0]):
+                tails = np.unique(g.src[bnd[q2 == target]])
+                c_lat, c_lon, c_rad = cluster_points(g.lat[tails], g.lon[tails])
+                lat += c_lat
+                lon += c_lon
+                rad += c_rad
+                nxt += [int(target)] * len(c_lat)
+        ptr.append(len(lat))
+    xyz = unit_m(np.asarray(lat, np.float64), np.asarray(lon, np.float64)).reshape(-1, 3)
+    r = np.asarray(rad, np.float64)
+    k = _bounds(np.asarray(ptr, np.int64), xyz, r, np.asarray(nxt, np.int64), dfa, live)
+    return np.asarray(ptr, np.int64), xyz, r, k
+
+
+def _bounds(
+    ptr: NDArray[np.int64],
+    xyz: NDArray[np.float64],
+    rad: NDArray[np.float64],
+    nxt: NDArray[np.int64],
+    dfa: DFA,
+    live: NDArray[np.bool_],
+) -> NDArray[np.float64]:
+    """``K`` of every cluster: Bellman-Ford over the clusters (a few hundred at most)."""
+    n = xyz.shape[0]
+    k = np.full(n, np.inf)
+    if n == 0:
+        return k
+    done = np.asarray([q in dfa.accepting for q in nxt], bool)
+    k[done] = 0.0
+    gap = np.sqrt(((xyz[:, None, :] - xyz[None, :, :]) ** 2).sum(-1))
+    gap = np.maximum(gap - rad[:, None] - rad[None, :], 0.0)
+    for _ in range(dfa.n_states + 1):
+        old = k.copy()
+        for c in np.flatnonzero(~done):
+            lo, hi = ptr[nxt[c]], ptr[nxt[c] + 1]
+            if hi > lo:
+                k[c] = min(k[c], float((gap[c, lo:hi] + k[lo:hi]).min()))
+        if np.array_equal(old, k):
+            break
+    # a cluster with no way on gets 0: never overestimate
+    k[~np.isfinite(k)] = 0.0
+    return k

@@ -1,0 +1,279 @@
+"""The shortest flight over a set of candidate corners with the same trace: A* on visibility.
+
+Thinning and corner moves choose corners near the graph path. The shortest
+flight may bend elsewhere: around another corner of a place it must avoid,
+or into a place it must visit at another point. A shortest path around
+polygons bends only at their corners, so the candidates are the landmarks
+nearest to every corner of every region (regions dilated by the clearance
+where the formula forbids them), together with the route's own corners and
+their neighbours and the landmarks around its end.
+
+A state is ``(candidate, position in the route's collapsed trace)``; a straight
+segment between any two candidates is a move when the compiled reader reads
+exactly the next letters of the trace on it, and it advances the position to
+its last letter. A* from the start to the end of the trace, with the
+distance to the nearest candidate holding the last letter as heuristic and
+the route's own length as the first bound, returns the shortest flight over
+the candidates; the route is one of them, so the result is never longer.
+"""
+
+from __future__ import annotations
+
+import heapq
+from collections.abc import Sequence
+
+import numba
+import numpy as np
+import shapely
+from numpy.typing import NDArray
+
+from navchat.maps.hmap import Level
+from navchat.planner.greatcircle import distance_m
+from navchat.planner.labels import Region, boundary_landmarks, level_mask, point_mask
+from navchat.planner.nearby import nearest
+from navchat.planner.regions import DEG_M
+from navchat.planner.seglabels import _CAP, pack, segment_letters
+from navchat.planner.seglabels import _letters_one as read_segment
+
+__all__ = ["visibility_route"]
+
+_PER_VERTEX = 16  # landmarks nearest to each corner of a region
+_PER_CORNER = 48  # landmarks nearest to each corner of the route
+_AT_END = 64  # landmarks with the last letter nearest to the route's end
+_VERTICES = 96  # corners per region at most
+# segments read at most (tens of milliseconds), fewer where the regions have more vertices
+# (a reading costs in proportion); then the route stays as it was
+_BUDGET = 150_000
+_BUDGET_VERTICES = 100
+
+
+@numba.njit(cache=True, inline="always")
+def _all_done(done, want, letter_j, base, t, nt):
+    for t2 in range(t, nt):  # noqa: SIM110 (numba compiles loops, not generators)
+        if want[t2] == letter_j and not done[base + t2]:
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def _search(lat, lon, letter, want, bound, h, budget, box, bit, kind, ring_ptr, ring_start, x,
+            y, cx, cy, rad):  # fmt: skip
+    """Lazy A* over (candidate, trace position); candidate 0 is the start. Returns the chain.
+
+    The heap holds segments, not states: a segment is read only when it is the
+    cheapest way left to reach a state, so most pairs of candidates are never read.
+    After ``budget`` readings the search gives up (an empty chain: keep the route).
+    """
+    n, nt = lat.shape[0], want.shape[0]
+    rlat, rlon = np.radians(lat), np.radians(lon)
+    g = np.full(n * nt, np.inf)
+    pred = np.full(n * nt, -1, np.int64)
+    done = np.zeros(n * nt, np.bool_)
+    seq = np.empty(_CAP, np.int64)
+    cuts = np.empty(4096)
+    near = np.zeros(box.shape[0], np.bool_)
+    g[0] = 0.0
+    done[0] = True
+    heap = [(0.0, np.int64(0), np.int64(0))]
+    heap.pop()
+    s = np.int64(0)
+    while True:
+        i, t = s // nt, s % nt
+        if t == nt - 1:
+            break
+        for j in range(1, n):  # the start is never entered again
+            if j != i and not _all_done(done, want, letter[j], j * nt, t, nt):
+                d = g[s] + distance_m(rlat[i], rlon[i], rlat[j], rlon[j])
+                if d + h[j, t] < bound:
+                    heapq.heappush(heap, (d + h[j, t], s, np.int64(j)))
+        s = np.int64(-1)
+        while len(heap) > 0:
+            key, a, jj = heapq.heappop(heap)
+            j = int(jj)
+            if key >= bound:
+                heap.clear()
+                break
+            ia, ta = a // nt, a % nt
+            if _all_done(done, want, letter[j], j * nt, ta, nt):
+                continue  # every state this segment could reach is settled: no need to read it
+            budget -= 1
+            if budget < 0:
+                return np.zeros(0, np.int64)
+            m = read_segment(lon[ia], lat[ia], lon[j], lat[j], letter[ia], letter[j], box, bit,
+                             kind, ring_ptr, ring_start, x, y, cx, cy, rad, seq, cuts,
+                             near)  # fmt: skip
+            if m <= 0 or ta + m > nt:
+                continue
+            same = True
+            for k in range(m):
+                if seq[k] != want[ta + k]:
+                    same = False
+                    break
+            s2 = j * nt + ta + m - 1
+            if same and not done[s2]:
+                done[s2] = True
+                g[s2] = key - h[j, ta]
+                pred[s2] = a
+                s = s2
+                break
+        if s < 0:
+            return np.zeros(0, np.int64)
+    out = []
+    while s > 0:
+        out.append(s // nt)
+        s = pred[s]
+    return np.asarray(out[::-1], np.int64)
+
+
+def _vertex_landmarks(level: Level, reg: Region) -> NDArray[np.int64]:
+    """Landmarks nearest to each corner of a region's polygon (cached on the level)."""
+
+    def build() -> NDArray[np.int64]:
+        if reg.polygon is None:
+            return np.zeros(0, np.int64)
+        # a real town has thousands of vertices: the corners of its outline simplified
+        # until at most _VERTICES remain are where a shortest flight can bend
+        outline, tol = shapely.boundary(reg.polygon), 1e-5
+        xy = shapely.get_coordinates(outline)
+        while xy.shape[0] > _VERTICES:
+            xy = shapely.get_coordinates(shapely.simplify(outline, tol))
+            tol *= 2
+        near = [nearest(level, float(p[1]), float(p[0]), _PER_VERTEX)[0] for p in xy]
+        return np.unique(np.concatenate(near)) if near else np.zeros(0, np.int64)
+
+    return level.derived.get(f"planner.vertex_landmarks.{reg.key}", build)
+
+
+def visibility_route(
+    level: Level,
+    regions: Sequence[Sequence[Region]],
+    start: tuple[float, float],
+    nodes: Sequence[int],
+) -> list[int]:
+    """A route through landmarks of ``level``, never longer than ``nodes``, same trace.
+
+    Parameters
+    ----------
+    level : Level
+        Where the landmarks are.
+    regions : sequence of sequence of Region
+        ``regions[i]`` makes bit ``i`` of a letter true.
+    start : (lat, lon)
+    nodes : sequence of int
+        The route's corners (landmarks after the start).
+    """
+    route = [int(v) for v in nodes]
+    if not route:
+        return route
+    packed = pack(regions)
+    mask = level_mask(level, regions).astype(np.int64)
+    s_letter = int(point_mask(regions, np.array([start[0]]), np.array([start[1]]))[0])
+    lat, lon = np.asarray(level.lat, np.float64), np.asarray(level.lon, np.float64)
+    pts_lat = np.concatenate([[start[0]], lat[route]])
+    pts_lon = np.concatenate([[start[1]], lon[route]])
+    pts_letter = np.concatenate([[s_letter], mask[route]])
+    seqs = segment_letters(packed, pts_lat[:-1], pts_lon[:-1], pts_lat[1:], pts_lon[1:],
+                           pts_letter[:-1], pts_letter[1:])  # fmt: skip
+    want = [seqs[0][0]]
+    for q in seqs:
+        for m in q[1:]:
+            if m != want[-1]:
+                want.append(m)
+    pool = [np.asarray(route, np.int64)]
+    # where the flight enters a place or skirts it: the ends of the edges across its boundary
+    pool += [boundary_landmarks(level, r) for group in regions for r in group]
+    pool += [_vertex_landmarks(level, r) for group in regions for r in group]
+    pool += [nearest(level, float(lat[c]), float(lon[c]), _PER_CORNER)[0] for c in route]
+    end = route[-1]
+    same = np.flatnonzero(mask == mask[end])
+    d_end = (lat[same] - lat[end]) ** 2 + (
+        (lon[same] - lon[end]) * np.cos(np.radians(lat[end]))
+    ) ** 2
+    pool.append(same[np.argsort(d_end, kind="stable")[:_AT_END]])
+    cand = np.unique(np.concatenate(pool))
+    cand = cand[np.isin(mask[cand], want)]
+    c_lat = np.concatenate([[start[0]], lat[cand]])
+    c_lon = np.concatenate([[start[1]], lon[cand]])
+    c_letter = np.concatenate([[s_letter], mask[cand]])
+    w = np.asarray(want, np.int64)
+    h = _to_nearest(c_lat, c_lon, np.flatnonzero(c_letter == w[-1]))
+    bound = float(_length(pts_lat, pts_lon)) + 1e-6
+    # a corner of a shorter flight lies in the ellipse: from the start, then to an end
+    keep = _to_nearest(c_lat, c_lon, np.array([0])) + h < bound
+    keep[0] = True
+    cand, c_lat, c_lon, c_letter = cand[keep[1:]], c_lat[keep], c_lon[keep], c_letter[keep]
+    h2 = _staged(regions, c_lat, c_lon, c_letter, w, h[keep])
+    budget = _BUDGET * _BUDGET_VERTICES // max(_BUDGET_VERTICES, int(packed.x.size))
+    chain = _search(c_lat, c_lon, c_letter, w, bound, h2, budget,
+                    *packed.arrays())  # fmt: skip
+    if chain.size == 0:
+        return route
+    return [int(cand[k - 1]) for k in chain]
+
+
+@numba.njit(cache=True)
+def _nearest_of(rlat, rlon, goal):
+    out = np.zeros(rlat.shape[0])
+    if goal.shape[0] == 0:
+        return out
+    for k in range(rlat.shape[0]):
+        best = np.inf
+        for j in goal:
+            d = distance_m(rlat[k], rlon[k], rlat[j], rlon[j])
+            if d < best:
+                best = d
+        out[k] = best
+    return out
+
+
+def _to_nearest(
+    lat: NDArray[np.float64], lon: NDArray[np.float64], goal: NDArray[np.int64]
+) -> NDArray[np.float64]:
+    """Metres from every point to the nearest of ``goal`` (a hair less: a lower bound)."""
+    d = _nearest_of(np.radians(lat), np.radians(lon), np.asarray(goal, np.int64))
+    return np.asarray(d * (1 - 1e-9) - 1e-6, np.float64)
+
+
+def _staged(
+    regions: Sequence[Sequence[Region]],
+    lat: NDArray[np.float64],
+    lon: NDArray[np.float64],
+    letter: NDArray[np.int64],
+    want: NDArray[np.int64],
+    h: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """``h2[j, t]``: a lower bound of the flight left from candidate ``j`` at trace position ``t``.
+
+    It is the larger of the distance to the nearest end, and the distance to
+    the next place the trace must still enter plus that place's distance to
+    the nearest end (both in a local plane, shrunk by 2 % to stay below the
+    great circle over the map). For a segment whose end position is not known
+    before it is read, the smallest bound over the positions it could reach.
+    """
+    nt = want.shape[0]
+    lat0 = float(np.mean(lat))
+    sx, sy = np.cos(np.radians(lat0)) * DEG_M, DEG_M
+    pts = shapely.points(lon * sx, lat * sy)
+    ends = pts[letter == want[-1]]
+    per_t = np.tile(h[:, None], (1, nt))
+    for t in range(nt - 1):
+        nxt = [k for k in range(t + 1, nt - 1) if want[k] != 0]
+        if not nxt or not ends.size:
+            continue
+        bit = int(want[nxt[0]]).bit_length() - 1
+        shapes = [shapely.transform(r.polygon, lambda c: c * [sx, sy]) if r.polygon is not None
+                  else shapely.Point(r.lon * sx, r.lat * sy).buffer(r.radius_m)
+                  for r in regions[bit]]  # fmt: skip
+        place = shapely.union_all(shapes)
+        to_end = float(shapely.distance(ends, place).min())
+        per_t[:, t] = np.maximum(h, 0.98 * (np.asarray(shapely.distance(pts, place)) + to_end))
+    ok = letter[:, None] == want[None, :]
+    vals = np.where(ok, per_t, np.inf)
+    out = np.minimum.accumulate(vals[:, ::-1], axis=1)[:, ::-1]  # the best from t onwards
+    out[~np.isfinite(out)] = 0.0
+    return np.ascontiguousarray(out)
+
+
+def _length(lat: NDArray[np.float64], lon: NDArray[np.float64]) -> float:
+    rl, ro = np.radians(lat), np.radians(lon)
+    return float(sum(distance_m(rl[k], ro[k], rl[k + 1], ro[k + 1]) for k in range(len(rl) - 1)))

@@ -1,0 +1,87 @@
+"""Exact's flight: the shortest over its candidate corners with the same trace, never longer."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+from planner_toy import toy_map, unit
+
+from navchat.ltl.formula import parse
+from navchat.maps.hmap import haversine_m
+from navchat.planner.check import check_route
+from navchat.planner.core import areas_of, plan_ltl
+from navchat.planner.task import prepare
+from navchat.planner.thin import thin_route
+from navchat.planner.visibility import visibility_route
+
+# Eastham lies beyond Middleton, which the robot must keep out of: the shortest flight bends
+# around one of Middleton's corners, wherever the graph path happens to run.
+CITIES = (
+    ("Westville", (0.0, 0.0, 0.3, 1.0)),
+    ("Middleton", (0.4, 0.25, 0.6, 0.75)),
+    ("Eastham", (0.8, 0.3, 1.0, 0.7)),
+)
+START = unit(0.1, 0.5)
+FORMULAS = ("F(a) & G(!b)", "F(c & F(a)) & G(!b)")
+BINDS = {"a": "Eastham", "b": "Middleton", "c": "Westville"}
+
+
+def _length(start: tuple[float, float], pts: list[tuple[float, float]]) -> float:
+    lat = np.asarray([start[0], *(p[0] for p in pts)])
+    lon = np.asarray([start[1], *(p[1] for p in pts)])
+    return float(haversine_m(lat[:-1], lon[:-1], lat[1:], lon[1:]).sum())
+
+
+@pytest.mark.parametrize("formula", FORMULAS)
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_exact_flies_the_shortest_route_through_landmarks_with_its_trace(
+    formula: str, seed: int
+) -> None:
+    # no clearance: the checker then reads the same places as the planner, to the metre
+    m = toy_map(28, seed=seed, cities=CITIES)
+    plan = plan_ltl(m, formula, BINDS, start=START, accept_m=300, clearance_m=0)
+    task = prepare(m, formula, BINDS, start=START, accept_m=300, clearance_m=0)
+    areas = areas_of({p: task.bound[p] for p in task.props}, m)
+    lm = m.landmarks
+    spots = [(float(lm.lat[i]), float(lm.lon[i])) for i in range(len(lm))]
+    # every flight with at most two corners through the map's landmarks, judged by the
+    # independent checker: none with the same trace is shorter than the planned one
+    best = np.inf
+    for k in (1, 2):
+        for pts in itertools.product(spots, repeat=k):
+            if _length(START, list(pts)) >= best:
+                continue
+            res = check_route(parse(formula), areas, START, list(pts), accept_m=300)
+            if res.ok and tuple(tuple(sorted(s)) for s in res.trace) == plan.trace:
+                best = res.length_m
+    assert np.isfinite(best)
+    assert plan.length_m <= best + 1e-6
+
+
+def test_the_flight_is_never_longer_than_thinning_its_graph_path() -> None:
+    # on this map the graph path runs along the wrong side of Middleton: the best
+    # shortcuts over its own waypoints fly 9.3 km, bending at Middleton's corner 8.3 km
+    m = toy_map(120, seed=0, cities=CITIES)
+    for formula in FORMULAS:
+        full = plan_ltl(m, formula, BINDS, start=START, accept_m=300, thin=False)
+        plan = plan_ltl(m, formula, BINDS, start=START, accept_m=300)
+        task = prepare(m, formula, BINDS, start=START, accept_m=300)
+        lat = np.asarray([w.lat for w in full.waypoints])
+        lon = np.asarray([w.lon for w in full.waypoints])
+        keep = thin_route(task.regions, START, lat, lon)
+        thinned = _length(START, [(lat[i], lon[i]) for i in keep])
+        assert plan.length_m < thinned - 500
+        assert plan.trace == full.trace
+        assert plan.planner == "exact" and plan.stats["thin_fallback"] == 0
+
+
+def test_a_route_the_search_cannot_improve_is_returned_as_it_is() -> None:
+    m = toy_map(60, seed=4, cities=CITIES)
+    task = prepare(m, "F(a) & G(!b)", BINDS, start=START, accept_m=300)
+    plan = plan_ltl(m, "F(a) & G(!b)", BINDS, start=START, accept_m=300)
+    lm = m.landmarks
+    nodes = [int(np.flatnonzero((lm.lat == w.lat) & (lm.lon == w.lon))[0]) for w in plan.waypoints]
+    assert visibility_route(lm, task.regions, START, nodes) == nodes
+    assert visibility_route(lm, task.regions, START, []) == []
