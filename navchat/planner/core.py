@@ -194,14 +194,7 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
     lm = task.hmap.landmarks
     graph_nodes = list(route.nodes)
     t_thin = time.perf_counter()
-    nodes = graph_nodes
-    if thin and len(graph_nodes) > 1:
-        idx = np.asarray(graph_nodes, dtype=np.int64)
-        nodes = [graph_nodes[k] for k in thin_route(task.regions, task.start, lm.lat[idx],
-                                                    lm.lon[idx])]  # fmt: skip
-        nodes = refine_corners(lm, task.regions, task.start, nodes)
-        if planner == "exact":
-            nodes = visibility_route(lm, task.regions, task.start, nodes)
+    nodes = _flown(task, planner, graph_nodes) if thin and len(graph_nodes) > 1 else graph_nodes
     thin_s = time.perf_counter() - t_thin
     verdict = _check(task, nodes)
     fallback = 0
@@ -262,6 +255,22 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
         clearance_m=task.clearance_m,
         min_clearance_m=verdict.min_clearance_m,
     )
+
+
+def _flown(task: Task, planner: str, graph_nodes: list[int]) -> list[int]:
+    """The corners flown: thinning, corner moves and, for ``exact``, the visibility search.
+
+    Every step keeps the trace and never lengthens the route. The paper's
+    configurations stop after the corner moves; ``exact`` then flies the
+    shortest route over its candidate corners (:mod:`navchat.planner.visibility`).
+    """
+    lm = task.hmap.landmarks
+    idx = np.asarray(graph_nodes, dtype=np.int64)
+    keep = thin_route(task.regions, task.start, lm.lat[idx], lm.lon[idx])
+    nodes = refine_corners(lm, task.regions, task.start, [graph_nodes[k] for k in keep])
+    if planner == "exact":
+        nodes = visibility_route(lm, task.regions, task.start, nodes)
+    return nodes
 
 
 def _explanation(

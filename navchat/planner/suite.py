@@ -153,15 +153,9 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
     flown_longer = sum(
         1 for d in flown.values() if "exact" in d and any(d["exact"] > v + 1e-6 for v in d.values())
     )
-    per = {p: [r["time_s"] for r in results if r["planner"] == p] for p in planners}
-    cpu = {p: [r["cpu_s"] for r in results if r["planner"] == p and "cpu_s" in r] for p in planners}
     out: dict[str, Any] = {
-        "times_s": {
-            p: {"median": statistics.median(ts), "max": max(ts)} for p, ts in per.items() if ts
-        },
-        "cpu_s": {
-            p: {"median": statistics.median(ts), "max": max(ts)} for p, ts in cpu.items() if ts
-        },
+        "times_s": _times(results, planners, "time_s"),
+        "cpu_s": _times(results, planners, "cpu_s"),
         "templates": {},
         "exact_longer_than_a_paper_planner": longer,
         "exact_flown_longer_than_a_paper_planner": flown_longer,
@@ -205,6 +199,12 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
         formula = next(r["task"].formula for r in results if r["task"].template_index == t)
         out["templates"][formula] = row
     return out
+
+
+def _times(results: list[dict[str, Any]], planners: list[str], key: str) -> dict[str, Any]:
+    """Median and largest of one time (``time_s`` wall, ``cpu_s`` CPU) per planner."""
+    per = {p: [r[key] for r in results if r["planner"] == p and key in r] for p in planners}
+    return {p: {"median": statistics.median(ts), "max": max(ts)} for p, ts in per.items() if ts}
 
 
 def _compare_exact(
