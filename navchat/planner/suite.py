@@ -6,11 +6,14 @@ planner: tasks solved (every returned plan is checked), median and largest
 time, median Bellman backups, median path length, and how often the planner
 found the shortest path any planner found on that task -- the paper's
 Figure 6 as a table. Every planner's route gets the same waypoint thinning
-(:mod:`navchat.planner.thin`); the flown (thinned) length and waypoint count
-are reported, while "shortest" and "exact longer" compare the graph paths
-(``stats["graph_length_m"]``), the quantity the planners optimise. Whether
-exact's *thinned* route is ever longer than a paper configuration's is
-counted separately and reported as it is. On the 30 km twin only the 42 tasks whose places exist
+(:mod:`navchat.planner.thin`) and corner moves, and ``exact`` then its
+visibility search (:mod:`navchat.planner.visibility`); the flown length and
+waypoint count are reported, while "shortest" and "exact longer" compare the
+graph paths (``stats["graph_length_m"]``), the quantity the planners'
+searches optimise. Whether exact's *flown* route is ever longer than a paper
+configuration's is counted per template and in total. Times are wall and CPU
+(``time.process_time``) per task; exact's are given as ratios to every other
+planner's median in the same run. On the 30 km twin only the 42 tasks whose places exist
 are run, as in the paper.
 """
 
@@ -263,11 +266,11 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
     console = Console(width=max(Console().width, 150))
     console.print(table)
     console.print(
-        "length: flown after waypoint thinning (same for every planner); graph: the graph path "
-        "before thinning; × exact: flown length over exact's; waypoints / nodes: after / before "
-        "thinning; shortest: the graph path is the shortest any paper configuration found; "
-        "exact ÷: exact's median time over this planner's (same run); longer: tasks where "
-        "exact's flown route is longer than some paper configuration's"
+        "length: flown after thinning and corner moves (and exact's visibility search); graph: "
+        "the graph path before thinning; × exact: flown length over exact's; waypoints / nodes: "
+        "after / before thinning; shortest: the graph path is the shortest any paper "
+        "configuration found; exact ÷: exact's median time over this planner's (same run); "
+        "longer: tasks where exact's flown route is longer than some paper configuration's"
     )
     for p, (solved, n) in totals.items():
         console.print(f"{p}: {solved}/{n} planned and verified")
