@@ -5,16 +5,19 @@ flight may bend elsewhere: around another corner of a place it must avoid,
 or into a place it must visit at another point. A shortest path around
 polygons bends only at their corners, so the candidates are the landmarks
 nearest to every corner of every region (regions dilated by the clearance
-where the formula forbids them), together with the route's own corners and
-their neighbours and the landmarks around its end.
+where the formula forbids them), the ends of the edges across every region's
+boundary (where a flight enters a place or skirts it), the route's own
+corners and their neighbours, and the landmarks around its end.
 
 A state is ``(candidate, position in the route's collapsed trace)``; a straight
 segment between any two candidates is a move when the compiled reader reads
 exactly the next letters of the trace on it, and it advances the position to
-its last letter. A* from the start to the end of the trace, with the
-distance to the nearest candidate holding the last letter as heuristic and
-the route's own length as the first bound, returns the shortest flight over
-the candidates; the route is one of them, so the result is never longer.
+its last letter. A lazy A* from the start to the end of the trace (the
+heuristic: the distance to the next place the trace enters, then on to an
+end; the route's own length bounds every key) returns the shortest flight
+over the candidates; the route is one of them, so the result is never longer
+and its trace is the same. After a budget of segment readings the search
+stops and keeps the route, which bounds its cost.
 """
 
 from __future__ import annotations
@@ -41,7 +44,7 @@ _PER_VERTEX = 16  # landmarks nearest to each corner of a region
 _PER_CORNER = 48  # landmarks nearest to each corner of the route
 _AT_END = 64  # landmarks with the last letter nearest to the route's end
 _VERTICES = 96  # corners per region at most
-# segments read at most (tens of milliseconds), fewer where the regions have more vertices
+# segments read at most, fewer where the regions have more vertices
 # (a reading costs in proportion); then the route stays as it was
 _BUDGET = 150_000
 _BUDGET_VERTICES = 100
