@@ -6,11 +6,14 @@ planner: tasks solved (every returned plan is checked), median and largest
 time, median Bellman backups, median path length, and how often the planner
 found the shortest path any planner found on that task -- the paper's
 Figure 6 as a table. Every planner's route gets the same waypoint thinning
-(:mod:`navchat.planner.thin`); the flown (thinned) length and waypoint count
-are reported, while "shortest" and "exact longer" compare the graph paths
-(``stats["graph_length_m"]``), the quantity the planners optimise. Whether
-exact's *thinned* route is ever longer than a paper configuration's is
-counted separately and reported as it is. On the 30 km twin only the 42 tasks whose places exist
+(:mod:`navchat.planner.thin`) and corner moves, and ``exact`` then its
+visibility search (:mod:`navchat.planner.visibility`); the flown length and
+waypoint count are reported, while "shortest" and "exact longer" compare the
+graph paths (``stats["graph_length_m"]``), the quantity the planners'
+searches optimise. Whether exact's *flown* route is ever longer than a paper
+configuration's is counted per template and in total. Times are wall and CPU
+(``time.process_time``) per task; exact's are given as ratios to every other
+planner's median in the same run. On the 30 km twin only the 42 tasks whose places exist
 are run, as in the paper.
 """
 
@@ -96,7 +99,7 @@ def run_tasks(
         job = bar.add_task("paper benchmark", total=len(tasks) * len(planners))
         for task in tasks:
             for planner in planners:
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 info = {"template": task.template_index, "formula": task.formula,
                         "goal": task.goal, "distance_km": task.distance_km}  # fmt: skip
                 try:
@@ -109,7 +112,8 @@ def run_tasks(
                     rec = error_record(err, lifted=task.formula)
                     code = "time_cap" if isinstance(err, TimeCapError) else err.code
                     res = {"ok": False, "error": code, "message": err.message}
-                res.update(task=task, planner=planner, time_s=time.perf_counter() - t0)
+                res.update(task=task, planner=planner, time_s=time.perf_counter() - t0,
+                           cpu_s=time.process_time() - c0)  # fmt: skip
                 results.append(res)
                 if records is not None:
                     records.write(json.dumps({**rec, "task": info, "planner": planner}) + "\n")
@@ -152,11 +156,9 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
     flown_longer = sum(
         1 for d in flown.values() if "exact" in d and any(d["exact"] > v + 1e-6 for v in d.values())
     )
-    per = {p: [r["time_s"] for r in results if r["planner"] == p] for p in planners}
     out: dict[str, Any] = {
-        "times_s": {
-            p: {"median": statistics.median(ts), "max": max(ts)} for p, ts in per.items() if ts
-        },
+        "times_s": _times(results, planners, "time_s"),
+        "cpu_s": _times(results, planners, "cpu_s"),
         "templates": {},
         "exact_longer_than_a_paper_planner": longer,
         "exact_flown_longer_than_a_paper_planner": flown_longer,
@@ -200,6 +202,12 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
         formula = next(r["task"].formula for r in results if r["task"].template_index == t)
         out["templates"][formula] = row
     return out
+
+
+def _times(results: list[dict[str, Any]], planners: list[str], key: str) -> dict[str, Any]:
+    """Median and largest of one time (``time_s`` wall, ``cpu_s`` CPU) per planner."""
+    per = {p: [r[key] for r in results if r["planner"] == p and key in r] for p in planners}
+    return {p: {"median": statistics.median(ts), "max": max(ts)} for p, ts in per.items() if ts}
 
 
 def _compare_exact(
@@ -258,11 +266,11 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
     console = Console(width=max(Console().width, 150))
     console.print(table)
     console.print(
-        "length: flown after waypoint thinning (same for every planner); graph: the graph path "
-        "before thinning; × exact: flown length over exact's; waypoints / nodes: after / before "
-        "thinning; shortest: the graph path is the shortest any paper configuration found; "
-        "exact ÷: exact's median time over this planner's (same run); longer: tasks where "
-        "exact's flown route is longer than some paper configuration's"
+        "length: flown after thinning and corner moves (and exact's visibility search); graph: "
+        "the graph path before thinning; × exact: flown length over exact's; waypoints / nodes: "
+        "after / before thinning; shortest: the graph path is the shortest any paper "
+        "configuration found; exact ÷: exact's median time over this planner's (same run); "
+        "longer: tasks where exact's flown route is longer than some paper configuration's"
     )
     for p, (solved, n) in totals.items():
         console.print(f"{p}: {solved}/{n} planned and verified")
@@ -277,17 +285,23 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
 
 
 def _overall_times(summary: dict[str, Any], planners: list[str]) -> str:
-    """Exact's median and largest time per task against every other planner's, same run."""
-    times = summary.get("times_s", {})
-    if "exact" not in times:
-        return ""
-    ex = times["exact"]
-    text = f"exact: median {ex['median']:.3f} s, max {ex['max']:.3f} s per task"
-    for p in planners:
-        if p != "exact" and p in times and times[p]["median"]:
-            ratio = ex["median"] / times[p]["median"]
-            text += f"; {ratio:.2f}× {p}'s median ({times[p]['median']:.3f} s)"
-    return text
+    """Exact's median and largest time per task against every other planner's, same run.
+
+    Wall time, and CPU time of the process (the fairer one on a busy machine).
+    """
+    lines = []
+    for key, what in (("times_s", "wall"), ("cpu_s", "CPU")):
+        times = summary.get(key, {})
+        if "exact" not in times:
+            continue
+        ex = times["exact"]
+        text = f"exact ({what}): median {ex['median']:.3f} s, max {ex['max']:.3f} s per task"
+        for p in planners:
+            if p != "exact" and p in times and times[p]["median"]:
+                ratio = ex["median"] / times[p]["median"]
+                text += f"; {ratio:.2f}× {p}'s median ({times[p]['median']:.3f} s)"
+        lines.append(text)
+    return "\n".join(lines)
 
 
 def run_paper_bench(
