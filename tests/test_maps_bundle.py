@@ -12,9 +12,11 @@ import shapely
 
 from navchat.errors import MapError
 from navchat.maps import FORMAT_VERSION
-from navchat.maps.bundle import MANIFEST, load_bundle, save_bundle
-from navchat.maps.hmap import HierarchicalMap
+from navchat.maps.bundle import MANIFEST, _manifest_digest, load_bundle, save_bundle, sha256_file
+from navchat.maps.hmap import HierarchicalMap, Level
+from navchat.maps.indexes import csr_order, edge_boxes, name_index
 from navchat.maps.store import build_osm, builtin_path, cache_dir, known_maps, open_map
+from navchat.maps.tagstore import LazyTags
 
 
 def _assert_same(a: HierarchicalMap, b: HierarchicalMap) -> None:
@@ -31,6 +33,10 @@ def _assert_same(a: HierarchicalMap, b: HierarchicalMap) -> None:
             assert np.array_equal(la.parents[p], lb.parents[p])
         assert len(la.geometry) == len(lb.geometry)
         assert all(shapely.equals_exact(la.geometry, lb.geometry, 0.0))
+
+
+_FIELDS = ("name", "osm_type", "osm_id", "lat", "lon", "names", "tags", "geometry",
+           "approximated", "edges", "edge_length_m", "parents")  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -67,6 +73,46 @@ def test_saving_again_replaces_the_bundle(harrisburg: HierarchicalMap, tmp_path:
     assert (tmp_path / "other" / "notes.txt").read_text() == "mine"
 
 
+def test_indexes_are_stored_and_read_back(harrisburg: HierarchicalMap, tmp_path: Path) -> None:
+    """The graph order, edge boxes and name index come from the bundle, equal to a rebuild."""
+    out = save_bundle(harrisburg, tmp_path / "hb")
+    loaded = load_bundle(out)
+    fresh = {n: np.load(p) for n, p in ((p.name, p) for p in out.glob("index.*.npy"))}
+    assert {"index.landmark.csr_order.npy", "index.city.name_rows.npy"} <= set(fresh)
+    for name, lv in loaded.levels.items():
+        assert "maps.csr_order" in lv.derived and "maps.name_index" in lv.derived
+        built = harrisburg.levels[name]
+        rebuilt = Level(**{f: getattr(built, f) for f in _FIELDS})  # nothing derived yet
+        for got, want in zip(csr_order(lv), csr_order(rebuilt), strict=True):
+            assert got.dtype == want.dtype and np.array_equal(got, want)
+        assert np.array_equal(edge_boxes(lv), edge_boxes(rebuilt))
+        a, b = name_index(lv), name_index(rebuilt)
+        assert a.keys == b.keys and np.array_equal(a.rows, b.rows)
+        assert np.array_equal(a.indptr, b.indptr)
+    # An entry order naming an entry the graph does not have is refused.
+    order = out / "index.landmark.csr_order.npy"
+    bad = np.load(order)
+    bad[0] = len(bad)
+    np.save(order, bad)
+    manifest = json.loads((out / MANIFEST).read_text())
+    manifest["files"][order.name] = {"sha256": sha256_file(order), "bytes": order.stat().st_size}
+    manifest["manifest_sha256"] = _manifest_digest(manifest)
+    (out / MANIFEST).write_text(json.dumps(manifest))
+    with pytest.raises(MapError, match="landmark indexes do not fit"):
+        load_bundle(out)
+
+
+def test_tags_are_read_one_location_at_a_time(harrisburg: HierarchicalMap, tmp_path: Path) -> None:
+    loaded = load_bundle(save_bundle(harrisburg, tmp_path / "hb")).landmarks
+    want = harrisburg.landmarks.tags
+    assert isinstance(loaded.tags, LazyTags) and len(loaded.tags) == len(want)
+    assert loaded.tags[5] == want[5] and loaded.tags[-1] == want[-1]
+    assert loaded.tags[2:4] == want[2:4] and loaded.feature(7).tags == want[7]
+    assert list(loaded.tags) == list(want)
+    with pytest.raises(IndexError):
+        loaded.tags[len(want)]
+
+
 def test_newer_format_version_is_refused(harrisburg: HierarchicalMap, tmp_path: Path) -> None:
     out = save_bundle(harrisburg, tmp_path / "hb")
     manifest = json.loads((out / MANIFEST).read_text())
@@ -85,8 +131,8 @@ def test_damaged_bundle_is_refused(harrisburg: HierarchicalMap, tmp_path: Path) 
     lat.write_bytes(bytes(data))
     with pytest.raises(MapError, match=r"checksum mismatch in lat\.npy"):
         load_bundle(out)
-    (out / "text.json").unlink()
-    with pytest.raises(MapError, match=r"text\.json is missing"):
+    (out / "tags.json").unlink()
+    with pytest.raises(MapError, match=r"tags\.json is missing"):
         load_bundle(out)
     (out / MANIFEST).write_text("{not json")
     with pytest.raises(MapError, match="unreadable manifest"):

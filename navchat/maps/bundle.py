@@ -12,12 +12,17 @@ Layout (format version :data:`FORMAT_VERSION`)::
     parents.npy               H, the (level, parent) arrays concatenated
     geometry.wkb              WKB of every geometry, concatenated
     geometry_offsets.npy      where each one starts
-    text.json                 names and tags per level
+    names.json                names per level
+    tags.json                 every location's tags, one JSON array in level
+                              order, parsed one location at a time on use
+    tags_offsets.npy          where each element starts
     <extra>.<field>.npy       arrays other parts computed at build
                               (``HierarchicalMap.extras``, e.g. grounding's
                               name embeddings), listed under ``extras`` in
                               the manifest
     <extra>.json              their JSON fields
+    index.*                   the levels' indexes (maps/indexes.py): CSR
+                              order of each graph, edge boxes, name index
 
 Few files keep loading fast even for tiny maps (a bundle loads 20x or more
 faster than it builds). Arrays larger than :data:`MMAP_BYTES` are
@@ -29,7 +34,6 @@ shapely's WKB reader, the rest through ``json``. Loading never re-reads OSM.
 from __future__ import annotations
 
 import hashlib
-import io
 import itertools
 import json
 import os
@@ -44,7 +48,11 @@ import shapely
 from shapely.errors import GEOSException
 
 from navchat.errors import MapError
+from navchat.maps.bundlefiles import MMAP_BYTES, BundleReader, sha256_file
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap, Level
+from navchat.maps.indexes import EXTRA as INDEX_EXTRA
+from navchat.maps.indexes import attach, index_fields
+from navchat.maps.tagstore import LazyTags, encode_tags
 from navchat.maps.water import WATER_FILE, water_from_wkb, water_to_wkb
 
 __all__ = [
@@ -59,20 +67,11 @@ __all__ = [
 
 #: Bumped whenever what a bundle stores changes; older caches are rebuilt.
 # 2: water areas (water.wkb); 3: the manifest carries its own checksum;
-# 4: extras (grounding names, kinds and their float16 embeddings).
-FORMAT_VERSION = 4
+# 4: extras (grounding names, kinds and their float16 embeddings);
+# 5: the levels' indexes (index.*), names.json and tags.json apart.
+FORMAT_VERSION = 5
 MANIFEST = "manifest.json"
 _ARRAYS = ("osm_type", "osm_id", "lat", "lon", "approximated", "edges", "edge_length_m")
-MMAP_BYTES = 16 << 20
-
-
-def sha256_file(path: str | os.PathLike[str], chunk: int = 1 << 20) -> str:
-    """Hex sha256 of a file's bytes."""
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        while block := fh.read(chunk):
-            h.update(block)
-    return h.hexdigest()
 
 
 def is_bundle(path: str | os.PathLike[str]) -> bool:
@@ -94,9 +93,12 @@ def _write_levels(d: Path, levels: dict[str, Level]) -> None:
     np.save(d / "geometry_offsets.npy", np.concatenate([[0], np.cumsum(lengths)]))
     with open(d / "geometry.wkb", "wb") as fh:
         fh.write(b"".join(wkb))
-    text = {lv.name: {"names": lv.names, "tags": lv.tags} for lv in lvs}
-    with open(d / "text.json", "w", encoding="utf-8") as fh:
-        json.dump(text, fh, ensure_ascii=False, separators=(",", ":"))
+    with open(d / "names.json", "w", encoding="utf-8") as fh:
+        json.dump({lv.name: list(lv.names) for lv in lvs}, fh, ensure_ascii=False,
+                  separators=(",", ":"))  # fmt: skip
+    data, offsets = encode_tags([t for lv in lvs for t in lv.tags])
+    (d / "tags.json").write_bytes(data)
+    np.save(d / "tags_offsets.npy", offsets)
 
 
 def _write_extras(d: Path, extras: dict[str, Any]) -> dict[str, dict[str, str]]:
@@ -117,7 +119,7 @@ def _write_extras(d: Path, extras: dict[str, Any]) -> dict[str, dict[str, str]]:
     return listing
 
 
-def _load_extras(r: _Reader, listing: dict[str, dict[str, str]]) -> dict[str, Any]:
+def _load_extras(r: BundleReader, listing: dict[str, dict[str, str]]) -> dict[str, Any]:
     extras: dict[str, Any] = {}
     for extra, fields in listing.items():
         plain = json.loads(r.read(f"{extra}.json"))
@@ -156,7 +158,7 @@ def save_bundle(hmap: HierarchicalMap, out_dir: str | os.PathLike[str]) -> Path:
         _write_levels(tmp, hmap.levels)
         if hmap.water:
             (tmp / WATER_FILE).write_bytes(water_to_wkb(hmap.water))
-        extras = _write_extras(tmp, hmap.extras)
+        extras = _write_extras(tmp, {**hmap.extras, INDEX_EXTRA: index_fields(hmap)})
         files = {
             p.name: {"sha256": sha256_file(p), "bytes": p.stat().st_size}
             for p in sorted(tmp.iterdir())
@@ -252,46 +254,7 @@ def _remove_stale(out: Path) -> None:
                 continue
 
 
-class _Reader:
-    """Reads each bundle file once, checking its size and sha256 on the way."""
-
-    def __init__(self, d: Path, files: dict[str, Any], verify: bool) -> None:
-        self.d, self.files, self.verify = d, files, verify
-
-    def _path(self, name: str) -> Path:
-        meta = self.files.get(name)
-        p = self.d / name
-        if meta is None or not p.is_file() or p.stat().st_size != int(meta["bytes"]):
-            msg = f"map bundle {self.d} is damaged: {name} is missing or the wrong size; rebuild it"
-            raise MapError(msg)
-        return p
-
-    def _check(self, name: str, digest: str) -> None:
-        if self.verify and digest != self.files[name]["sha256"]:
-            msg = f"map bundle {self.d} is damaged: checksum mismatch in {name}; rebuild it"
-            raise MapError(msg)
-
-    def read(self, name: str) -> bytes:
-        data = self._path(name).read_bytes()
-        self._check(name, hashlib.sha256(data).hexdigest() if self.verify else "")
-        return data
-
-    def array(self, name: str) -> np.ndarray[Any, Any]:
-        p = self._path(name)
-        if p.stat().st_size > MMAP_BYTES:
-            self._check(name, sha256_file(p) if self.verify else "")
-            return np.load(p, allow_pickle=False, mmap_mode="r")
-        return np.load(io.BytesIO(self.read(name)), allow_pickle=False)
-
-    def check_all(self) -> None:
-        for name in self.files:
-            if "/" in name or "\\" in name or name.startswith("."):
-                msg = f"map bundle {self.d} lists a file outside the bundle: {name!r}; rebuild it"
-                raise MapError(msg)
-            self._path(name)
-
-
-def _load_levels(r: _Reader, manifest: dict[str, Any]) -> dict[str, Level]:
+def _load_levels(r: BundleReader, manifest: dict[str, Any]) -> dict[str, Level]:
     d = r.d
     counts = [int(manifest["counts"][name]) for name in LEVEL_NAMES]
     n_edges = [int(manifest["edges"][name]) for name in LEVEL_NAMES]
@@ -305,7 +268,11 @@ def _load_levels(r: _Reader, manifest: dict[str, Any]) -> dict[str, Level]:
     chunks = np.empty(total, dtype=object)
     chunks[:] = [blob[a:b] for a, b in itertools.pairwise(offsets.tolist())]
     geometry = np.asarray(shapely.from_wkb(chunks), dtype=object) if total else chunks
-    text = json.loads(r.read("text.json"))
+    names_of = json.loads(r.read("names.json"))
+    tag_data, tag_offsets = r.read("tags.json"), r.array("tags_offsets.npy")
+    if tag_offsets.shape != (total + 1,) or int(tag_offsets[-1]) != len(tag_data):
+        msg = f"map bundle {d} is damaged: the tags index does not match; rebuild it"
+        raise MapError(msg)
     parents_all = r.array("parents.npy")
     for a, arr in arrays.items():
         want = sum(n_edges) if a.startswith("edge") else total
@@ -317,13 +284,13 @@ def _load_levels(r: _Reader, manifest: dict[str, Any]) -> dict[str, Level]:
     for name, n, e in zip(LEVEL_NAMES, counts, n_edges, strict=True):
         node = slice(start, start + n)
         edge = slice(estart, estart + e)
-        names, tags = text[name]["names"], text[name]["tags"]
+        names, tags = names_of[name], LazyTags(tag_data, tag_offsets, start, start + n)
         parents = {}
         for parent in manifest["parents"][name]:
             parents[parent] = parents_all[pstart : pstart + n]
             pstart += n
         if len(names) != n or len(tags) != n:
-            raise ValueError(f"text.json has the wrong number of {name} entries")
+            raise ValueError(f"names.json has the wrong number of {name} entries")
         columns: dict[str, Any] = {
             a: arrays[a][edge if a.startswith("edge") else node] for a in _ARRAYS
         }
@@ -359,7 +326,7 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
     """
     d = Path(path)
     manifest = _read_manifest(d)
-    reader = _Reader(d, manifest["files"], verify)
+    reader = BundleReader(d, manifest["files"], verify)
     reader.check_all()
     try:
         levels = _load_levels(reader, manifest)
@@ -373,7 +340,7 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
         raise MapError(msg) from None
     center = manifest.get("center") or [0.0, 0.0]
     radius = manifest.get("radius_km")
-    return HierarchicalMap(
+    hmap = HierarchicalMap(
         levels=levels,
         center=(float(center[0]), float(center[1])),
         radius_km=None if radius is None else float(radius),
@@ -382,5 +349,7 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
         report=dict(manifest.get("report", {})),
         warnings=[str(w) for w in manifest.get("warnings", [])],
         water=water,
-        extras=extras,
+        extras={k: v for k, v in extras.items() if k != INDEX_EXTRA},
     )
+    attach(hmap, extras.get(INDEX_EXTRA, {}))
+    return hmap

@@ -43,6 +43,11 @@ class DerivedState:
             value = self._values[key]
             return value
 
+    def put(self, key: str, value: Any) -> None:
+        """Keep ``value`` under ``key`` (what a bundle stored, so it is never built here)."""
+        with self._lock:
+            self._values[key] = value
+
     def __contains__(self, key: str) -> bool:
         return key in self._values
 

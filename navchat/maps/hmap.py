@@ -173,7 +173,7 @@ class Level:
     lat: NDArray[np.float64]
     lon: NDArray[np.float64]
     names: list[str]
-    tags: list[dict[str, str]]
+    tags: Sequence[dict[str, str]]
     geometry: NDArray[np.object_]
     approximated: NDArray[np.bool_]
     edges: NDArray[np.int32]

@@ -35,11 +35,11 @@ from navchat.errors import MapError
 from navchat.maps.cities import city_features
 from navchat.maps.geo import extract_bbox, feature_points
 from navchat.maps.hmap import MapFeature
+from navchat.maps.osmfiles import OSM_SUFFIXES
 from navchat.maps.water import is_water
 
 __all__ = ["OSM_SUFFIXES", "OsmData", "check_osm_path", "read_features", "read_osm"]
 
-OSM_SUFFIXES: tuple[str, ...] = (".osm.pbf", ".pbf", ".osm", ".osm.bz2", ".osm.gz", ".xml")
 NEIGHBOURHOOD_PLACES = frozenset({"neighbourhood", "suburb", "quarter"})
 # Keys that carry no meaning for grounding and only bloat the bundle.
 _DROP_PREFIXES = ("name:", "tiger:", "source", "note", "fixme", "FIXME", "created_by", "gnis:")

@@ -31,10 +31,9 @@ from pathlib import Path
 from typing import Any
 
 from navchat.errors import MapError
-from navchat.maps.build import build_map
 from navchat.maps.bundle import is_bundle, load_bundle, save_bundle, sha256_file
 from navchat.maps.hmap import HierarchicalMap
-from navchat.maps.osm import OSM_SUFFIXES, read_osm
+from navchat.maps.osmfiles import OSM_SUFFIXES
 from navchat.paths import cache_dir
 
 __all__ = [
@@ -119,6 +118,10 @@ def build_osm(
     if radius_km is not None and not radius_km > 0:
         msg = f"--radius-km must be a positive number of kilometres, got {radius_km}"
         raise MapError(msg)
+    # The readers and builder (osmium, scipy's Delaunay) load only when a map is built.
+    from navchat.maps.build import build_map
+    from navchat.maps.osm import read_osm
+
     data = read_osm(path, progress=progress)
     p = Path(path).resolve()
     with _status(f"building the map of {p.name}", progress):

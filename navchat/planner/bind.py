@@ -17,6 +17,7 @@ import numpy as np
 
 from navchat.errors import UnknownPlaceError
 from navchat.maps.hmap import LEVEL_NAMES, OSM_TYPES, Feature, HierarchicalMap
+from navchat.maps.indexes import NameIndex, name_index
 from navchat.maps.normalize import normalize_name
 from navchat.textcheck import check_text
 
@@ -25,19 +26,9 @@ __all__ = ["resolve", "resolve_bindings"]
 _REF = re.compile(r"^osm:(node|way|relation)/(-?\d+)$")
 
 
-def _index(hmap: HierarchicalMap, rank: int) -> dict[str, list[int]]:
-    """Normalised name → indices at one level (built on first use, kept on the level)."""
-    level = hmap.levels[LEVEL_NAMES[rank]]
-    return level.derived.get("planner.names", lambda: _name_index(level.names))
-
-
-def _name_index(names: list[str]) -> dict[str, list[int]]:
-    index: dict[str, list[int]] = {}
-    for i, name in enumerate(names):
-        if name:
-            key = " ".join(name.casefold().split())
-            index.setdefault(key[4:] if key.startswith("the ") else key, []).append(i)
-    return index
+def _index(hmap: HierarchicalMap, rank: int) -> NameIndex:
+    """The map's index of normalised names at one level (stored with the map)."""
+    return name_index(hmap.levels[LEVEL_NAMES[rank]])
 
 
 def _display(hmap: HierarchicalMap, hit: tuple[int, int]) -> str:
@@ -72,7 +63,10 @@ def resolve(hmap: HierarchicalMap, text: str) -> list[Feature]:
         named = _index(hmap, rank).get(key) if key else None
         if named:
             return [hmap.feature(LEVEL_NAMES[rank], i) for i in named]
-    every = {k: (r, v[0]) for r in range(len(LEVEL_NAMES)) for k, v in _index(hmap, r).items()}
+    every: dict[str, tuple[int, int]] = {}
+    for r in range(len(LEVEL_NAMES)):
+        index = _index(hmap, r)
+        every.update((key, (r, index.first(k))) for k, key in enumerate(index.keys))
     close = difflib.get_close_matches(key, every.keys(), n=3, cutoff=0.75)
     shown = [_display(hmap, every[c]) for c in close]
     hint = f"; did you mean {', '.join(repr(c) for c in shown)}?" if close else ""

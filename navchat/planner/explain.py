@@ -142,7 +142,7 @@ def describe_route(
         lv = hmap.levels[level]
         if len(lv) == 0:
             continue
-        from navchat.maps.build import contained_in  # scipy: only when a route is described
+        from navchat.maps.geo import contained_in
 
         where = contained_in(plon, plat, lv.geometry)
         steps: list[str] = []

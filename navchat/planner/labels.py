@@ -137,15 +137,10 @@ def _crossings_cache(level: Level) -> _Crossings:
 
 
 def _edge_boxes(level: Level) -> NDArray[np.float64]:
-    """``(minlon, minlat, maxlon, maxlat)`` of every edge, as an (E, 4) array."""
+    """``(minlon, minlat, maxlon, maxlat)`` of every edge, as an (E, 4) array (the map's)."""
+    from navchat.maps.indexes import edge_boxes
 
-    def build() -> NDArray[np.float64]:
-        e = level.edges
-        lon = np.stack([level.lon[e[:, 0]], level.lon[e[:, 1]]])
-        lat = np.stack([level.lat[e[:, 0]], level.lat[e[:, 1]]])
-        return np.stack([lon.min(0), lat.min(0), lon.max(0), lat.max(0)], axis=1)
-
-    return level.derived.get("planner.edge_boxes", build)
+    return edge_boxes(level)
 
 
 def _crossing_edges(level: Level, reg: Region) -> NDArray[np.int64]:

@@ -1,0 +1,66 @@
+"""Reading a bundle's files, each checked against its manifest entry (size and sha256)."""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from navchat.errors import MapError
+
+__all__ = ["MMAP_BYTES", "BundleReader", "sha256_file"]
+
+#: Arrays larger than this are memory-mapped read-only.
+MMAP_BYTES = 16 << 20
+
+
+def sha256_file(path: str | os.PathLike[str], chunk: int = 1 << 20) -> str:
+    """Hex sha256 of a file's bytes."""
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        while block := fh.read(chunk):
+            h.update(block)
+    return h.hexdigest()
+
+
+class BundleReader:
+    """Reads each bundle file once, checking its size and sha256 on the way."""
+
+    def __init__(self, d: Path, files: dict[str, Any], verify: bool) -> None:
+        self.d, self.files, self.verify = d, files, verify
+
+    def _path(self, name: str) -> Path:
+        meta = self.files.get(name)
+        p = self.d / name
+        if meta is None or not p.is_file() or p.stat().st_size != int(meta["bytes"]):
+            msg = f"map bundle {self.d} is damaged: {name} is missing or the wrong size; rebuild it"
+            raise MapError(msg)
+        return p
+
+    def _check(self, name: str, digest: str) -> None:
+        if self.verify and digest != self.files[name]["sha256"]:
+            msg = f"map bundle {self.d} is damaged: checksum mismatch in {name}; rebuild it"
+            raise MapError(msg)
+
+    def read(self, name: str) -> bytes:
+        data = self._path(name).read_bytes()
+        self._check(name, hashlib.sha256(data).hexdigest() if self.verify else "")
+        return data
+
+    def array(self, name: str) -> np.ndarray[Any, Any]:
+        p = self._path(name)
+        if p.stat().st_size > MMAP_BYTES:
+            self._check(name, sha256_file(p) if self.verify else "")
+            return np.load(p, allow_pickle=False, mmap_mode="r")
+        return np.load(io.BytesIO(self.read(name)), allow_pickle=False)
+
+    def check_all(self) -> None:
+        for name in self.files:
+            if "/" in name or "\\" in name or name.startswith("."):
+                msg = f"map bundle {self.d} lists a file outside the bundle: {name!r}; rebuild it"
+                raise MapError(msg)
+            self._path(name)
