@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import re
 
-from navchat.maps.normalize import normalize_name
+from navchat.maps.normalize import compact_name, normalize_name
 
 __all__ = ["DIRECTIONS", "compact", "name_forms", "without_direction"]
 
@@ -72,7 +72,7 @@ _APOSTROPHE = re.compile(r"['\u2019]")
 
 def compact(text: str) -> str:
     """The normalised name with every space, dot, dash and apostrophe removed."""
-    return _NON_WORD.sub("", normalize_name(text))
+    return compact_name(text)
 
 
 def without_direction(name: str) -> str:

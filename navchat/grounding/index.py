@@ -11,9 +11,9 @@ normalised names are looked up directly.
 from __future__ import annotations
 
 import math
-import re
 from collections import defaultdict
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
@@ -24,14 +24,10 @@ from navchat.grounding.forms import without_direction
 from navchat.grounding.spelling import SpellingIndex
 from navchat.maps.describe import feature_kind, normalize_name
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap
+from navchat.maps.indexes import KeyIndex
+from navchat.maps.normalize import name_words
 
 __all__ = ["GroundingIndex", "tokenize"]
-
-_STOPWORDS = frozenset(
-    {"the", "a", "an", "of", "to", "at", "in", "on", "by", "for", "and", "or", "near"}
-    | {"nearest", "any", "some", "one", "that", "this"}
-)
-_WORD = re.compile(r"[^\W_]+", re.UNICODE)
 
 
 def tokenize(text: str) -> list[str]:
@@ -42,7 +38,7 @@ def tokenize(text: str) -> list[str]:
     >>> tokenize("the Douglas State-Forest")
     ['douglas', 'state', 'forest']
     """
-    return [w for w in _WORD.findall(normalize_name(text)) if w not in _STOPWORDS]
+    return name_words(text)
 
 
 @dataclass(eq=False)
@@ -68,6 +64,8 @@ class GroundingIndex:
 
     keys: list[tuple[str, str]]
     entries: list[list[tuple[str, int]]]
+    #: What the map stored at build (``hmap.extras["grounding"]``), lexical indexes included.
+    stored: Mapping[str, Any] = field(default_factory=dict)
 
     @classmethod
     def build(cls, hmap: HierarchicalMap) -> GroundingIndex:
@@ -106,7 +104,7 @@ class GroundingIndex:
                 if key >= 0:
                     entries[key].append((level, i))
             start += n
-        return cls._from_keys(keys, entries)
+        return cls(keys=keys, entries=entries, stored=stored)
 
     @classmethod
     def _from_keys(
@@ -115,17 +113,24 @@ class GroundingIndex:
         return cls(keys=keys, entries=entries)
 
     # The lookups are made on first use: an exact name needs only the first.
+    def _stored(self, prefix: str) -> KeyIndex | None:
+        return KeyIndex.stored(self.stored, prefix, len(self.keys)) if self.stored else None
+
     @cached_property
-    def by_exact_name(self) -> dict[str, list[int]]:
+    def by_exact_name(self) -> Mapping[str, Sequence[int] | NDArray[np.int64]]:
         """Normalised name → keys with that name."""
+        if (kept := self._stored("exact")) is not None:
+            return kept
         exact: dict[str, list[int]] = defaultdict(list)
         for k, (name, _) in enumerate(self.keys):
             exact[normalize_name(name)].append(k)
         return dict(exact)
 
     @cached_property
-    def by_word(self) -> dict[str, NDArray[np.int64]]:
+    def by_word(self) -> Mapping[str, NDArray[np.int64]]:
         """Name word → keys whose name has it."""
+        if (kept := self._stored("word")) is not None:
+            return kept
         words: dict[str, list[int]] = defaultdict(list)
         for k, (name, _) in enumerate(self.keys):
             for w in set(tokenize(name)):
@@ -144,14 +149,22 @@ class GroundingIndex:
     def by_short(self) -> dict[str, list[int]]:
         """Normalised name without its leading compass word → keys (see the class)."""
         short: dict[str, list[int]] = defaultdict(list)
-        for norm, keys in self.by_exact_name.items():
+        exact = self.by_exact_name
+        pairs = (
+            ((norm, exact.row_range(k).tolist()) for k, norm in enumerate(exact.texts))
+            if isinstance(exact, KeyIndex)
+            else exact.items()
+        )
+        for norm, keys in pairs:
             if stem := without_direction(norm):
                 short[stem].extend(keys)
         return dict(short)
 
     @cached_property
     def spelling(self) -> SpellingIndex:
-        """The character-level index of the names (built on first use)."""
+        """The character-level index of the names (the map's, else built on first use)."""
+        if (kept := self._stored("spell")) is not None:
+            return SpellingIndex.stored(kept)
         return SpellingIndex([name for name, _ in self.keys])
 
     def __len__(self) -> int:
@@ -159,7 +172,7 @@ class GroundingIndex:
 
     def exact(self, expression: str) -> list[int]:
         """Keys whose normalised name equals the expression's."""
-        return list(self.by_exact_name.get(normalize_name(expression), []))
+        return [int(k) for k in self.by_exact_name.get(normalize_name(expression), [])]
 
     def recall(self, expression: str, limit: int = 300) -> list[int]:
         """Up to ``limit`` keys sharing the most (rarity-weighted) words.

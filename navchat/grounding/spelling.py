@@ -13,11 +13,13 @@ from __future__ import annotations
 import bisect
 from collections import defaultdict
 from collections.abc import Sequence
+from typing import Any
 
 from rapidfuzz import process
 from rapidfuzz.distance import OSA
 
 from navchat.grounding.forms import compact
+from navchat.maps.indexes import KeyIndex
 
 __all__ = ["SpellingIndex", "allowed_edits", "typo_score"]
 
@@ -42,6 +44,19 @@ def typo_score(edits: int) -> float:
     return 0.98 - 0.03 * edits
 
 
+class _Rows(Sequence[list[int]]):
+    """The keys of each spelling of a stored index, as lists."""
+
+    def __init__(self, index: KeyIndex) -> None:
+        self._index = index
+
+    def __len__(self) -> int:
+        return len(self._index)
+
+    def __getitem__(self, i: Any) -> Any:
+        return self._index.row_range(int(i)).tolist()
+
+
 class SpellingIndex:
     """The map's names by their letters, for typo-tolerant recall.
 
@@ -58,7 +73,15 @@ class SpellingIndex:
             if c:
                 keys[c].append(key)
         self._choices = sorted(keys)
-        self._keys = [keys[c] for c in self._choices]
+        self._keys: Sequence[list[int]] = [keys[c] for c in self._choices]
+
+    @classmethod
+    def stored(cls, index: KeyIndex) -> SpellingIndex:
+        """The index the map keeps (letters → keys, built with the map)."""
+        self = cls.__new__(cls)
+        self._choices = index.texts
+        self._keys = _Rows(index)
+        return self
 
     def exact(self, text: str) -> list[int]:
         """Keys whose letters equal the text's ("eastgreenwich" → East Greenwich)."""

@@ -15,6 +15,9 @@ Layout of ``extras["grounding"]``::
                           levels concatenated in LEVEL_NAMES order
     name_vectors          float16 (K, 384): the keys' name embeddings
     kind_vectors          float16 (len(kinds), 384)
+    exact_*, word_*,      the keys by normalised name, by name word and by
+    spell_*               letters only (:class:`navchat.maps.indexes.KeyIndex`
+                          fields), so grounding builds no index per process
 """
 
 from __future__ import annotations
@@ -27,8 +30,10 @@ from numpy.typing import NDArray
 
 from navchat.maps.describe import feature_kind
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap
+from navchat.maps.indexes import KeyIndex
+from navchat.maps.normalize import compact_name, name_words, normalize_name
 
-__all__ = ["EXTRA", "describe_map", "embed_texts"]
+__all__ = ["EXTRA", "describe_map", "embed_texts", "lexical_fields"]
 
 EXTRA = "grounding"
 _CHUNK = 1024
@@ -71,6 +76,24 @@ def _keys(hmap: HierarchicalMap) -> tuple[list[str], list[str], list[int], NDArr
     return names, kinds, key_kind, np.asarray(key_of, np.int32)
 
 
+def lexical_fields(names: Sequence[str]) -> dict[str, Any]:
+    """The keys' lexical indexes: by normalised name, by content word, by letters only."""
+    exact: dict[str, list[int]] = {}
+    words: dict[str, list[int]] = {}
+    spell: dict[str, list[int]] = {}
+    for k, name in enumerate(names):
+        exact.setdefault(normalize_name(name), []).append(k)
+        for w in set(name_words(name)):
+            words.setdefault(w, []).append(k)
+        if c := compact_name(name):
+            spell.setdefault(c, []).append(k)
+    return {
+        **KeyIndex.build(exact).fields("exact"),
+        **KeyIndex.build(words).fields("word"),
+        **KeyIndex.build(spell).fields("spell"),
+    }
+
+
 def describe_map(hmap: HierarchicalMap, *, progress: bool = True) -> dict[str, Any]:
     """Describe and embed ``hmap``'s names and kinds into ``hmap.extras["grounding"]``.
 
@@ -98,6 +121,7 @@ def describe_map(hmap: HierarchicalMap, *, progress: bool = True) -> dict[str, A
         "key_of": key_of,
         "name_vectors": vecs[: len(names)],
         "kind_vectors": vecs[len(names) :],
+        **lexical_fields(names),
     }
     hmap.extras[EXTRA] = stored
     return stored

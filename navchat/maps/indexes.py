@@ -24,7 +24,7 @@ map was loaded from one (:func:`attach`), else built on first use.
 from __future__ import annotations
 
 import bisect
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -37,6 +37,7 @@ from navchat.maps.normalize import normalize_name
 
 __all__ = [
     "EXTRA",
+    "KeyIndex",
     "NameIndex",
     "attach",
     "csr_order",
@@ -100,6 +101,74 @@ class NameIndex:
 
     def __len__(self) -> int:
         return len(self.keys)
+
+
+class KeyIndex(Mapping[str, NDArray[np.int64]]):
+    """A read-only inverted index: sorted texts, each with its ascending row numbers.
+
+    What a bundle stores of a ``dict[str, list[int]]``: the keys (JSON) and two
+    arrays, so that loading it builds no dictionary.
+
+    >>> ix = KeyIndex.build({"b": [2, 0], "a": [1]})
+    >>> list(ix), ix["b"].tolist(), "c" in ix
+    (['a', 'b'], [0, 2], False)
+    """
+
+    def __init__(self, keys: list[str], indptr: NDArray[np.int64], rows: NDArray[np.int32]) -> None:
+        self.texts, self.indptr, self.rows = keys, indptr, rows
+
+    @classmethod
+    def build(cls, pairs: Mapping[str, Sequence[int]]) -> KeyIndex:
+        """From key → rows."""
+        keys = sorted(pairs)
+        sizes = np.fromiter((len(pairs[k]) for k in keys), np.int64, count=len(keys))
+        indptr = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+        rows = np.fromiter((i for k in keys for i in sorted(pairs[k])), np.int32,
+                           count=int(indptr[-1]))  # fmt: skip
+        return cls(keys, indptr, rows)
+
+    def fields(self, prefix: str) -> dict[str, Any]:
+        """The bundle fields ``<prefix>_keys``, ``<prefix>_indptr`` and ``<prefix>_rows``."""
+        return {f"{prefix}_keys": list(self.texts), f"{prefix}_indptr": self.indptr,
+                f"{prefix}_rows": self.rows}  # fmt: skip
+
+    @classmethod
+    def stored(cls, fields: Mapping[str, Any], prefix: str, n_rows: int) -> KeyIndex | None:
+        """The index kept under ``prefix``, or None when absent or not fitting ``n_rows`` rows."""
+        try:
+            keys = fields[f"{prefix}_keys"]
+            indptr = np.asarray(fields[f"{prefix}_indptr"], np.int64)
+            rows = np.asarray(fields[f"{prefix}_rows"])
+        except KeyError:
+            return None
+        ok = isinstance(keys, list) and indptr.shape == (len(keys) + 1,)
+        ok = ok and int(indptr[0]) == 0 and rows.shape == (int(indptr[-1]),)
+        ok = ok and bool(np.all(np.diff(indptr) >= 0))
+        ok = ok and (rows.size == 0 or (int(rows.min()) >= 0 and int(rows.max()) < n_rows))
+        return cls(keys, indptr, rows) if ok else None
+
+    def _at(self, key: str) -> int:
+        k = bisect.bisect_left(self.texts, key)
+        return k if k < len(self.texts) and self.texts[k] == key else -1
+
+    def row_range(self, k: int) -> NDArray[np.int64]:
+        """The rows of ``texts[k]``."""
+        return self.rows[self.indptr[k] : self.indptr[k + 1]].astype(np.int64)
+
+    def __getitem__(self, key: str) -> NDArray[np.int64]:
+        k = self._at(key) if isinstance(key, str) else -1
+        if k < 0:
+            raise KeyError(key)
+        return self.row_range(k)
+
+    def __contains__(self, key: object) -> bool:
+        return isinstance(key, str) and self._at(key) >= 0
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.texts)
+
+    def __len__(self) -> int:
+        return len(self.texts)
 
 
 def _build_order(level: Level) -> tuple[NDArray[np.int64], NDArray[np.int32]]:

@@ -4,6 +4,8 @@
 'north smithfield'
 >>> normalize_name("SCHLOSS  Vaduz.")
 'schloss vaduz'
+>>> compact_name("East-Greenwich"), name_words("the Douglas State-Forest")
+('eastgreenwich', ['douglas', 'state', 'forest'])
 """
 
 from __future__ import annotations
@@ -11,7 +13,14 @@ from __future__ import annotations
 import re
 import unicodedata
 
-__all__ = ["normalize_name"]
+__all__ = ["compact_name", "name_words", "normalize_name"]
+
+_NON_WORD = re.compile(r"[\W_]+", re.UNICODE)
+_WORD = re.compile(r"[^\W_]+", re.UNICODE)
+_STOPWORDS = frozenset(
+    {"the", "a", "an", "of", "to", "at", "in", "on", "by", "for", "and", "or", "near"}
+    | {"nearest", "any", "some", "one", "that", "this"}
+)
 
 
 def normalize_name(text: str) -> str:
@@ -23,3 +32,13 @@ def normalize_name(text: str) -> str:
     text = unicodedata.normalize("NFKC", text).casefold()
     text = re.sub(r"[\s_]+", " ", text).strip(" .,;:!?\"'")
     return re.sub(r"^the ", "", text)
+
+
+def compact_name(text: str) -> str:
+    """The normalised name with every space, dot, dash and apostrophe removed."""
+    return _NON_WORD.sub("", normalize_name(text))
+
+
+def name_words(text: str) -> list[str]:
+    """Content words of a name or expression, normalised (no "the", "of", "near" ...)."""
+    return [w for w in _WORD.findall(normalize_name(text)) if w not in _STOPWORDS]
