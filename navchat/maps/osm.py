@@ -35,7 +35,7 @@ from navchat.errors import MapError
 from navchat.maps.cities import city_features
 from navchat.maps.geo import extract_bbox, feature_points
 from navchat.maps.hmap import MapFeature
-from navchat.maps.osmfiles import OSM_SUFFIXES
+from navchat.maps.osmfiles import OSM_SUFFIXES, check_osm_path
 from navchat.maps.water import is_water
 
 __all__ = ["OSM_SUFFIXES", "OsmData", "check_osm_path", "read_features", "read_osm"]
@@ -70,27 +70,6 @@ class OsmData:
     stats: dict[str, int] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
     water: list[Any] = field(default_factory=list)
-
-
-def check_osm_path(path: str | os.PathLike[str]) -> Path:
-    """Return ``path`` as a Path if it names a readable, non-empty OSM file.
-
-    Raises
-    ------
-    MapError
-        When the file is missing, empty or has no OSM suffix.
-    """
-    p = Path(path)
-    if not p.is_file():
-        msg = f"OSM file not found: {p} (give a .osm, .osm.pbf or .osm.bz2 path or a map name)"
-        raise MapError(msg)
-    if not p.name.lower().endswith(OSM_SUFFIXES):
-        msg = f"not an OSM file name: {p.name} (expected .osm, .osm.pbf or .osm.bz2)"
-        raise MapError(msg)
-    if p.stat().st_size == 0:
-        msg = f"OSM file is empty: {p}"
-        raise MapError(msg)
-    return p
 
 
 def _keep_tags(tags: Any) -> dict[str, str]:

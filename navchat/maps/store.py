@@ -33,7 +33,7 @@ from typing import Any
 from navchat.errors import MapError
 from navchat.maps.bundle import is_bundle, load_bundle, save_bundle, sha256_file
 from navchat.maps.hmap import HierarchicalMap
-from navchat.maps.osmfiles import OSM_SUFFIXES
+from navchat.maps.osmfiles import OSM_SUFFIXES, check_osm_path
 from navchat.paths import cache_dir
 
 __all__ = [
@@ -165,8 +165,6 @@ def _cached_osm(
     radius_km: float | None = None,
     progress: bool = True,
 ) -> HierarchicalMap:
-    from navchat.maps.osm import check_osm_path
-
     check_osm_path(path)
     sha = sha256_file(path)
     d = cache_dir() / "maps" / f"{_stem(path.name)}-{_options_key(sha, center, radius_km)}"

@@ -1,0 +1,49 @@
+"""A fresh process loads only what its command needs, and reuses what earlier ones cached."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+from navchat.maps.hmap import HierarchicalMap
+
+# Run one CLI command in this process, then report the heavy modules it imported and the
+# compiled kernels numba had to compile instead of reading from its disk cache.
+_PROBE = """
+import json, sys
+from navchat.cli import main
+code = main({args!r})
+from numba.core.registry import CPUDispatcher
+misses = sorted(
+    f"{{name}}.{{k}}" for name, mod in list(sys.modules.items()) if name.startswith("navchat")
+    for k, v in vars(mod).items()
+    if isinstance(v, CPUDispatcher) and sum(v.stats.cache_misses.values())
+)
+heavy = ("torch", "ltlf2dfa", "sklearn", "scipy.spatial", "osmium", "transformers")
+print(json.dumps({{"code": code, "loaded": [m for m in heavy if m in sys.modules],
+                   "misses": misses}}))
+"""
+
+
+def _probe(*args: str) -> dict[str, object]:
+    done = subprocess.run(
+        [sys.executable, "-c", _PROBE.format(args=list(args))],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=600,
+    )
+    result: dict[str, object] = json.loads(done.stdout.strip().splitlines()[-1])
+    return result
+
+
+def test_plan_ltl_needs_no_torch_no_mona_and_no_compiling(liechtenstein: HierarchicalMap) -> None:
+    args = ("plan-ltl", "F(a) & G(!b)", "--bind", "a=Vaduz", "--bind", "b=Schaan",
+            "--map", "liechtenstein", "--json")  # fmt: skip
+    first = _probe(*args)
+    assert first["code"] == 0
+    assert "torch" not in first["loaded"]  # type: ignore[operator]
+    # The second process finds the automaton and the kernels on disk: no ltlf2dfa, no LLVM.
+    second = _probe(*args)
+    assert second == {"code": 0, "loaded": [], "misses": []}
