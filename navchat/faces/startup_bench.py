@@ -1,17 +1,20 @@
 """``nav-chat bench startup``: wall times of fresh processes, against importing numpy.
 
 Each command runs in a new Python process (the same interpreter and
-environment as this one) ``repeat`` times; the table gives the median and
-the fastest wall time and the median over the median of ``python -c "import
+environment as this one) ``repeat`` times. The table gives the median and
+the fastest wall time, the median CPU time (user + system of the child
+process), and the median wall time over the median of ``python -c "import
 numpy"`` measured in the same run, so a busy or slow machine shows as a
-slower baseline rather than as a slower nav-chat. The first and second plan
-after ``Navigator.open()`` are timed inside one process (the open itself not
-included).
+slower baseline rather than as a slower nav-chat; on a busy machine the CPU
+column is the steadier one. The first and second plan after
+``Navigator.open()`` are timed inside one process (the open itself not
+included; their CPU time is that process's own).
 """
 
 from __future__ import annotations
 
 import json
+import resource
 import statistics
 import subprocess
 import sys
@@ -25,13 +28,15 @@ _IN_PROCESS = """
 import json, time
 from navchat import Navigator
 nav = Navigator.open({map!r})
-t0 = time.perf_counter(); nav.plan({utt!r}); t1 = time.perf_counter()
-nav.plan({utt!r}); t2 = time.perf_counter()
-print(json.dumps([t1 - t0, t2 - t1]))
+c0, t0 = time.process_time(), time.perf_counter(); nav.plan({utt!r})
+c1, t1 = time.process_time(), time.perf_counter(); nav.plan({utt!r})
+c2, t2 = time.process_time(), time.perf_counter()
+print(json.dumps([t1 - t0, t2 - t1, c1 - c0, c2 - c1]))
 """
 
 
-_BINDS = ("--bind", "a=Boston", "--bind", "b=Douglas State Forest")
+_AVOID = ("F(a) & G(!b)", "--bind", "a=lincoln", "--bind", "b=pawtucket")
+_VIA = ("F(b & F(a))", "--bind", "a=Boston", "--bind", "b=Douglas State Forest")
 
 
 def _cli(*args: str) -> list[str]:
@@ -46,38 +51,46 @@ def _commands(map_spec: str) -> list[tuple[str, list[str]]]:
         ("nav-chat --help", _cli("--help")),
         ("nav-chat translate", _cli("translate", _UTTERANCE)),
         ("nav-chat ground", _cli("ground", "the state forest", *m)),
-        ("nav-chat plan-ltl", _cli("plan-ltl", "F(b & F(a))", *_BINDS, *m)),
+        ("nav-chat plan-ltl F(a) & G(!b)", _cli("plan-ltl", *_AVOID, *m)),
+        ("nav-chat plan-ltl F(b & F(a))", _cli("plan-ltl", *_VIA, *m)),
         ("nav-chat plan", _cli("plan", _UTTERANCE, *m)),
     ]
 
 
-def _wall(cmd: list[str]) -> tuple[float, str]:
-    t0 = time.perf_counter()
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _run(cmd: list[str]) -> tuple[float, float, str]:
+    """Wall and CPU seconds of one fresh process, and its standard output."""
+    cpu0, t0 = _children_cpu(), time.perf_counter()
     done = subprocess.run(cmd, capture_output=True, text=True, check=False)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, _children_cpu() - cpu0
     if done.returncode != 0:
         msg = f"{cmd[-1][:60]!r} exited {done.returncode}: {done.stderr.strip()[-200:]}"
         raise RuntimeError(msg)
-    return wall, done.stdout
+    return wall, cpu, done.stdout
+
+
+def _row(name: str, walls: list[float], cpus: list[float]) -> dict[str, Any]:
+    return {"name": name, "median_s": statistics.median(walls), "min_s": min(walls),
+            "cpu_s": statistics.median(cpus), "runs": walls}  # fmt: skip
 
 
 def measure(map_spec: str, repeat: int) -> list[dict[str, Any]]:
-    """One row per command: ``name``, ``median_s``, ``min_s``, ``runs``."""
+    """One row per command: ``name``, ``median_s``, ``min_s``, ``cpu_s``, ``runs``."""
     rows: list[dict[str, Any]] = []
     for name, cmd in _commands(map_spec):
-        walls = [_wall(cmd)[0] for _ in range(repeat)]
-        rows.append({"name": name, "median_s": statistics.median(walls), "min_s": min(walls),
-                     "runs": walls})  # fmt: skip
-    first: list[float] = []
-    second: list[float] = []
+        runs = [_run(cmd) for _ in range(repeat)]
+        rows.append(_row(name, [r[0] for r in runs], [r[1] for r in runs]))
+    inner: list[list[float]] = []
     script = _IN_PROCESS.format(map=map_spec, utt=_UTTERANCE)
     for _ in range(repeat):
-        a, b = json.loads(_wall([sys.executable, "-c", script])[1].strip().splitlines()[-1])
-        first.append(a)
-        second.append(b)
-    for name, vals in (("first plan after open()", first), ("second plan after open()", second)):
-        rows.append({"name": name, "median_s": statistics.median(vals), "min_s": min(vals),
-                     "runs": vals})  # fmt: skip
+        out = _run([sys.executable, "-c", script])[2]
+        inner.append(json.loads(out.strip().splitlines()[-1]))
+    for k, name in enumerate(("first plan after open()", "second plan after open()")):
+        rows.append(_row(name, [r[k] for r in inner], [r[k + 2] for r in inner]))
     return rows
 
 
@@ -94,12 +107,12 @@ def run_startup_bench(*, map_spec: str, repeat: int = 3, as_json: bool = False) 
         print(json.dumps({"map": map_spec, "repeat": repeat, "rows": rows}))
         return 0
     table = Table(title=f"fresh-process wall times on {map_spec} ({repeat} runs each)")
-    for col in ("command", "median s", "fastest s", "× import numpy"):
+    for col in ("command", "median s", "fastest s", "CPU s", "× import numpy"):
         table.add_column(col, justify="left" if col == "command" else "right")
     for r in rows:
         table.add_row(r["name"], f"{r['median_s']:.3f}", f"{r['min_s']:.3f}",
-                      f"{r['vs_numpy']:.1f}")  # fmt: skip
-    console = Console(width=100)
+                      f"{r['cpu_s']:.3f}", f"{r['vs_numpy']:.1f}")  # fmt: skip
+    console = Console(width=110)
     console.print(table)
     console.print(
         "the two plans after open() are timed inside one process (open not included); "

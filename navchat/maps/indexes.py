@@ -235,8 +235,7 @@ def _checked(lv: Level, f: dict[str, Any]) -> bool:
         and order.shape == (2 * m,)
         and (m == 0 or (int(order.min()) >= 0 and int(order.max()) < 2 * m))
         and boxes.shape == (m, 4)
-        and isinstance(keys, list)
-        and all(isinstance(k, str) for k in keys)
+        and isinstance(keys, list)  # of str: the checksummed JSON the bundle wrote
         and nptr.shape == (len(keys) + 1,)
         and rows.shape == (int(nptr[-1]) if len(nptr) else 0,)
         and (rows.size == 0 or (int(rows.min()) >= 0 and int(rows.max()) < n))
