@@ -52,7 +52,7 @@ class KeyVectors:
     def encoder(self) -> SentenceEncoder:
         """The sentence encoder (the process-wide one, loaded on first use)."""
         if self._encoder is None:
-            # Imported here: torch takes seconds, and exact names never need it.
+            # Imported here: the weights take a tenth of a second; exact names never need them.
             from navchat.grounding.encoder import SentenceEncoder
 
             self._encoder = SentenceEncoder.shared()

@@ -10,11 +10,15 @@ import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import torch
-from torch import Tensor
+import numpy as np
+from numpy.typing import NDArray
 
 from navchat.errors import InternalError
+
+if TYPE_CHECKING:  # torch only for the torch encoder's batches
+    from torch import Tensor
 
 __all__ = ["Encoded", "MiniLMTokenizer"]
 
@@ -73,15 +77,23 @@ class MiniLMTokenizer:
 
     def encode(self, texts: Sequence[str], max_length: int) -> Encoded:
         """Tokenise ``texts``, each cut to ``max_length`` word pieces (specials included)."""
+        import torch
+
+        ids, mask, offsets = self.encode_arrays(texts, max_length)
+        return Encoded(torch.from_numpy(ids), torch.from_numpy(mask), offsets)
+
+    def encode_arrays(
+        self, texts: Sequence[str], max_length: int
+    ) -> tuple[NDArray[np.int64], NDArray[np.int64], list[list[tuple[int, int]]]]:
+        """As :meth:`encode`, with numpy arrays ``(B, L)`` for the ids and the mask."""
         with self._lock:
             if max_length != self._max_length:
                 self._tok.enable_truncation(max_length)
                 self._max_length = max_length
             batch = self._tok.encode_batch(list(texts))
         if not batch:
-            empty = torch.zeros((0, 0), dtype=torch.long)
-            return Encoded(empty, empty.clone(), [])
-        ids = torch.tensor([e.ids for e in batch], dtype=torch.long)
-        mask = torch.tensor([e.attention_mask for e in batch], dtype=torch.long)
+            return np.zeros((0, 0), np.int64), np.zeros((0, 0), np.int64), []
+        ids = np.asarray([e.ids for e in batch], dtype=np.int64)
+        mask = np.asarray([e.attention_mask for e in batch], dtype=np.int64)
         offsets = [[(int(a), int(b)) for a, b in e.offsets] for e in batch]
-        return Encoded(ids, mask, offsets)
+        return ids, mask, offsets
