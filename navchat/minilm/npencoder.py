@@ -10,7 +10,7 @@ over the word pieces and L2 normalisation. Its vectors equal the torch
 encoder's to float rounding (``tests/test_minilm_numpy.py``).
 
 >>> vecs = sentence_embedding(["go to Boston"])   # doctest: +SKIP
->>> vecs.shape
+>>> vecs.shape                                     # doctest: +SKIP
 (1, 384)
 """
 
