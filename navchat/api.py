@@ -165,9 +165,13 @@ class Navigator:
         ------
         BadInputError
             When a proposition of the formula has no grounding.
+        AmbiguousPlaceError
+            When a place to visit is named without its state and names towns
+            in two states ("Scituate"); the error lists them, nearest first.
         UnsatisfiableError, UnreachableError
             No plan exists.
         """
+        from navchat.grounding.namesakes import check_namesakes
         from navchat.ltl.formula import parse
         from navchat.nl.words import say
         from navchat.planner.home import close_the_loop, outside_at_start, raise_outside
@@ -175,6 +179,8 @@ class Navigator:
         t0 = time.perf_counter()
         opts = PlanOptions.of(options, **overrides)
         start = opts.start
+        # A place to visit named in two states is asked about; an avoided one avoids both.
+        groundings = check_namesakes(parse(translation.lifted), groundings)
         bindings: dict[str, Any] = {letter: g.features for letter, g in groundings.items()}
         props: dict[str, Any] = {}
         home = translation.start
@@ -260,6 +266,8 @@ class Navigator:
             When the command or its places cannot be understood.
         ApproximatePlaceError
             With ``strict``, when a place is grounded only to a look-alike.
+        AmbiguousPlaceError
+            When a place to visit names towns in two states ("Scituate").
         UnsatisfiableError, UnreachableError
             When no route obeys it.
         """

@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 __all__ = [
+    "AmbiguousPlaceError",
     "AmbiguousReadingError",
     "ApproximatePlaceError",
     "BadFormulaError",
@@ -71,6 +72,35 @@ class ApproximatePlaceError(BadInputError):
     """A place was grounded only to a look-alike of its name, and ``--strict`` refuses that."""
 
     code = "approximate_place"
+
+
+class AmbiguousPlaceError(BadInputError):
+    """A place name said without its state names towns in two states ("Scituate").
+
+    Nothing is planned: the wrong state's town must not be flown to.
+    ``candidates`` holds the places to choose from, nearest the start first,
+    each a dict with ``name``, ``state``, ``level``, ``lat``, ``lon``, ``km``
+    (from the start) and ``expression`` (the name with its state, e.g.
+    ``"Scituate, RI"``, which grounds to that one); ``letter`` is the
+    proposition ("" when grounding alone).
+    """
+
+    code = "ambiguous_place"
+
+    def __init__(
+        self, message: str, candidates: tuple[dict[str, object], ...] = (), letter: str = ""
+    ) -> None:
+        super().__init__(message)
+        self.candidates = candidates
+        self.letter = letter
+
+    def to_dict(self) -> dict[str, object]:  # type: ignore[override]
+        """The ``error`` object, with the candidate places."""
+        out: dict[str, object] = {"code": self.code, "message": self.message}
+        if self.letter:
+            out["letter"] = self.letter
+        out["candidates"] = list(self.candidates)
+        return out
 
 
 class MapError(BadInputError):
@@ -136,6 +166,7 @@ _BY_CODE: dict[str, type[NavChatError]] = {
         AmbiguousReadingError,
         UnknownPlaceError,
         ApproximatePlaceError,
+        AmbiguousPlaceError,
         MapError,
         UnsatisfiableError,
         UnreachableError,

@@ -86,22 +86,23 @@ def test_bad_input_is_a_typed_error(tmp_path: Path) -> None:
 
 
 def test_pvd_names_exist_at_the_dataset_distances(plan80) -> None:  # type: ignore[no-untyped-def]
-    cities = {name.lower(): (lat, lon) for name, lat, lon in plan80.cities}
-    parks = {
-        t["name"].lower(): (lat, lon)
-        for lon, lat, t in plan80.nodes
-        if t and t.get("leisure") == "park"
-    }
+    # Namesakes in two states (Lincoln, Warren) are both on the map; the task's
+    # place is the nearest, which the planner reaches first.
+    where: dict[str, list[tuple[float, float]]] = {}
+    for name, lat, lon in plan80.cities:
+        where.setdefault(name.lower(), []).append((lat, lon))
+    for lon, lat, t in plan80.nodes:
+        if t and t.get("place") in ("neighbourhood", "suburb") and t["name"].lower() not in where:
+            where.setdefault(t["name"].lower(), []).append((lat, lon))  # Danielson, in Killingly
     for refs, tags in plan80.ways:
         if tags and tags.get("name") == "Ninigret Park":
             lons = [plan80.nodes[r][0] for r in refs[:-1]]
             lats = [plan80.nodes[r][1] for r in refs[:-1]]
-            parks["ninigret park"] = (sum(lats) / len(lats), sum(lons) / len(lons))
+            where["ninigret park"] = [(sum(lats) / len(lats), sum(lons) / len(lons))]
     for name, dist_km in PVD_GOALS.items():
-        where = cities.get(name) or parks.get(name)
-        assert where is not None, name
+        assert where.get(name), name
         if dist_km is not None:
-            got = float(haversine_m(*TWIN_CENTER, *where)) / 1000
+            got = min(float(haversine_m(*TWIN_CENTER, *w)) for w in where[name]) / 1000
             assert abs(got - dist_km) < 4.0, (name, got, dist_km)
 
 
@@ -164,8 +165,10 @@ def test_80km_twin_through_the_real_map_pipeline() -> None:
     hmap = open_map("providence-80km", progress=False)
     _check_counts(hmap.info(), TWIN_RADII["providence-80km"])
     cities = {n.lower() for n in hmap.level("city").names}
-    assert {n for n in PVD_GOALS if n != "ninigret park"} | {"boston"} <= cities
+    assert {n for n in PVD_GOALS if n not in ("ninigret park", "danielson")} | {"boston"} <= cities
     assert "Ninigret Park" in hmap.landmarks.names
+    # Danielson is a borough of Killingly, CT: a neighbourhood of the town.
+    assert "Danielson" in hmap.level("neighbourhood").names and "killingly" in cities
 
 
 def test_towns_stop_at_the_coast() -> None:

@@ -71,6 +71,13 @@ def ground(
         Console().print("[yellow]ambiguous:[/] several places match about equally well")
     if grounding.approximate:
         Console().print(f"[yellow]approximate:[/] {grounding.reason}", highlight=False)
+    if grounding.namesakes:
+        said = " or ".join(f"({i}) {n.describe()}" for i, n in enumerate(grounding.namesakes, 1))
+        first = grounding.namesakes[0].expression
+        Console().print(
+            f"[yellow]named in two states:[/] {said}; plan asks which (say {first!r})",
+            highlight=False,
+        )
 
 
 def _ground_file(nav: Navigator, file: Path, k: int, threshold: float) -> None:

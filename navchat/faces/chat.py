@@ -24,6 +24,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from navchat.errors import AmbiguousReadingError, BadInputError, NavChatError
+from navchat.faces.namesake_turns import namesake_question, pick_namesake
+from navchat.faces.namesake_turns import read_choice as _choice
 from navchat.faces.turns import Turn, describe_turn
 from navchat.output.exports import export_plan
 
@@ -70,22 +72,6 @@ _ARGUMENTS = {
 _COMMAND_WORDS = re.compile(r"\b(?:go|head|fly|drive|then|via|through|visit|avoid|to)\b", re.I)
 
 
-_ORDINALS = {"first": 0, "second": 1, "third": 2, "one": 0, "two": 1, "three": 2}
-
-
-def _choice(text: str, n: int) -> int | None:
-    """The option (0-based) an answer such as "2", "(1)", "the first one" picks, or None."""
-    low = text.lower().strip(" .!")
-    m = re.fullmatch(r"(?:option\s+|number\s+|yes,?\s+)?\(?([1-9])\)?", low)
-    if m is not None:
-        k = int(m.group(1)) - 1
-        return k if k < n else None
-    m = re.fullmatch(r"(?:yes,?\s+)?(?:the\s+)?(first|second|third|one|two|three)(?:\s+one)?", low)
-    if m is not None and _ORDINALS[m.group(1)] < n:
-        return _ORDINALS[m.group(1)]
-    return None
-
-
 def _is_session_word(word: str, rest: str) -> bool:
     pattern = _ARGUMENTS.get(word)
     if pattern is None or not re.fullmatch(pattern, rest):
@@ -126,6 +112,8 @@ class ChatSession:
     pending: tuple[str, Translation, dict[str, Grounding]] | None = None
     # The question the last command left open: (utterance, candidate readings).
     asking: tuple[str, tuple[dict[str, object], ...]] | None = None
+    # A place named in two states, waiting for its state: (..., the letter asked about).
+    choosing: tuple[str, Translation, dict[str, Grounding], str] | None = None
 
     def handle(self, line: str) -> str:
         """Answer one line of input (never raises for the user's mistakes)."""
@@ -134,6 +122,8 @@ class ChatSession:
             return ""
         if self.pending is not None:
             return self._answer(text)
+        if self.choosing is not None and (picked := self._namesake_answer(text)) is not None:
+            return picked
         if self.asking is not None:
             choice = _choice(text, len(self.asking[1]))
             utterance, options = self.asking
@@ -302,7 +292,11 @@ class ChatSession:
     def _ask_or_plan(
         self, utterance: str, translation: Translation, groundings: dict[str, Grounding]
     ) -> str:
-        """Plan, unless a place was grounded only to a look-alike: then ask first."""
+        """Plan, unless a place is named in two states or only a look-alike: then ask first."""
+        asked = namesake_question(translation, groundings)
+        if asked is not None:
+            self.choosing = (utterance, translation, groundings, asked[0])
+            return asked[1]
         unsure = [(letter, g) for letter, g in groundings.items() if g.approximate]
         if unsure:
             self.pending = (utterance, translation, groundings)
@@ -364,6 +358,20 @@ class ChatSession:
             self.pending = None
             return "Not planned. Name the place another way."
         return "Please answer yes (use the look-alike) or no (name the place another way)."
+
+    def _namesake_answer(self, text: str) -> str | None:
+        """Plan the namesake picked ("1", "MA"); None (a new command) for another answer."""
+        assert self.choosing is not None
+        utterance, translation, groundings, letter = self.choosing
+        self.choosing = None
+        expression = pick_namesake(text, groundings[letter])
+        if expression is None:
+            return None
+        try:
+            chosen = self.nav.ground(expression, k=self.k, threshold=self.threshold)
+            return self._ask_or_plan(utterance, translation, {**groundings, letter: chosen})
+        except NavChatError as err:
+            return f"Sorry: {err.message}"
 
     def _replan(
         self, utterance: str, translation: Translation, groundings: dict[str, Grounding]

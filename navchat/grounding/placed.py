@@ -7,17 +7,19 @@ they share; they live apart so that the resolver stays one screenful of logic.
 from __future__ import annotations
 
 import difflib
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
 from navchat.errors import UnknownPlaceError
+from navchat.grounding.forms import state_said
 from navchat.grounding.matching import name_matches
 from navchat.grounding.messages import close_names, no_head_message
 from navchat.grounding.relation import PlacedExpression, parse_relation, related_locations
-from navchat.grounding.result import Candidate, Grounding
+from navchat.grounding.result import Candidate, Grounding, Namesake
 from navchat.maps.describe import normalize_name
-from navchat.maps.hmap import LEVEL_NAMES
+from navchat.maps.hmap import LEVEL_NAMES, haversine_m
 
 __all__ = ["AMBIGUITY_MARGIN", "KIND_WEIGHT", "ground_placed", "like_a_placed_name"]
 
@@ -47,6 +49,13 @@ def ground_placed(
         matches the head.
     """
     anchors = ground_anchor(r, text, placed, threshold)
+    state = state_said(placed.anchor)[1]
+    if state and any(c.state for c in anchors):
+        # "the school in Scituate, RI": Rhode Island's Scituate only.
+        anchors = [c for c in anchors if c.state == state]
+        if not anchors:
+            msg = f"no {placed.anchor!r} on this map lies in {state} (in {text!r}); check the state"
+            raise UnknownPlaceError(msg)
     anchor, a = anchors[0], anchors[0].feature
     allowed: dict[str, set[int]] = {lv: set() for lv in LEVEL_NAMES}
     for other in reversed(anchors):  # the best anchor's relation is the one reported
@@ -74,7 +83,32 @@ def ground_placed(
     if not located:
         msg = no_head_message(r, text, placed, relation, anchor, threshold)
         raise UnknownPlaceError(msg)
-    return r._grounding(text, located, k, relation=relation, anchor=anchor)
+    g: Grounding = r._grounding(text, located, k, relation=relation, anchor=anchor)
+    namesakes = () if state else anchor_namesakes(r, text, placed, anchors)
+    return replace(g, namesakes=namesakes, ambiguous=True) if namesakes else g
+
+
+def anchor_namesakes(
+    r: Any, text: str, placed: PlacedExpression, anchors: list[Candidate]
+) -> tuple[Namesake, ...]:
+    """The anchor's towns in different states ("the school in Scituate"), nearest first; or ()."""
+    if anchors[0].feature.level not in ("city", "neighbourhood"):
+        return ()
+    by_state: dict[str, Candidate] = {}
+    for c in anchors:
+        if c.state and c.feature.level == anchors[0].feature.level:
+            by_state.setdefault(c.state, c)
+    if len(by_state) < 2:
+        return ()
+    lat, lon = r.hmap.center
+    at = text.casefold().rfind(placed.anchor.casefold())
+    out = []
+    for st, c in by_state.items():
+        said = f"{placed.anchor}, {st}"
+        expression = text[:at] + said + text[at + len(placed.anchor) :] if at >= 0 else text
+        km = float(haversine_m(lat, lon, c.feature.lat, c.feature.lon)) / 1000
+        out.append(Namesake(c, st, km, expression))
+    return tuple(sorted(out, key=lambda n: (n.km, n.state)))
 
 
 def like_a_placed_name(r: Any, text: str) -> bool:

@@ -17,18 +17,21 @@ namesakes (see :mod:`navchat.grounding.relation`).
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from navchat.errors import BadInputError, UnknownPlaceError
 from navchat.grounding.categories import category_kinds
+from navchat.grounding.forms import state_said
 from navchat.grounding.index import GroundingIndex
 from navchat.grounding.matching import name_matches, typo_matches, word_matches
 from navchat.grounding.messages import (
     approximate_reason,
     unknown_message,
 )
+from navchat.grounding.namesakes import find_namesakes, in_state, state_of
 from navchat.grounding.placed import (
     AMBIGUITY_MARGIN,
     KIND_WEIGHT,
@@ -101,8 +104,9 @@ class Resolver:
         BadInputError
             When the expression is empty, ``k < 1`` or the threshold is outside [0, 1].
         UnknownPlaceError
-            When nothing on the map scores at least ``threshold``; the message
-            suggests close names.
+            When nothing on the map scores at least ``threshold`` (the message
+            suggests close names), or nothing matching lies in the state said
+            ("Scituate, CT").
         """
         text = " ".join(check_text(expression, "place expression", 300).split())
         if not normalize_name(text):
@@ -129,7 +133,12 @@ class Resolver:
         located = self._locate(scored, threshold, origins=[origin])
         if not located:
             raise UnknownPlaceError(unknown_message(self.index, text, threshold))
-        return self._grounding(text, located, k, via=via, origin=near)
+        # "Scituate, RI" is Rhode Island's; "University of Rhode Island" is a name.
+        state = "" if idx.exact(text) else state_said(text)[1]
+        located = in_state(self, text, located, state)
+        g = self._grounding(text, located, k, via=via, origin=near)
+        namesakes = () if state else find_namesakes(self, located, via, near)
+        return replace(g, namesakes=namesakes, ambiguous=True) if namesakes else g
 
     def _locate(
         self,
@@ -181,6 +190,7 @@ class Resolver:
             score,
             self.index.keys[key][1],
             self._context(level, index),
+            state_of(self.hmap, level, index),
         )
 
     def _grounding(

@@ -11,7 +11,7 @@ from typing import Any
 
 from navchat.maps.hmap import Feature
 
-__all__ = ["Candidate", "Grounding"]
+__all__ = ["Candidate", "Grounding", "Namesake"]
 
 
 @dataclass(frozen=True)
@@ -22,18 +22,53 @@ class Candidate:
     score: float
     kind: str
     context: str = ""
+    #: The state the feature lies in ("RI"), when the map says; else "".
+    state: str = ""
 
     def to_dict(self) -> dict[str, Any]:
-        """The feature object of the JSON records, with ``score``, ``kind`` and ``in``."""
+        """The feature object of the JSON records, with ``score``, ``kind``, ``in``, ``state``."""
         out = {**self.feature.to_dict(), "score": round(self.score, 4), "kind": self.kind}
         if self.context:
             out["in"] = self.context
+        if self.state:
+            out["state"] = self.state
         return out
 
     def describe(self) -> str:
-        """``Hope Street (street, in Providence)``: enough to tell namesakes apart."""
+        """``Hope Street (street, in Providence)``, ``Scituate (city, RI)``: namesakes apart."""
         where = f", in {self.context}" if self.context else ""
-        return f"{self.feature.name} ({self.kind}{where})"
+        state = f", {self.state}" if self.state and self.feature.level == "city" else ""
+        return f"{self.feature.name} ({self.kind}{where}{state})"
+
+
+@dataclass(frozen=True)
+class Namesake:
+    """One of the places in different states that a name said without its state names."""
+
+    candidate: Candidate
+    state: str
+    km: float
+    #: The name with its state ("Scituate, RI"): grounds to this one.
+    expression: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """``name``, ``state``, ``level``, ``lat``, ``lon``, ``km``, ``expression``."""
+        f = self.candidate.feature
+        return {
+            "name": f.name,
+            "state": self.state,
+            "level": f.level,
+            "lat": round(f.lat, 6),
+            "lon": round(f.lon, 6),
+            "km": round(self.km, 1),
+            "expression": self.expression,
+        }
+
+    def describe(self) -> str:
+        """``Scituate, RI (19 km)``; a village says its town."""
+        f = self.candidate.feature
+        where = f" in {self.candidate.context}" if self.candidate.context else ""
+        return f"{f.name}{where}, {self.state} ({self.km:.0f} km)"
 
 
 @dataclass(frozen=True)
@@ -65,6 +100,11 @@ class Grounding:
         Reservoir); ``reason`` then says so.
     reason : str
         "no 'Scituate Reservoir' on this map; nearest name: ...", or "".
+    namesakes : tuple of Namesake
+        When a name said without its state names towns (or villages) in
+        two or more states ("Scituate"): one per state, nearest the start
+        first. Planning refuses to visit such a place until the state is
+        said (:mod:`navchat.grounding.namesakes`); empty otherwise.
     """
 
     expression: str
@@ -76,6 +116,7 @@ class Grounding:
     matched: int = 0
     approximate: bool = False
     reason: str = ""
+    namesakes: tuple[Namesake, ...] = ()
 
     @property
     def features(self) -> list[Feature]:
@@ -95,6 +136,8 @@ class Grounding:
             out.update(relation=self.relation, anchor=self.anchor.to_dict(), matched=self.matched)
         if self.approximate:
             out.update(approximate=True, reason=self.reason)
+        if self.namesakes:
+            out["namesakes"] = [n.to_dict() for n in self.namesakes]
         return out
 
     def describe_relation(self) -> str:

@@ -13,7 +13,9 @@ data (docs/contract.md, section 2):
 - neighbourhoods: real villages inside larger towns, plus generated ones
   where the paper's counts need them (the paper's Rhode Island is densely
   mapped, hence :data:`_RI_NEIGHBOURHOOD_WEIGHT`);
-- landmarks: the 20 real protected areas, Ninigret Park, and synthetic
+- landmarks: the 20 real protected areas, Ninigret Park, the region's real
+  hospitals, colleges, airports and railway stations
+  (:mod:`navchat.maps.twin.facilities`), and synthetic
   named nodes (92%), streets, streams, areas and multipolygons (8%) with
   names and tags from :mod:`navchat.maps.twin.names`. A town gets
   ``scale * land_km2**0.7 * (population/100)**0.3`` of them (times
@@ -42,6 +44,7 @@ import shapely
 from navchat.errors import BadInputError, MapError
 from navchat.maps.twin.builder import ElementBuilder, TwinPlan
 from navchat.maps.twin.categories import CATEGORIES, Category
+from navchat.maps.twin.facilities import write_facilities
 from navchat.maps.twin.names import Place, neighbourhood_name, street_name
 from navchat.maps.twin.places import TWIN_CENTER, Town, TwinWorld, twin_world
 from navchat.maps.twin.shapes import points_in, random_blob, random_line, random_rect
@@ -49,7 +52,7 @@ from navchat.maps.twin.shapes import points_in, random_blob, random_line, random
 __all__ = ["TWIN_CENTER", "TWIN_RADII", "TWIN_VERSION", "TwinPlan", "plan_twin", "write_twin_pbf"]
 
 #: Bumped whenever the generated file changes, so cached twins are rebuilt.
-TWIN_VERSION = 4  # 4: the sea and Narragansett Bay written as water
+TWIN_VERSION = 5  # 5: the real towns (namesakes with their state) and real facilities
 #: The built-in twins and their radii in km.
 TWIN_RADII: dict[str, float] = {"providence-30km": 30.0, "providence-80km": 80.0}
 
@@ -57,8 +60,8 @@ TWIN_RADII: dict[str, float] = {"providence-30km": 30.0, "providence-80km": 80.0
 # (80 km: 250,502 landmarks, 408 neighbourhoods; 30 km: 44,615 / 151).
 _LANDMARKS_SCALE = 7.81
 _LANDMARKS_POPULATION_EXPONENT = 0.3
-_MA_LANDMARK_WEIGHT = 2.34
-_NEIGHBOURHOODS_PER_RESIDENT = 4.0e-5
+_MA_LANDMARK_WEIGHT = 2.20
+_NEIGHBOURHOODS_PER_RESIDENT = 3.85e-5
 _RI_NEIGHBOURHOOD_WEIGHT = 3.85
 _MAX_RADIUS_KM = 150.0
 
@@ -193,7 +196,12 @@ def plan_twin(radius_km: float, *, seed: int = 0, progress: bool = False) -> Twi
     quarters = _neighbourhoods(world, seed)
     for t in towns:
         place = "city" if t.population >= 25_000 else "town" if t.population >= 2_500 else "village"
-        centre = b.node(t.x, t.y, {"name": t.name, "place": place, "population": str(t.population)})
+        centre = b.node(
+            t.x,
+            t.y,
+            {"name": t.name, "place": place, "population": str(t.population)}
+            | {"is_in:state": t.state},
+        )
         members: list[tuple[str, int, str]] = []
         for poly in shapely.get_parts(t.cell):
             ring = np.asarray(poly.exterior.coords)[:-1]
@@ -209,6 +217,7 @@ def plan_twin(radius_km: float, *, seed: int = 0, progress: bool = False) -> Twi
             "name": t.name,
             "border_type": "city" if place == "city" else "town",
             "is_in:state": t.state,
+            "addr:state": t.state,
         }
         plan.relations.append(([*members, ("n", centre, "admin_centre")], tags))
         plan.cities.append((t.name, t.lat, t.lon))
@@ -218,11 +227,11 @@ def plan_twin(radius_km: float, *, seed: int = 0, progress: bool = False) -> Twi
         for name, x, y, pop in quarters[t.key]:
             if math.hypot(x, y) <= r_m:
                 kind = "suburb" if pop >= 20_000 else "neighbourhood"
-                b.node(
-                    x, y, {"name": name, "place": kind} | ({"population": str(pop)} if pop else {})
-                )
+                tags = {"name": name, "place": kind, "is_in:state": t.state}
+                b.node(x, y, tags | ({"population": str(pop)} if pop else {}))
                 plan.counts["neighbourhood"] += 1
     plan.counts["landmark"] += _real_landmarks(b, world, r_m)
+    plan.counts["landmark"] += write_facilities(b, r_m)
     with _progress(progress, len(towns)) as (bar, task):
         for t in towns:
             plan.counts["landmark"] += _town_landmarks(b, t, quarters[t.key], r_m)

@@ -5,13 +5,16 @@ places within 100 km of the start, two hand-placed extras, 20 protected
 areas) and turns them into the twin's skeleton, in the twin's local metric
 projection:
 
-- towns (the future ``admin_level=8`` cities) and their Voronoi cells, each
-  cut to :data:`TOWN_MAX_RADIUS_M` around its centre so that coastal towns do
-  not run out to sea forever;
+- towns (the future ``admin_level=8`` cities): every municipality under its
+  own name, namesakes in two states both kept (Scituate, RI and Scituate,
+  MA), with their state. A town's area is the union of the Voronoi cells of
+  its centre and of its villages (so Chepachet lies in Glocester), each
+  piece cut to :data:`TOWN_MAX_RADIUS_M` around the seed so that coastal
+  towns do not run out to sea forever;
 - parts: GeoNames places that are villages or neighbourhoods of a larger
-  municipality (``Dorchester`` in Boston, ``Valley Falls`` in Cumberland),
-  which become ``place=neighbourhood|suburb`` nodes of the town whose cell
-  holds them;
+  municipality (``Dorchester`` in Boston, ``Valley Falls`` in Cumberland,
+  ``providence_villages.csv`` names their town), which become
+  ``place=neighbourhood|suburb`` nodes of that town;
 - the protected areas with a rough polygon of their real area.
 
 Everything here is deterministic and independent of the twin's radius, so
@@ -57,44 +60,8 @@ _MIN_PIECE_M2 = 300_000.0
 _PART_RADIUS_M = 1_500.0
 
 
-def _names(text: str) -> frozenset[str]:
-    return frozenset(text.split("|"))
-
-
-# GeoNames places that are villages, CDPs or neighbourhoods inside a larger
-# municipality (from public maps of the municipalities). Dense around Boston,
-# where GeoNames lists neighbourhoods as populated places.
-_PART_NAMES = _names(
-    "Valley Falls|North Seekonk|Greenville|Cumberland Hill|Ocean Grove|Melville|Norton Center"
-    "|Mansfield Center|Assonet|Raynham Center|Greene|Newport East|Head of Westport"
-    "|East Douglas|Millis-Clicquot|Whitinsville|Killingly Center|Kingston|Middleborough Center"
-    "|East Brooklyn|Moosup|Wauregan|Wakefield-Peacedale|Hope Valley|Narragansett Pier"
-    "|Acushnet Center|North Grosvenor Dale|Bliss Corner|Plainfield Village|Carolina|Cordaville"
-    "|Quinebaug|Readville|Mattapoisett Center|Fairmount|Hyde Park|West Roxbury|Milton Center"
-    "|Milton Upper Mills|Milton Village|Marion Center|Ashaway|Clarendon Hills|Bradford"
-    "|Oak Hill Park|Cochituate|Brook Farm|Bellevue|Mattapan|Newton Upper Falls"
-    "|Newton Lower Falls|Newton Highlands|Newton Center|Newton Corner|Wareham Center|Weweantic"
-    "|Roslindale|Ashmont|Jamaica Plain|Dorchester|Auburndale|Chestnut Hill|West Newton"
-    "|Newtonville|Nonantum|Reservoir|Grove Hall|Beaconsfield|Back of the Hill|Baltic"
-    "|Savin Hill|Aberdeen|Pawcatuck|Uphams Corner|Mission Hill|Brighton|Roxbury Crossing"
-    "|North Plymouth|Coolidge Corner|Onset|Bemis|Watertown Square|White Island Shores"
-    "|South Duxbury|Faneuil|Allston/Brighton|West Fens|Fenway/Kenmore|North Brighton|Allston"
-    "|South Boston|Back Bay|Lower Allston|Cambridgeport|Boston Seaport"
-    "|West Cambridge/Harvard Square|Kendall Square|Mid-Cambridge|East Cambridge|Beacon Hill"
-    "|North End|Jeffries Point|East Boston|Orient Heights|Suffolk Downs Station"
-    "|Marshfield Hills|Buzzards Bay|South Windham|Union Square|Spring Hill|Winter Hill"
-    "|Ten Hills|East Somerville|West Somerville/Davis Square|Tufts University|Monument Beach"
-    "|Pocasset|The Pinehills|Fiskdale|Old Mystic|Green Harbor-Cedar Crest"
-    "|Ocean Bluff-Brant Rock|Willimantic|North Falmouth|West Falmouth|Woods Hole|Teaticket"
-    "|East Falmouth|Storrs|West Concord|Mystic|South Lancaster|Sagamore|Uncasville"
-    "|Oxoboxo River|Noank|Conning Towers-Nautilus Park|Poquonock Bridge|Groton Long Point"
-    "|Long Hill|Gales Ferry|Coventry Lake|Stafford Springs|Forestdale|East Sandwich|Pinehurst"
-    "|Central Waterford|Mashpee Neck|New Seabury|South Peabody|Cotuit|Marstons Mills"
-    "|West Barnstable|Osterville|Centerville|Hyannis|Three Rivers|Bondsville|Beverly Cove"
-    "|Lake Pocotopaug|Hazardville|Yarmouth Port|West Yarmouth|Southwood Acres|Sherwood Manor"
-    "|East Pepperell|South Ashburnham|Framingham Center|Hamilton Worcester|Monson Center"
-    "|Devens|Harrisville|Thompsonville|Highland|Sunderland"
-)
+#: A village this close to its town's centre adds no Voronoi seed of its own.
+_SAME_POINT_M = 300.0
 
 
 @dataclass(frozen=True)
@@ -124,6 +91,7 @@ class Part:
     x: float
     y: float
     town: int
+    state: str = ""
 
 
 @dataclass(frozen=True)
@@ -184,19 +152,24 @@ def _seed_places() -> list[dict[str, str]]:
     return rows
 
 
-def _dedupe(rows: list[dict[str, str]], dist: np.ndarray, keep: list[bool]) -> list[bool]:
-    """One place per name: the town nearest the start wins, parts never shadow a town.
+def _villages() -> dict[tuple[str, str], str]:
+    """(village, state) → its town's name ("" when the nearest town centre owns it)."""
+    return {(r["name"], r["state"]): r["town"] for r in _table("providence_villages.csv")}
 
-    The paper's tasks name places without a state ("lincoln" is Lincoln, RI);
-    duplicated names would make them ambiguous.
+
+def _dedupe(rows: list[dict[str, str]], dist: np.ndarray, keep: list[bool]) -> list[bool]:
+    """One place per name and state: the one nearest the start wins, parts never shadow a town.
+
+    Namesakes in two states (Lincoln, RI and Lincoln, MA) are both kept:
+    the map stores their state, and grounding asks which one is meant.
     """
     order = sorted(range(len(rows)), key=lambda i: (not keep[i], float(dist[i]), rows[i]["name"]))
-    seen: set[str] = set()
+    seen: set[tuple[str, str]] = set()
     alive = [False] * len(rows)
     for i in order:
-        low = rows[i]["name"].lower()
-        if low not in seen:
-            seen.add(low)
+        key = (rows[i]["name"].lower(), rows[i]["state"])
+        if key not in seen:
+            seen.add(key)
             alive[i] = True
     return alive
 
@@ -205,11 +178,12 @@ def _classify(
     rows: list[dict[str, str]], x: np.ndarray, y: np.ndarray, pop: np.ndarray
 ) -> list[bool]:
     """True where a place is a town, False where it is part of a larger one."""
+    villages = _villages()
     is_town = [True] * len(rows)
     order = sorted(range(len(rows)), key=lambda i: (-int(pop[i]), rows[i]["name"]))
     towns: list[int] = []
     for i in order:
-        if rows[i]["name"] in _PART_NAMES:
+        if (rows[i]["name"], rows[i]["state"]) in villages:
             is_town[i] = False
             continue
         near = [
@@ -222,6 +196,30 @@ def _classify(
         else:
             towns.append(i)
     return is_town
+
+
+def _owners(
+    rows: list[dict[str, str]], ti: list[int], alive: list[bool], is_town: list[bool]
+) -> dict[int, int]:
+    """Row of each village named in ``providence_villages.csv`` → the row of its town.
+
+    Raises
+    ------
+    InternalError
+        When a village names a town the tables do not hold (a broken table).
+    """
+    villages = _villages()
+    town_row = {(rows[i]["name"], rows[i]["state"]): i for i in ti}
+    out: dict[int, int] = {}
+    for i, r in enumerate(rows):
+        town = villages.get((r["name"], r["state"]), "")
+        if is_town[i] or not alive[i] or not town:
+            continue
+        if (town, r["state"]) not in town_row:
+            msg = f"twin: {r['name']}, {r['state']} names a town {town!r} that is not in the tables"
+            raise InternalError(msg)
+        out[i] = town_row[(town, r["state"])]
+    return out
 
 
 def _protected_areas(proj: LocalProjection) -> tuple[ProtectedArea, ...]:
@@ -247,16 +245,17 @@ def _town(
     k: int,
     row: dict[str, str],
     pop: float,
-    lat: float,
-    lon: float,
-    x: float,
-    y: float,
-    cell: shapely.Geometry,
+    seeds: list[tuple[float, float, Any]],
     sea: shapely.Geometry,
+    where: tuple[float, float],
 ) -> Town:
-    """Town ``k``: its Voronoi cell within reach of its centre, less the sea."""
-    reach = shapely.Point(x, y).buffer(TOWN_MAX_RADIUS_M, quad_segs=8)
-    land = shapely.difference(shapely.intersection(cell, reach), sea)
+    """Town ``k``: the cells of its seeds (centre first) within reach of each, less the sea."""
+    x, y, _ = seeds[0]
+    pieces_in = [
+        shapely.intersection(cell, shapely.Point(sx, sy).buffer(TOWN_MAX_RADIUS_M, quad_segs=8))
+        for sx, sy, cell in seeds
+    ]
+    land = shapely.difference(shapely.union_all(pieces_in), sea)
     centre = shapely.Point(x, y)
     # Keep the piece holding the centre and any real island or peninsula piece.
     pieces = [
@@ -273,8 +272,8 @@ def _town(
         row["name"],
         row["state"],
         int(pop),
-        lat,
-        lon,
+        where[0],
+        where[1],
         float(x),
         float(y),
         shapely.normalize(poly),
@@ -307,22 +306,33 @@ def twin_world() -> TwinWorld:
     is_town = _classify(rows, x, y, pop)
     alive = _dedupe(rows, np.hypot(x, y), is_town)
     ti = [i for i in range(len(rows)) if is_town[i] and alive[i]]
+    owner = _owners(rows, ti, alive, is_town)
+    # A village of a named town seeds a cell of that town: the town holds its villages.
+    vi = [v for v, t in owner.items() if math.hypot(x[v] - x[t], y[v] - y[t]) > _SAME_POINT_M]
+    seed_rows = ti + vi
+    seed_town = list(range(len(ti))) + [ti.index(owner[v]) for v in vi]
     box = shapely.box(-400_000.0, -400_000.0, 400_000.0, 400_000.0)
-    cells = voronoi_cells(x[ti], y[ti], box)
+    cells = voronoi_cells(x[seed_rows], y[seed_rows], box)
     alive_i = [i for i in range(len(rows)) if alive[i]]
     sea = sea_polygon(proj, np.column_stack([x[alive_i], y[alive_i]]), _KEEP_LAND_M)
+    seeds: list[list[tuple[float, float, Any]]] = [[] for _ in ti]
+    for s_row, k, cell in zip(seed_rows, seed_town, cells, strict=True):
+        seeds[k].append((float(x[s_row]), float(y[s_row]), cell))
     towns = [
-        _town(k, rows[i], float(pop[i]), float(lat[i]), float(lon[i]), x[i], y[i], cell, sea)
-        for k, (i, cell) in enumerate(zip(ti, cells, strict=True))
+        _town(k, rows[i], float(pop[i]), seeds[k], sea, (float(lat[i]), float(lon[i])))
+        for k, i in enumerate(ti)
     ]
-    tx = np.array([t.x for t in towns])
-    ty = np.array([t.y for t in towns])
+    sx, sy = x[seed_rows], y[seed_rows]
     parts: list[Part] = []
     for i in range(len(rows)):
         if is_town[i] or not alive[i]:
             continue
-        # The nearest centre owns the Voronoi cell the part lies in.
-        owner = int(np.argmin(np.hypot(tx - x[i], ty - y[i])))
+        # A village the table does not place belongs to the town whose cell holds it.
+        town = (
+            ti.index(owner[i])
+            if i in owner
+            else seed_town[int(np.argmin(np.hypot(sx - x[i], sy - y[i])))]
+        )
         parts.append(
             Part(
                 len(parts),
@@ -332,7 +342,8 @@ def twin_world() -> TwinWorld:
                 float(lon[i]),
                 float(x[i]),
                 float(y[i]),
-                owner,
+                town,
+                rows[i]["state"],
             )
         )
     extras = tuple(

@@ -1,0 +1,145 @@
+"""Namesakes in two states: "Scituate" is a town in Rhode Island and one in Massachusetts.
+
+A name said without its state that names towns (or villages) in two or more
+states is not flown to silently. The grounding lists the namesakes, one per
+state, nearest the start first (:func:`find_namesakes`), and
+:func:`check_namesakes` refuses to plan a visit to such a place with an
+:class:`~navchat.errors.AmbiguousPlaceError` whose candidates say how to name
+each one ("Scituate, RI"). A place that is only avoided is safe to leave
+ambiguous: every namesake is avoided.
+
+The state of a feature is read off the map: ``is_in:state`` or
+``addr:state`` on the feature, else that of the city it lies in.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+from typing import Any
+
+from navchat.errors import AmbiguousPlaceError, UnknownPlaceError
+from navchat.grounding.result import Grounding, Namesake
+from navchat.ltl.ast import Formula
+from navchat.ltl.occurrences import occurrences
+from navchat.maps.hmap import HierarchicalMap, haversine_m
+
+__all__ = ["check_namesakes", "find_namesakes", "in_state", "question", "state_of"]
+
+# How a key matched when it is the name said (matching.name_matches).
+_NAMED = frozenset({"exact", "form", "short form"})
+_AREA_LEVELS = ("city", "neighbourhood")
+
+
+def state_of(hmap: HierarchicalMap, level: str, index: int) -> str:
+    """The state a location lies in ("RI"), or "" when the map does not say."""
+    lv = hmap.level(level)
+    tags = lv.tags[index]
+    state = tags.get("is_in:state") or tags.get("addr:state") or ""
+    if state or level == "city" or "city" not in lv.parents:
+        return state
+    j = int(lv.parents["city"][index])
+    return state_of(hmap, "city", j) if j >= 0 else ""
+
+
+def in_state(r: Any, text: str, located: list[Any], state: str) -> list[Any]:
+    """The located matches that lie in ``state`` ("Scituate, RI" keeps Rhode Island's).
+
+    A map that records no state keeps every match.
+
+    Raises
+    ------
+    UnknownPlaceError
+        When the map records states and none of the matches lies in ``state``.
+    """
+    states = [state_of(r.hmap, c[4], c[5]) for c in located]
+    if not state or not any(states):
+        return located
+    kept = [c for c, s in zip(located, states, strict=True) if s == state]
+    if not kept:
+        elsewhere = sorted({s for s in states if s})
+        msg = (
+            f"no place matching {text!r} lies in {state} on this map"
+            f" (there is one in {', '.join(elsewhere)}); check the state"
+        )
+        raise UnknownPlaceError(msg)
+    return kept
+
+
+def find_namesakes(
+    r: Any,
+    located: list[Any],
+    via: Mapping[int, str],
+    origin: tuple[float, float] | None,
+) -> tuple[Namesake, ...]:
+    """The towns and villages in different states the best name match names, or ().
+
+    Only an exact or typed-form name counts (a look-alike is flagged
+    approximate instead); one namesake per state, a town before a village,
+    the nearest first.
+    """
+    best = located[0]
+    if via.get(best[3]) not in _NAMED:
+        return ()
+    same = sorted(
+        (c for c in located if c[0] >= best[0] and c[4] in _AREA_LEVELS),
+        key=lambda c: (c[1], c[2], c[3], c[5]),
+    )
+    by_state: dict[str, Any] = {}
+    for c in same:
+        state = state_of(r.hmap, c[4], c[5])
+        if state and state not in by_state:
+            by_state[state] = c
+    if len(by_state) < 2:
+        return ()
+    lat, lon = origin or r.hmap.center
+    out = []
+    for state, c in by_state.items():
+        cand = replace(r._candidate(c[0], c[3], c[4], c[5]), state=state)
+        km = float(haversine_m(lat, lon, cand.feature.lat, cand.feature.lon)) / 1000
+        out.append(Namesake(cand, state, km, f"{cand.feature.name}, {state}"))
+    return tuple(sorted(out, key=lambda n: (n.km, n.state)))
+
+
+def question(g: Grounding) -> str:
+    """``Did you mean (1) Scituate, RI (19 km) or (2) Scituate, MA (70 km)?``"""
+    said = " or ".join(f"({i}) {n.describe()}" for i, n in enumerate(g.namesakes, 1))
+    return f"Did you mean {said}?"
+
+
+def check_namesakes(formula: Formula, groundings: Mapping[str, Grounding]) -> dict[str, Grounding]:
+    """The groundings to plan with, once no place to visit is a namesake in two states.
+
+    A proposition that is only avoided ("never enter Scituate") is bound
+    to every namesake: avoiding both is safe.
+
+    Raises
+    ------
+    AmbiguousPlaceError
+        When a place the robot may visit or stay in is named without its
+        state and names places in two states; the error lists them.
+    """
+    occ = occurrences(formula)
+    out = dict(groundings)
+    for letter, g in groundings.items():
+        if not g.namesakes:
+            continue
+        positive = occ.get(letter, (True,))[0]
+        if positive:
+            first = g.namesakes[0].expression
+            msg = (
+                f"{letter} = {g.expression!r} names places in {len(g.namesakes)} states: "
+                f"{question(g)[len('Did you mean ') : -1]}; say which, e.g. {first!r}"
+            )
+            candidates = tuple(n.to_dict() for n in g.namesakes)
+            raise AmbiguousPlaceError(msg, candidates, letter)
+        if g.anchor is not None:
+            continue  # "the school in Scituate": its candidates already lie in every Scituate
+        have = {(c.feature.level, c.feature.index) for c in g.candidates}
+        extra = tuple(
+            n.candidate
+            for n in g.namesakes
+            if (n.candidate.feature.level, n.candidate.feature.index) not in have
+        )
+        out[letter] = replace(g, candidates=g.candidates + extra)
+    return out

@@ -1,0 +1,209 @@
+"""Namesakes in two states ask; "X, RI" grounds to the one meant; categories by their tags.
+
+A small hand-made map holds Scituate, RI (near the start) and Scituate, MA
+(far), as the Providence twin does; the twin itself is checked on the 30 km
+map (fast) and the 80 km map (slow).
+"""
+
+from __future__ import annotations
+
+from types import MappingProxyType
+
+import numpy as np
+import pytest
+import shapely
+
+from navchat.api import Navigator
+from navchat.errors import AmbiguousPlaceError, UnknownPlaceError, exit_code_of
+from navchat.faces.chat import ChatSession
+from navchat.grounding.namesakes import check_namesakes
+from navchat.grounding.resolver import Resolver
+from navchat.ltl.formula import parse
+from navchat.maps.build import build_map
+from navchat.maps.hmap import HierarchicalMap, MapFeature
+from navchat.nl.translate import Translation
+
+START = (41.82, -71.40)
+# (name, state, lon0, lat0, lon1, lat1)
+_TOWNS = [
+    ("Foster", "RI", -71.52, 41.78, -71.46, 41.86),
+    ("Scituate", "RI", -71.64, 41.78, -71.52, 41.86),
+    ("Cranston", "RI", -71.46, 41.76, -71.34, 41.88),
+    ("Scituate", "MA", -70.86, 42.16, -70.72, 42.24),
+    ("Hull", "MA", -70.99, 42.16, -70.86, 42.24),
+]
+
+
+@pytest.fixture(scope="module")
+def twostates() -> HierarchicalMap:
+    rng = np.random.default_rng(0)
+    feats = []
+    for k, (name, state, x0, y0, x1, y1) in enumerate(_TOWNS):
+        poly = shapely.box(x0, y0, x1, y1)
+        tags = {"boundary": "administrative", "admin_level": "8", "is_in:state": state}
+        c = poly.centroid
+        feats.append(MapFeature("city", "relation", 9000 + k, name, tags, poly, c.y, c.x))
+        for i in range(12):
+            lon, lat = rng.uniform(x0, x1), rng.uniform(y0, y1)
+            feats.append(
+                MapFeature(
+                    "landmark",
+                    "node",
+                    1000 + 20 * k + i,
+                    f"{name} Spot {i}",
+                    {"amenity": "bench"},
+                    shapely.Point(lon, lat),
+                    lat,
+                    lon,
+                )
+            )
+    places = [
+        ("Kent Hospital", {"amenity": "hospital", "healthcare": "hospital"}, -71.40, 41.80),
+        ("Hull Hospital", {"amenity": "hospital", "healthcare": "hospital"}, -70.90, 42.20),
+        ("Foster Animal Hospital", {"amenity": "veterinary"}, -71.49, 41.82),
+    ]
+    for j, (name, tags, lon, lat) in enumerate(places):
+        feats.append(
+            MapFeature("landmark", "node", 5000 + j, name, tags, shapely.Point(lon, lat), lat, lon)
+        )
+    return build_map(feats, center=START, source={"path": "two states"})
+
+
+def test_a_name_in_two_states_lists_both_nearest_first(twostates: HierarchicalMap) -> None:
+    g = Resolver(twostates).ground("Scituate", k=1, near=START)
+    assert g.ambiguous
+    assert [(n.candidate.feature.name, n.state) for n in g.namesakes] == [
+        ("Scituate", "RI"),
+        ("Scituate", "MA"),
+    ]
+    assert g.namesakes[0].km < 20 < g.namesakes[1].km
+    assert g.to_dict()["namesakes"][0]["expression"] == "Scituate, RI"
+
+
+@pytest.mark.parametrize(
+    ("text", "state"),
+    [
+        ("Scituate, RI", "RI"),
+        ("Scituate RI", "RI"),
+        ("scituate, Rhode Island", "RI"),
+        ("Scituate, Massachusetts", "MA"),
+        ("the town of Scituate, MA", "MA"),
+    ],
+)
+def test_the_state_said_selects_the_town(twostates: HierarchicalMap, text: str, state: str) -> None:
+    g = Resolver(twostates).ground(text, k=5, near=START)
+    assert not g.namesakes and g.level == "city"
+    assert [(c.feature.name, c.state) for c in g.candidates] == [("Scituate", state)]
+
+
+def test_a_state_without_the_town_is_unknown(twostates: HierarchicalMap) -> None:
+    with pytest.raises(UnknownPlaceError, match="lies in CT"):
+        Resolver(twostates).ground("Scituate, CT")
+
+
+def test_visiting_a_namesake_asks_and_avoiding_it_avoids_both(twostates: HierarchicalMap) -> None:
+    r = Resolver(twostates)
+    g = r.ground("Scituate", k=1, near=START)
+    with pytest.raises(AmbiguousPlaceError) as info:
+        check_namesakes(parse("F(a)"), {"a": g})
+    err = info.value
+    assert err.code == "ambiguous_place" and exit_code_of(err.code) == 2
+    assert [c["expression"] for c in err.candidates] == ["Scituate, RI", "Scituate, MA"]
+    assert "(1) Scituate, RI" in err.message and "(2) Scituate, MA" in err.message
+    # "stay inside Scituate" is a visit too.
+    with pytest.raises(AmbiguousPlaceError):
+        check_namesakes(parse("G(a) & F(b)"), {"a": g, "b": r.ground("Foster")})
+    avoided = check_namesakes(parse("F(b) & G(!a)"), {"a": g, "b": r.ground("Foster")})
+    assert {c.state for c in avoided["a"].candidates} == {"RI", "MA"}
+
+
+def test_the_planner_refuses_a_namesake_visit_and_avoids_both(twostates: HierarchicalMap) -> None:
+    nav = Navigator(twostates, name="two states")
+    r = Resolver(twostates)
+    visit = Translation("go to Scituate", "F(a)", MappingProxyType({"a": "Scituate"}))
+    with pytest.raises(AmbiguousPlaceError):
+        nav.plan_grounded(visit, {"a": r.ground("Scituate", k=1)}, start=START)
+    avoid = Translation(
+        "go to Cranston, never Scituate", "F(a) & G(!b)",
+        MappingProxyType({"a": "Cranston", "b": "Scituate"}),
+    )  # fmt: skip
+    plan = nav.plan_grounded(
+        avoid, {"a": r.ground("Cranston"), "b": r.ground("Scituate", k=1)}, start=START
+    )
+    states = {f["state"] for f in plan.propositions["b"]["features"]}
+    assert states == {"RI", "MA"}
+
+
+def test_the_chat_asks_which_and_plans_the_answer(twostates: HierarchicalMap) -> None:
+    chat = ChatSession(Navigator(twostates, name="two states"), start=START)
+    question = chat.handle("go to Scituate")
+    assert question.startswith("Did you mean (1) Scituate, RI (")
+    assert "or (2) Scituate, MA (" in question
+    answer = chat.handle("2")
+    assert "I read this as F(a)" in answer and "'Scituate, MA'" in answer
+    end = chat.history[-1].plan.waypoints[-1]
+    assert end.lat > 42.1  # flown to Massachusetts
+    assert chat.handle("go to Scituate").startswith("Did you mean")
+    assert "'Scituate, RI'" in chat.handle("Rhode Island")
+
+
+def test_a_category_returns_only_features_tagged_so(twostates: HierarchicalMap) -> None:
+    g = Resolver(twostates).ground("the hospital", k=5, near=START)
+    assert not g.approximate
+    assert [c.feature.name for c in g.candidates] == ["Kent Hospital", "Hull Hospital"]
+    assert all(c.feature.tags["amenity"] == "hospital" for c in g.candidates)
+
+
+@pytest.fixture(scope="module")
+def pvd30() -> Resolver:
+    from navchat.maps.store import open_map
+
+    return Resolver(open_map("providence-30km", progress=False))
+
+
+def test_the_30km_twin_has_the_real_towns_and_facilities(pvd30: Resolver) -> None:
+    for name in ("Glocester", "Scituate", "Burrillville"):
+        g = pvd30.ground(name)
+        assert (g.level, g.candidates[0].feature.name, g.candidates[0].state) == (
+            "city", name, "RI",
+        )  # fmt: skip
+    assert pvd30.ground("Chepachet").candidates[0].context == "Glocester"
+    assert pvd30.ground("Scituate, RI").candidates[0].state == "RI"
+    for text, tag in [
+        ("the hospital", ("amenity", "hospital")),
+        ("the airport", ("aeroway", "aerodrome")),
+        ("the train station", ("railway", "station")),
+        ("a college", ("amenity", "college")),
+    ]:
+        g = pvd30.ground(text, k=10)
+        assert not g.approximate, text
+        assert all(c.feature.tags.get(tag[0]) == tag[1] for c in g.candidates), text
+
+
+@pytest.mark.slow
+def test_the_80km_twin_asks_which_scituate_rhode_island_first() -> None:
+    from navchat.maps.store import open_map
+
+    r = Resolver(open_map("providence-80km", progress=False))
+    g = r.ground("Scituate", near=START)
+    assert [n.state for n in g.namesakes] == ["RI", "MA"]
+    assert r.ground("Scituate, RI").candidates[0].state == "RI"
+    assert r.ground("Scituate, Massachusetts").candidates[0].state == "MA"
+    hospitals = r.ground("the hospital", k=10, near=START)
+    assert not hospitals.approximate
+    assert all(c.feature.tags["amenity"] == "hospital" for c in hospitals.candidates)
+    assert hospitals.candidates[0].feature.name == "Rhode Island Hospital"
+
+
+def test_a_place_placed_by_a_namesake_asks_too(twostates: HierarchicalMap) -> None:
+    r = Resolver(twostates)
+    g = r.ground("a bench in Scituate", k=30, near=START)
+    assert [n.expression for n in g.namesakes] == [
+        "a bench in Scituate, RI",
+        "a bench in Scituate, MA",
+    ]
+    with pytest.raises(AmbiguousPlaceError):
+        check_namesakes(parse("F(a)"), {"a": g})
+    in_ma = r.ground("a bench in Scituate, MA", k=30, near=START)
+    assert not in_ma.namesakes and in_ma.candidates
+    assert all(c.feature.lat > 42.1 for c in in_ma.candidates)
