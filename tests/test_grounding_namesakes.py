@@ -207,3 +207,10 @@ def test_a_place_placed_by_a_namesake_asks_too(twostates: HierarchicalMap) -> No
     in_ma = r.ground("a bench in Scituate, MA", k=30, near=START)
     assert not in_ma.namesakes and in_ma.candidates
     assert all(c.feature.lat > 42.1 for c in in_ma.candidates)
+
+
+def test_a_command_naming_the_state_plans_that_town(twostates: HierarchicalMap) -> None:
+    nav = Navigator(twostates, name="two states")
+    assert dict(nav.translate("go to Scituate, MA").propositions) == {"a": "Scituate, MA"}
+    plan = nav.plan("go to Scituate, Massachusetts", start=START)
+    assert [f["state"] for f in plan.propositions["a"]["features"]] == ["MA"]

@@ -132,9 +132,19 @@ def _trim(text: str, s: int, e: int) -> tuple[int, int]:
     return s, e
 
 
+_COMMA = re.compile(r"\s*,\s*")
+# States after a place name, as people write them ("Scituate, RI", "Lincoln, Mass.").
+_STATES = frozenset(
+    {"ri", "r.i", "r.i.", "rhode island", "ma", "mass", "massachusetts", "ct", "conn"}
+    | {"connecticut"}
+)
+
+
 def _joins(text: str, a: tuple[int, int], b: tuple[int, int]) -> bool:
     """Whether span ``a`` and the next span ``b`` are one name."""
     gap = text[a[1] : b[0]]
+    if _COMMA.fullmatch(gap) and " ".join(_words(text[b[0] : b[1]])) in _STATES:
+        return True  # "Scituate, RI": the state says which Scituate
     if _JOINERS.fullmatch(gap):
         return True  # "Elmgrove-Lloyd Brook", "St. John's" + "Brook" after widening
     if gap.strip():
