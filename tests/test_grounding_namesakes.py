@@ -214,3 +214,17 @@ def test_a_command_naming_the_state_plans_that_town(twostates: HierarchicalMap) 
     assert dict(nav.translate("go to Scituate, MA").propositions) == {"a": "Scituate, MA"}
     plan = nav.plan("go to Scituate, Massachusetts", start=START)
     assert [f["state"] for f in plan.propositions["a"]["features"]] == ["MA"]
+
+
+def test_bind_and_start_take_the_state_and_a_start_in_two_states_asks(
+    twostates: HierarchicalMap,
+) -> None:
+    from navchat.planner.bind import resolve
+    from navchat.planner.task import parse_start
+
+    assert [f.tags["is_in:state"] for f in resolve(twostates, "Scituate, MA")] == ["MA"]
+    assert len(resolve(twostates, "Scituate")) == 2  # --bind: true in either
+    lat, _ = parse_start(twostates, "Scituate, RI")
+    assert lat < 42.0
+    with pytest.raises(AmbiguousPlaceError, match="Scituate, MA or Scituate, RI"):
+        parse_start(twostates, "Scituate")

@@ -26,6 +26,7 @@ from __future__ import annotations
 import re
 
 from navchat.maps.normalize import normalize_name
+from navchat.maps.states import state_said
 
 __all__ = ["DIRECTIONS", "compact", "name_forms", "state_said", "without_direction"]
 
@@ -61,11 +62,6 @@ _STATES = (
     "ri", "r i", "rhode island", "ma", "m a", "mass", "massachusetts", "ct", "c t", "conn",
     "connecticut", "usa", "us", "united states",
 )  # fmt: skip
-# The state a name is qualified by ("Scituate, RI", "Scituate Massachusetts").
-_STATE_CODES = {
-    "ri": "RI", "r i": "RI", "rhode island": "RI", "ma": "MA", "m a": "MA", "mass": "MA",
-    "massachusetts": "MA", "ct": "CT", "c t": "CT", "conn": "CT", "connecticut": "CT",
-}  # fmt: skip
 _PREFIX = re.compile(
     r"^(?:(?:the|a)\s+)?(?:city|town|village|township|municipality|borough|hamlet)\s+of\s+"
 )
@@ -73,25 +69,6 @@ _SUFFIX = re.compile(r"\s+(?:city|town|village|township|center|centre|proper)$")
 _STATE = re.compile(r"\s*,?\s+(?:" + "|".join(re.escape(s) for s in _STATES) + r")$")
 _NON_WORD = re.compile(r"[\W_]+", re.UNICODE)
 _APOSTROPHE = re.compile(r"['\u2019]")
-
-
-_STATE_SAID = re.compile(
-    r"^(.*?\S)\s*,?\s+(" + "|".join(re.escape(s) for s in _STATE_CODES) + r")\.?$"
-)
-
-
-def state_said(text: str) -> tuple[str, str]:
-    """The name and the state it is qualified by, ``(text, "")`` when none is said.
-
-    Examples
-    --------
-    >>> state_said("Scituate, RI"), state_said("scituate massachusetts"), state_said("Boston")
-    (('scituate', 'RI'), ('scituate', 'MA'), ('Boston', ''))
-    """
-    m = _STATE_SAID.match(normalize_name(text))
-    if m is None or not m.group(1).strip(" ,"):
-        return text, ""
-    return m.group(1).strip(" ,"), _STATE_CODES[m.group(2)]
 
 
 def compact(text: str) -> str:

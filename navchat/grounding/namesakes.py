@@ -22,24 +22,14 @@ from navchat.errors import AmbiguousPlaceError, UnknownPlaceError
 from navchat.grounding.result import Grounding, Namesake
 from navchat.ltl.ast import Formula
 from navchat.ltl.occurrences import occurrences
-from navchat.maps.hmap import HierarchicalMap, haversine_m
+from navchat.maps.hmap import haversine_m
+from navchat.maps.states import state_of
 
 __all__ = ["check_namesakes", "find_namesakes", "in_state", "question", "state_of"]
 
 # How a key matched when it is the name said (matching.name_matches).
 _NAMED = frozenset({"exact", "form", "short form"})
 _AREA_LEVELS = ("city", "neighbourhood")
-
-
-def state_of(hmap: HierarchicalMap, level: str, index: int) -> str:
-    """The state a location lies in ("RI"), or "" when the map does not say."""
-    lv = hmap.level(level)
-    tags = lv.tags[index]
-    state = tags.get("is_in:state") or tags.get("addr:state") or ""
-    if state or level == "city" or "city" not in lv.parents:
-        return state
-    j = int(lv.parents["city"][index])
-    return state_of(hmap, "city", j) if j >= 0 else ""
 
 
 def in_state(r: Any, text: str, located: list[Any], state: str) -> list[Any]:

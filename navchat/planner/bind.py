@@ -1,7 +1,8 @@
 """Binding propositions to map features by name or OSM reference (``--bind a=NAME``).
 
 A name matches when it is equal after normalisation
-(:func:`navchat.maps.normalize.normalize_name`, the key grounding matches by too).
+(:func:`navchat.maps.normalize.normalize_name`, the key grounding matches by too);
+a name with its state ("Scituate, RI") matches that state's places only.
 The highest level with a match wins (city, then neighbourhood, then
 landmark), and every feature of that level with the name is bound, so "a" is
 true in any of them.
@@ -18,6 +19,7 @@ import numpy as np
 from navchat.errors import UnknownPlaceError
 from navchat.maps.hmap import LEVEL_NAMES, OSM_TYPES, Feature, HierarchicalMap
 from navchat.maps.normalize import normalize_name
+from navchat.maps.states import state_of, state_said
 from navchat.textcheck import check_text
 
 __all__ = ["resolve", "resolve_bindings"]
@@ -72,6 +74,13 @@ def resolve(hmap: HierarchicalMap, text: str) -> list[Feature]:
         named = _index(hmap, rank).get(key) if key else None
         if named:
             return [hmap.feature(LEVEL_NAMES[rank], i) for i in named]
+    base, state = state_said(text)
+    for rank in reversed(range(len(LEVEL_NAMES))) if state else ():
+        # "Scituate, RI": Rhode Island's Scituate only.
+        level = LEVEL_NAMES[rank]
+        named = [i for i in _index(hmap, rank).get(base, []) if state_of(hmap, level, i) == state]
+        if named:
+            return [hmap.feature(level, i) for i in named]
     every = {k: (r, v[0]) for r in range(len(LEVEL_NAMES)) for k, v in _index(hmap, r).items()}
     close = difflib.get_close_matches(key, every.keys(), n=3, cutoff=0.75)
     shown = [_display(hmap, every[c]) for c in close]

@@ -14,10 +14,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from navchat.errors import BadInputError, UnreachableError
+from navchat.errors import AmbiguousPlaceError, BadInputError, UnreachableError
 from navchat.ltl.dfa import DFA, to_dfa
 from navchat.ltl.formula import Formula, parse, propositions, to_str
 from navchat.maps.hmap import Feature, HierarchicalMap
+from navchat.maps.states import state_of
 from navchat.planner.bind import resolve, resolve_bindings
 from navchat.planner.clearance import DEFAULT_CLEARANCE_M, dilate, near_formula
 from navchat.planner.labels import (
@@ -94,6 +95,28 @@ class Task:
 _LATLON = re.compile(r"^\s*(-?\d+(?:\.\d*)?)\s*,\s*(-?\d+(?:\.\d*)?)\s*$")
 
 
+def _one_start(hmap: HierarchicalMap, name: str) -> Feature:
+    """The feature a start name means; a name in two states must say which.
+
+    Raises
+    ------
+    AmbiguousPlaceError
+        When the name is a town (or village) in two states ("Scituate").
+    """
+    found = resolve(hmap, name)
+    areas = [(f, state_of(hmap, f.level, f.index)) for f in found if f.level != "landmark"]
+    if len({s for _, s in areas} - {""}) < 2:
+        return found[0]
+    options = sorted({f"{f.name}, {s}" for f, s in areas if s})
+    msg = f"start {name!r} names places in two states; say which: {' or '.join(options)}"
+    candidates = tuple(
+        {"name": f.name, "state": s, "level": f.level, "lat": f.lat, "lon": f.lon,
+         "expression": f"{f.name}, {s}"}
+        for f, s in areas
+    )  # fmt: skip
+    raise AmbiguousPlaceError(msg, candidates)
+
+
 def parse_start(
     hmap: HierarchicalMap, start: str | tuple[float, float] | None
 ) -> tuple[float, float]:
@@ -105,6 +128,8 @@ def parse_start(
         When the point is malformed or outside the map.
     UnknownPlaceError
         When a name matches nothing.
+    AmbiguousPlaceError
+        When a name is a town in two states ("Lincoln"): say "Lincoln, RI".
     """
     if start is None:
         lat, lon = hmap.center
@@ -113,7 +138,7 @@ def parse_start(
         if m is not None:
             lat, lon = float(m.group(1)), float(m.group(2))
         else:
-            feat = resolve(hmap, start)[0]
+            feat = _one_start(hmap, start)
             lat, lon = feat.lat, feat.lon
     else:
         lat, lon = float(start[0]), float(start[1])
