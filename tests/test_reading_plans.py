@@ -13,7 +13,12 @@ import shapely
 
 from navchat.api import Navigator
 from navchat.cli import main
-from navchat.errors import AmbiguousReadingError, UnreachableError, UnsatisfiableError
+from navchat.errors import (
+    AmbiguousPlaceError,
+    AmbiguousReadingError,
+    UnreachableError,
+    UnsatisfiableError,
+)
 from navchat.faces.chat import ChatSession
 from navchat.maps.hmap import HierarchicalMap, haversine_m
 from navchat.nl.translate import default_model_path
@@ -95,15 +100,23 @@ def test_an_unclear_reading_is_asked_about(
 @pytest.mark.parametrize(
     "command",
     [
-        "go to Lincoln avoiding Pawtucket and Central Falls",
-        "go to Lincoln, then Warren, and then back to Lincoln",
-        "go to Warren and come back",
+        # Lincoln and Warren are towns in Rhode Island and in Massachusetts on the 80 km twin.
+        "go to Lincoln, RI avoiding Pawtucket and Central Falls",
+        "go to Lincoln, RI, then Warren, RI, and then back to Lincoln, RI",
+        "go to Warren, RI and come back",
         "stay inside Cranston and visit a school",
-        "go to Lincoln and never go to Lincoln",
+        "go to Lincoln RI and never go to Lincoln RI",
+        "go to Lincoln",
     ],
 )
 def test_the_issue_commands_on_the_default_map(command: str) -> None:
     nav = Navigator.open()
+    if command == "go to Lincoln":
+        with pytest.raises(
+            AmbiguousPlaceError, match=r"\(1\) Lincoln, RI \(11 km\) or \(2\) Lincoln, MA"
+        ):
+            nav.plan(command)
+        return
     if "never go to Lincoln" in command:
         with pytest.raises(UnsatisfiableError):
             nav.plan(command)
@@ -116,7 +129,13 @@ def test_the_issue_commands_on_the_default_map(command: str) -> None:
         avoided = [k for k, v in names.items() if v in ("Pawtucket", "Central Falls")]
         assert len(avoided) == 2 and not any(_entered(plan.trace, k) for k in avoided)
     elif "back to Lincoln" in command:
-        lincoln = _city(nav.map, "Lincoln")
+        cities = nav.map.levels["city"]
+        ri = [
+            i
+            for i, n in enumerate(cities.names)
+            if n == "Lincoln" and cities.tags[i]["is_in:state"] == "RI"
+        ]
+        lincoln = cities.geometry[ri[0]]
         assert shapely.covers(lincoln.buffer(0.0005), shapely.Point(end.lon, end.lat))
         assert plan.lifted == "F(a & F(b & F(a)))"
     elif "come back" in command:
@@ -127,7 +146,7 @@ def test_the_issue_commands_on_the_default_map(command: str) -> None:
         within = next(k for k, v in names.items() if v == "Cranston")
         assert all(within in labels for labels in plan.trace)
         with pytest.raises(UnreachableError, match="start is outside 'Cranston'"):
-            nav.plan(command, start="Lincoln")
+            nav.plan(command, start="Lincoln, RI")
 
 
 def test_chat_corrections_in_words_change_the_task(nav: Navigator) -> None:

@@ -7,7 +7,9 @@ hospital, ``aeroway=aerodrome`` an airport). The table
 ``navchat/data/places/providence_facilities.csv`` places each at its real
 place, from public facts, with its OSM tags (``iata``/``icao`` codes for
 airports, ``public_transport=station`` for stations). Grounds with a size
-become closed ways centred on the real point; stations are nodes.
+become closed ways centred on the real point; stations are nodes. Each
+row names the town of its address, and the town's area holds it
+(:mod:`navchat.maps.twin.places`).
 """
 
 from __future__ import annotations
@@ -18,21 +20,26 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from navchat.errors import InternalError
-from navchat.maps.twin.builder import ElementBuilder
 from navchat.maps.twin.shapes import random_blob
+
+if TYPE_CHECKING:  # the builder reads the places, which read this table
+    from navchat.maps.twin.builder import ElementBuilder
 
 __all__ = ["Facility", "facilities", "write_facilities"]
 
 
 @dataclass(frozen=True)
 class Facility:
-    """One real facility: its name, real point, rough size and OSM tags."""
+    """One real facility: its name, its town, real point, rough size and OSM tags."""
 
     name: str
+    town: str
+    state: str
     lat: float
     lon: float
     radius_m: float
@@ -62,7 +69,13 @@ def facilities() -> tuple[Facility, ...]:
         rows = list(csv.DictReader(io.StringIO("\n".join(lines))))
         return tuple(
             Facility(
-                r["name"], float(r["lat"]), float(r["lon"]), float(r["radius_m"]), _tags(r["tags"])
+                r["name"],
+                r["town"],
+                r["state"],
+                float(r["lat"]),
+                float(r["lon"]),
+                float(r["radius_m"]),
+                _tags(r["tags"]),
             )
             for r in rows
         )

@@ -37,6 +37,7 @@ import shapely
 from navchat.errors import InternalError
 from navchat.maps.geo import LocalProjection, voronoi_cells
 from navchat.maps.twin.coast import sea_polygon
+from navchat.maps.twin.facilities import facilities
 
 __all__ = [
     "TOWN_MAX_RADIUS_M",
@@ -280,6 +281,50 @@ def _town(
     )
 
 
+def _towns(
+    rows: list[dict[str, str]],
+    where: list[tuple[float, float, int]],
+    sx: np.ndarray,
+    sy: np.ndarray,
+    seed_town: list[int],
+    sea: shapely.Geometry,
+) -> list[Town]:
+    """The towns over the Voronoi cells of their seeds (the first of each is its centre)."""
+    box = shapely.box(-400_000.0, -400_000.0, 400_000.0, 400_000.0)
+    seeds: list[list[tuple[float, float, Any]]] = [[] for _ in rows]
+    for px, py, k, cell in zip(sx, sy, seed_town, voronoi_cells(sx, sy, box), strict=True):
+        seeds[k].append((float(px), float(py), cell))
+    return [
+        _town(k, row, float(pop), seeds[k], sea, (la, lo))
+        for k, (row, (la, lo, pop)) in enumerate(zip(rows, where, strict=True))
+    ]
+
+
+def _facility_seeds(proj: LocalProjection, towns: list[Town]) -> tuple[Any, Any, list[int]]:
+    """Points of the facilities that lie outside their town's cell, and their town.
+
+    Raises
+    ------
+    InternalError
+        When a facility names a town the tables do not hold.
+    """
+    key = {(t.name, t.state): t.key for t in towns}
+    fx: list[float] = []
+    fy: list[float] = []
+    ft: list[int] = []
+    for f in facilities():
+        if (f.town, f.state) not in key:
+            msg = f"twin: {f.name} names a town {f.town}, {f.state} that is not in the tables"
+            raise InternalError(msg)
+        k = key[(f.town, f.state)]
+        x, y = proj.forward(np.array([f.lon]), np.array([f.lat]))
+        if not towns[k].cell.covers(shapely.Point(float(x[0]), float(y[0]))):
+            fx.append(float(x[0]))
+            fy.append(float(y[0]))
+            ft.append(k)
+    return np.asarray(fx), np.asarray(fy), ft
+
+
 @lru_cache(maxsize=1)
 def twin_world() -> TwinWorld:
     """Build (once per process) the real skeleton of the Providence twin.
@@ -310,19 +355,18 @@ def twin_world() -> TwinWorld:
     # A village of a named town seeds a cell of that town: the town holds its villages.
     vi = [v for v, t in owner.items() if math.hypot(x[v] - x[t], y[v] - y[t]) > _SAME_POINT_M]
     seed_rows = ti + vi
+    sx, sy = x[seed_rows], y[seed_rows]
     seed_town = list(range(len(ti))) + [ti.index(owner[v]) for v in vi]
-    box = shapely.box(-400_000.0, -400_000.0, 400_000.0, 400_000.0)
-    cells = voronoi_cells(x[seed_rows], y[seed_rows], box)
     alive_i = [i for i in range(len(rows)) if alive[i]]
     sea = sea_polygon(proj, np.column_stack([x[alive_i], y[alive_i]]), _KEEP_LAND_M)
-    seeds: list[list[tuple[float, float, Any]]] = [[] for _ in ti]
-    for s_row, k, cell in zip(seed_rows, seed_town, cells, strict=True):
-        seeds[k].append((float(x[s_row]), float(y[s_row]), cell))
-    towns = [
-        _town(k, rows[i], float(pop[i]), seeds[k], sea, (float(lat[i]), float(lon[i])))
-        for k, i in enumerate(ti)
-    ]
-    sx, sy = x[seed_rows], y[seed_rows]
+    where = [(float(lat[i]), float(lon[i]), int(pop[i])) for i in ti]
+    towns = _towns([rows[i] for i in ti], where, sx, sy, seed_town, sea)
+    # A hospital, college or station outside its town's cell seeds one: it is in its town.
+    fx, fy, ft = _facility_seeds(proj, towns)
+    if ft:
+        sx, sy = np.concatenate([sx, fx]), np.concatenate([sy, fy])
+        seed_town += ft
+        towns = _towns([rows[i] for i in ti], where, sx, sy, seed_town, sea)
     parts: list[Part] = []
     for i in range(len(rows)):
         if is_town[i] or not alive[i]:
