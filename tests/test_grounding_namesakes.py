@@ -132,6 +132,8 @@ def test_the_planner_refuses_a_namesake_visit_and_avoids_both(twostates: Hierarc
     )
     states = {f["state"] for f in plan.propositions["b"]["features"]}
     assert states == {"RI", "MA"}
+    assert plan.propositions["b"]["avoided_in_every_state"] is True
+    assert "Scituate (city, RI)" in plan.explanation and "Scituate (city, MA)" in plan.explanation
 
 
 def test_the_chat_asks_which_and_plans_the_answer(twostates: HierarchicalMap) -> None:

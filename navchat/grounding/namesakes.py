@@ -123,13 +123,13 @@ def check_namesakes(formula: Formula, groundings: Mapping[str, Grounding]) -> di
             )
             candidates = tuple(n.to_dict() for n in g.namesakes)
             raise AmbiguousPlaceError(msg, candidates, letter)
-        if g.anchor is not None:
-            continue  # "the school in Scituate": its candidates already lie in every Scituate
         have = {(c.feature.level, c.feature.index) for c in g.candidates}
         extra = tuple(
             n.candidate
             for n in g.namesakes
             if (n.candidate.feature.level, n.candidate.feature.index) not in have
         )
-        out[letter] = replace(g, candidates=g.candidates + extra)
+        # "the school in Scituate": its candidates already lie in every Scituate.
+        extra = () if g.anchor is not None else extra
+        out[letter] = replace(g, candidates=g.candidates + extra, avoid_every_namesake=True)
     return out

@@ -105,6 +105,9 @@ class Grounding:
         two or more states ("Scituate"): one per state, nearest the start
         first. Planning refuses to visit such a place until the state is
         said (:mod:`navchat.grounding.namesakes`); empty otherwise.
+    avoid_every_namesake : bool
+        Set by planning for a namesake that is only avoided: every one of
+        them is avoided (the record says ``"avoided_in_every_state": true``).
     """
 
     expression: str
@@ -117,6 +120,8 @@ class Grounding:
     approximate: bool = False
     reason: str = ""
     namesakes: tuple[Namesake, ...] = ()
+    #: True once every namesake was bound, for a place that is only avoided.
+    avoid_every_namesake: bool = False
 
     @property
     def features(self) -> list[Feature]:
@@ -138,6 +143,8 @@ class Grounding:
             out.update(approximate=True, reason=self.reason)
         if self.namesakes:
             out["namesakes"] = [n.to_dict() for n in self.namesakes]
+        if self.avoid_every_namesake:
+            out["avoided_in_every_state"] = True
         return out
 
     def describe_relation(self) -> str:
