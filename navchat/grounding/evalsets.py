@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from navchat.grounding.forms import DIRECTIONS, compact
 from navchat.maps.hmap import HierarchicalMap
 from navchat.maps.normalize import normalize_name
+from navchat.maps.states import state_of
 
 __all__ = ["NameCase", "own_names", "perturbed_names"]
 
@@ -30,6 +31,12 @@ _ABBREVIATE = {
     "fort": "Ft.",
 }
 _STATES = ("RI", "MA", "CT", "Rhode Island", "Mass.")
+# How a place's own state is written after its name ("Foster, RI", "Lincoln, Mass.").
+_STATE_FORMS = {
+    "RI": ("RI", "Rhode Island"),
+    "MA": ("MA", "Mass.", "Massachusetts"),
+    "CT": ("CT", "Conn.", "Connecticut"),
+}
 
 
 @dataclass(frozen=True)
@@ -60,7 +67,7 @@ def _typo(name: str, rng: random.Random) -> str:
     return name[:a] + name[b] + name[a] + name[b + 1 :]
 
 
-def _forms(name: str, rng: random.Random) -> list[tuple[str, str]]:
+def _forms(name: str, rng: random.Random, state: str = "") -> list[tuple[str, str]]:
     words = name.split()
     out = [("lower case", name.lower()), ("upper case", name.upper())]
     if len(compact(name)) >= 5:
@@ -69,7 +76,9 @@ def _forms(name: str, rng: random.Random) -> list[tuple[str, str]]:
     if any(w.lower() in _ABBREVIATE for w in words):
         out.append(("abbreviation", " ".join(_ABBREVIATE.get(w.lower(), w) for w in words)))
     out.append(("town of", rng.choice(("the town of ", "town of ", "the city of ")) + name))
-    out.append(("state", f"{name}{rng.choice((', ', ' '))}{rng.choice(_STATES)}"))
+    # The place's own state where the map records it (another state names another place).
+    states = _STATE_FORMS.get(state, _STATES)
+    out.append(("state", f"{name}{rng.choice((', ', ' '))}{rng.choice(states)}"))
     out.append(("town after", f"{name} {rng.choice(('town', 'city'))}"))
     if len(words) > 1:
         out.append(("no spaces", "".join(words).lower()))
@@ -95,7 +104,7 @@ def perturbed_names(hmap: HierarchicalMap, level: str = "city", seed: int = 0) -
             stems[" ".join(words[1:])] = stems.get(" ".join(words[1:]), 0) + 1
     cases = []
     for name, i in sorted(first.items()):
-        for rule, text in _forms(name, rng):
+        for rule, text in _forms(name, rng, state_of(hmap, level, i)):
             norm = normalize_name(text)
             if norm != normalize_name(name) and (norm in taken or stems.get(norm, 0) > 1):
                 # Another place is called that, or it is short for several
