@@ -107,9 +107,12 @@ def test_the_state_forest_is_a_state_forest_never_a_forest_path(pvd: Resolver) -
 
 
 def test_a_kind_the_map_lacks_is_approximate(pvd: Resolver) -> None:
-    g = pvd.ground("the hospital")
-    assert all(c.kind != "hospital" for c in g.candidates)
-    assert g.approximate and g.reason.startswith("no hospital on this map; nearest name: ")
+    # The twin has real hospitals now (amenity=hospital), but no castle.
+    g = pvd.ground("the castle")
+    assert all(c.kind != "castle" for c in g.candidates)
+    assert g.approximate and g.reason.startswith("no castle on this map; nearest name: ")
+    hospitals = pvd.ground("the hospital")
+    assert not hospitals.approximate and {c.kind for c in hospitals.candidates} == {"hospital"}
 
 
 def test_a_look_alike_is_flagged_with_the_nearest_name_and_distance(pvd: Resolver) -> None:
