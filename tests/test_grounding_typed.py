@@ -107,10 +107,10 @@ def test_the_state_forest_is_a_state_forest_never_a_forest_path(pvd: Resolver) -
 
 
 def test_a_kind_the_map_lacks_is_approximate(pvd: Resolver) -> None:
-    # The twin has real hospitals now (amenity=hospital), but no castle.
-    g = pvd.ground("the castle")
-    assert all(c.kind != "castle" for c in g.candidates)
-    assert g.approximate and g.reason.startswith("no castle on this map; nearest name: ")
+    # The twin has real hospitals now (amenity=hospital), but no bridge.
+    g = pvd.ground("the bridge")
+    assert all(c.kind != "bridge" for c in g.candidates)
+    assert g.approximate and g.reason.startswith("no bridge on this map; nearest name: ")
     hospitals = pvd.ground("the hospital")
     assert not hospitals.approximate and {c.kind for c in hospitals.candidates} == {"hospital"}
 
