@@ -20,15 +20,12 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
-from typing import TYPE_CHECKING
+from typing import Any
 
 import numpy as np
 
 from navchat.errors import InternalError
 from navchat.maps.twin.shapes import random_blob
-
-if TYPE_CHECKING:  # the builder reads the places, which read this table
-    from navchat.maps.twin.builder import ElementBuilder
 
 __all__ = ["Facility", "facilities", "write_facilities"]
 
@@ -84,8 +81,12 @@ def facilities() -> tuple[Facility, ...]:
         raise InternalError(msg) from None
 
 
-def write_facilities(b: ElementBuilder, r_m: float) -> int:
-    """Add every facility within ``r_m`` of the centre; how many were added."""
+def write_facilities(b: Any, r_m: float) -> int:
+    """Add every facility within ``r_m`` of the centre; how many were added.
+
+    ``b`` is the twin's :class:`~navchat.maps.twin.builder.ElementBuilder`
+    (not imported: the builder reads the places, which read this table).
+    """
     n = 0
     for f in facilities():
         x, y = b.proj.forward(np.array([f.lon]), np.array([f.lat]))
