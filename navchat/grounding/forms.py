@@ -26,8 +26,9 @@ from __future__ import annotations
 import re
 
 from navchat.maps.normalize import compact_name, normalize_name
+from navchat.maps.states import state_said
 
-__all__ = ["DIRECTIONS", "compact", "name_forms", "without_direction"]
+__all__ = ["DIRECTIONS", "compact", "name_forms", "state_said", "without_direction"]
 
 DIRECTIONS = ("north", "south", "east", "west", "northeast", "northwest", "southeast", "southwest")
 
