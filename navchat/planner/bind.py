@@ -69,8 +69,8 @@ def resolve(hmap: HierarchicalMap, text: str) -> list[Feature]:
     for rank in reversed(range(len(LEVEL_NAMES))) if state else ():
         # "Scituate, RI": Rhode Island's Scituate only.
         level = LEVEL_NAMES[rank]
-        hits = _index(hmap, rank).get(base) or []
-        chosen = [i for i in hits if state_of(hmap, level, i) == state]
+        same_name = _index(hmap, rank).get(base) or []
+        chosen = [i for i in same_name if state_of(hmap, level, i) == state]
         if chosen:
             return [hmap.feature(level, i) for i in chosen]
     every: dict[str, tuple[int, int]] = {}
