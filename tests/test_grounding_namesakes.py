@@ -31,7 +31,12 @@ _TOWNS = [
     ("Cranston", "RI", -71.46, 41.76, -71.34, 41.88),
     ("Scituate", "MA", -70.86, 42.16, -70.72, 42.24),
     ("Hull", "MA", -70.99, 42.16, -70.86, 42.24),
+    ("Lincoln", "RI", -71.46, 41.88, -71.38, 41.94),
+    ("Lincoln", "MA", -71.34, 42.40, -71.28, 42.45),
 ]
+# Real populations (2020 census, rounded): a farther namesake that is larger makes a person ask.
+_POPULATION = {("Scituate", "RI"): 10_300, ("Scituate", "MA"): 19_100,
+               ("Lincoln", "RI"): 22_500, ("Lincoln", "MA"): 7_000}  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -41,6 +46,8 @@ def twostates() -> HierarchicalMap:
     for k, (name, state, x0, y0, x1, y1) in enumerate(_TOWNS):
         poly = shapely.box(x0, y0, x1, y1)
         tags = {"boundary": "administrative", "admin_level": "8", "is_in:state": state}
+        if (name, state) in _POPULATION:
+            tags["population"] = str(_POPULATION[name, state])
         c = poly.centroid
         feats.append(MapFeature("city", "relation", 9000 + k, name, tags, poly, c.y, c.x))
         for i in range(12):
@@ -115,6 +122,23 @@ def test_visiting_a_namesake_asks_and_avoiding_it_avoids_both(twostates: Hierarc
         check_namesakes(parse("G(a) & F(b)"), {"a": g, "b": r.ground("Foster")})
     avoided = check_namesakes(parse("F(b) & G(!a)"), {"a": g, "b": r.ground("Foster")})
     assert {c.state for c in avoided["a"].candidates} == {"RI", "MA"}
+
+
+def test_a_name_plainly_meaning_its_nearer_larger_namesake_flies_there(
+    twostates: HierarchicalMap,
+) -> None:
+    # "Lincoln" from Providence: Lincoln, RI is nearer and three times as large as Lincoln, MA.
+    r = Resolver(twostates)
+    g = r.ground("Lincoln", k=2, near=START)
+    assert [n.state for n in g.namesakes] == ["RI", "MA"]
+    settled = check_namesakes(parse("F(a)"), {"a": g})["a"]
+    assert {c.feature.tags["is_in:state"] for c in settled.candidates} == {"RI"}
+    assert "Lincoln, MA" in settled.to_dict()["namesake"]
+    nav = Navigator(twostates, name="two states")
+    visit = Translation("go to Lincoln", "F(a)", MappingProxyType({"a": "Lincoln"}))
+    plan = nav.plan_grounded(visit, {"a": g}, start=START)
+    assert plan.waypoints[-1].lat < 41.95  # in Rhode Island
+    assert "there is also Lincoln, MA" in plan.propositions["a"]["namesake"]
 
 
 def test_the_planner_refuses_a_namesake_visit_and_avoids_both(twostates: HierarchicalMap) -> None:

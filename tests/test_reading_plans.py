@@ -112,21 +112,20 @@ def test_a_choice_is_asked_about_and_flown_as_a_choice(nav: Navigator) -> None:
 @pytest.mark.parametrize(
     "command",
     [
-        # Lincoln and Warren are towns in Rhode Island and in Massachusetts on the 80 km twin.
-        "go to Lincoln, RI avoiding Pawtucket and Central Falls",
-        "go to Lincoln, RI, then Warren, RI, and then back to Lincoln, RI",
-        "go to Warren, RI and come back",
+        # Lincoln and Warren are towns in Rhode Island and in Massachusetts on the 80 km twin;
+        # the Rhode Island ones are nearer and larger, so plainly meant.
+        "go to Lincoln avoiding Pawtucket and Central Falls",
+        "go to Lincoln, then Warren, and then back to Lincoln",
+        "go to Warren and come back",
         "stay inside Cranston and visit a school",
-        "go to Lincoln RI and never go to Lincoln RI",
-        "go to Lincoln",
+        "go to Lincoln and never go to Lincoln",
+        "go to Scituate",
     ],
 )
 def test_the_issue_commands_on_the_default_map(command: str) -> None:
     nav = Navigator.open()
-    if command == "go to Lincoln":
-        with pytest.raises(
-            AmbiguousPlaceError, match=r"\(1\) Lincoln, RI \(11 km\) or \(2\) Lincoln, MA"
-        ):
+    if command == "go to Scituate":  # Scituate, MA is larger than Scituate, RI: ask
+        with pytest.raises(AmbiguousPlaceError, match=r"\(1\) Scituate, RI .* \(2\) Scituate, MA"):
             nav.plan(command)
         return
     if "never go to Lincoln" in command:

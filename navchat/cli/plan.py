@@ -100,6 +100,9 @@ def _warn_approximate(record: dict[str, Any]) -> None:
         if prop.get("approximate"):
             text = f"nav-chat: warning: {letter} = {prop.get('expression')!r} is approximate: "
             _ERR.print(text + str(prop.get("reason", "")), markup=False, highlight=False)
+        if prop.get("namesake"):
+            text = f"nav-chat: note: {letter} = {prop.get('expression')!r} is {prop['namesake']}"
+            _ERR.print(text, markup=False, highlight=False)
 
 
 def _exit_code(record: dict[str, Any]) -> int:

@@ -5,8 +5,11 @@ states is not flown to silently. The grounding lists the namesakes, one per
 state, nearest the start first (:func:`find_namesakes`), and
 :func:`check_namesakes` refuses to plan a visit to such a place with an
 :class:`~navchat.errors.AmbiguousPlaceError` whose candidates say how to name
-each one ("Scituate, RI"). A place that is only avoided is safe to leave
-ambiguous: every namesake is avoided.
+each one ("Scituate, RI"), unless the nearest namesake is plainly meant:
+nearer and clearly larger than every other ("Lincoln" from Providence is
+Lincoln, RI, not the smaller Lincoln, MA 65 km away; but "Scituate" asks,
+since Scituate, MA outnumbers Scituate, RI). A place that is only avoided
+is safe to leave ambiguous: every namesake is avoided.
 
 The state of a feature is read off the map: ``is_in:state`` or
 ``addr:state`` on the feature, else that of the city it lies in.
@@ -14,21 +17,32 @@ The state of a feature is read off the map: ``is_in:state`` or
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from typing import Any
 
 from navchat.errors import AmbiguousPlaceError, UnknownPlaceError
-from navchat.grounding.result import Grounding, Namesake
+from navchat.grounding.result import Candidate, Grounding, Namesake
 from navchat.ltl.ast import Formula
 from navchat.ltl.occurrences import occurrences
 from navchat.maps.hmap import haversine_m
 from navchat.maps.states import state_of
 
-__all__ = ["check_namesakes", "find_namesakes", "in_state", "question", "state_of"]
+__all__ = [
+    "PROMINENCE",
+    "check_namesakes",
+    "find_namesakes",
+    "in_state",
+    "plain_meaning",
+    "question",
+    "state_of",
+]
 
 # How a key matched when it is the name said (matching.name_matches).
 _NAMED = frozenset({"exact", "form", "short form"})
+#: A namesake is plainly meant when it is the nearest and this many times as populous as
+#: every other (Lincoln, RI: 22,500 against Lincoln, MA: 7,000).
+PROMINENCE = 1.5
 _AREA_LEVELS = ("city", "neighbourhood")
 
 
@@ -91,6 +105,43 @@ def find_namesakes(
     return tuple(sorted(out, key=lambda n: (n.km, n.state)))
 
 
+def _population(n: Namesake) -> int | None:
+    raw = str(n.candidate.feature.tags.get("population", "")).replace(",", "").strip()
+    return int(raw) if raw.isdigit() else None
+
+
+def plain_meaning(namesakes: Sequence[Namesake]) -> Namesake | None:
+    """The namesake a name said without its state plainly means, or None (then ask).
+
+    A person near Lincoln, RI who says "Lincoln" means Lincoln, RI: the
+    nearest namesake, when it is also the most populous by a clear margin
+    (:data:`PROMINENCE`). When a farther namesake is as large or larger
+    ("Scituate": Scituate, MA outnumbers Scituate, RI), or a population is
+    unknown, nothing is plain and the command asks.
+    """
+    if len(namesakes) < 2:
+        return None
+    near, rest = namesakes[0], namesakes[1:]
+    pop = _population(near)
+    others = [_population(n) for n in rest]
+    if pop is None or any(p is None for p in others):
+        return None
+    return near if all(pop >= PROMINENCE * (p or 0) for p in others) else None
+
+
+def _settle_on(g: Grounding, meant: Namesake) -> Grounding:
+    """Ground to the namesake meant only, and say so (the others stay in the record)."""
+    others = ", ".join(n.describe() for n in g.namesakes if n is not meant)
+    kept = tuple(c for c in g.candidates if _state(c) == meant.state) or (meant.candidate,)
+    note = f"{meant.expression}, the nearer and larger; there is also {others}"
+    return replace(g, candidates=kept, namesake_note=note)
+
+
+def _state(c: Candidate) -> str:
+    tags = c.feature.tags
+    return c.state or str(tags.get("is_in:state") or tags.get("addr:state") or "")
+
+
 def question(g: Grounding) -> str:
     """``Did you mean (1) Scituate, RI (19 km) or (2) Scituate, MA (70 km)?``"""
     said = " or ".join(f"({i}) {n.describe()}" for i, n in enumerate(g.namesakes, 1))
@@ -101,7 +152,9 @@ def check_namesakes(formula: Formula, groundings: Mapping[str, Grounding]) -> di
     """The groundings to plan with, once no place to visit is a namesake in two states.
 
     A proposition that is only avoided ("never enter Scituate") is bound
-    to every namesake: avoiding both is safe.
+    to every namesake: avoiding both is safe. A place to visit whose
+    nearest namesake is plainly meant (:func:`plain_meaning`: "Lincoln"
+    near Providence) is grounded to it alone, and its record says so.
 
     Raises
     ------
@@ -115,6 +168,10 @@ def check_namesakes(formula: Formula, groundings: Mapping[str, Grounding]) -> di
         if not g.namesakes:
             continue
         positive = occ.get(letter, (True,))[0]
+        meant = plain_meaning(g.namesakes) if g.anchor is None else None
+        if positive and meant is not None:
+            out[letter] = _settle_on(g, meant)
+            continue
         if positive:
             first = g.namesakes[0].expression
             msg = (

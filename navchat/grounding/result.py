@@ -108,6 +108,10 @@ class Grounding:
     avoid_every_namesake : bool
         Set by planning for a namesake that is only avoided: every one of
         them is avoided (the record says ``"avoided_in_every_state": true``).
+    namesake_note : str
+        Set by planning when a name said without its state plainly means its
+        nearest namesake, which is also clearly the largest ("Lincoln" near
+        Providence is Lincoln, RI): the record's ``"namesake"`` says so.
     """
 
     expression: str
@@ -122,6 +126,9 @@ class Grounding:
     namesakes: tuple[Namesake, ...] = ()
     #: True once every namesake was bound, for a place that is only avoided.
     avoid_every_namesake: bool = False
+    #: Set by planning when the name plainly meant its nearest namesake (nearer and
+    #: larger than the others): what was chosen and what else the name names.
+    namesake_note: str = ""
 
     @property
     def features(self) -> list[Feature]:
@@ -145,6 +152,8 @@ class Grounding:
             out["namesakes"] = [n.to_dict() for n in self.namesakes]
         if self.avoid_every_namesake:
             out["avoided_in_every_state"] = True
+        if self.namesake_note:
+            out["namesake"] = self.namesake_note
         return out
 
     def describe_relation(self) -> str:

@@ -52,7 +52,8 @@ from navchat.maps.twin.shapes import points_in, random_blob, random_line, random
 __all__ = ["TWIN_CENTER", "TWIN_RADII", "TWIN_VERSION", "TwinPlan", "plan_twin", "write_twin_pbf"]
 
 #: Bumped whenever the generated file changes, so cached twins are rebuilt.
-TWIN_VERSION = 5  # 5: the real towns (namesakes with their state) and real facilities
+# 5: the real towns (namesakes with their state) and real facilities; 6: populations on boundaries
+TWIN_VERSION = 6
 #: The built-in twins and their radii in km.
 TWIN_RADII: dict[str, float] = {"providence-30km": 30.0, "providence-80km": 80.0}
 
@@ -218,6 +219,8 @@ def plan_twin(radius_km: float, *, seed: int = 0, progress: bool = False) -> Twi
             "border_type": "city" if place == "city" else "town",
             "is_in:state": t.state,
             "addr:state": t.state,
+            # As OSM boundaries often carry it: which of two namesakes is the larger.
+            "population": str(t.population),
         }
         plan.relations.append(([*members, ("n", centre, "admin_centre")], tags))
         plan.cities.append((t.name, t.lat, t.lon))
