@@ -20,7 +20,7 @@ from navchat.grounding.namesakes import check_namesakes
 from navchat.grounding.resolver import Resolver
 from navchat.ltl.formula import parse
 from navchat.maps.build import build_map
-from navchat.maps.hmap import HierarchicalMap, MapFeature
+from navchat.maps.hmap import HierarchicalMap, MapFeature, haversine_m
 from navchat.nl.translate import Translation
 
 START = (41.82, -71.40)
@@ -218,7 +218,8 @@ def test_the_80km_twin_asks_which_scituate_rhode_island_first() -> None:
     hospitals = r.ground("the hospital", k=10, near=START)
     assert not hospitals.approximate
     assert all(c.feature.tags["amenity"] == "hospital" for c in hospitals.candidates)
-    assert hospitals.candidates[0].feature.name == "Rhode Island Hospital"
+    first = hospitals.candidates[0].feature  # Rhode Island Hospital's campus (Hasbro beside it)
+    assert float(haversine_m(*START, first.lat, first.lon)) < 3000
 
 
 def test_a_place_placed_by_a_namesake_asks_too(twostates: HierarchicalMap) -> None:

@@ -52,8 +52,9 @@ from navchat.maps.twin.shapes import points_in, random_blob, random_line, random
 __all__ = ["TWIN_CENTER", "TWIN_RADII", "TWIN_VERSION", "TwinPlan", "plan_twin", "write_twin_pbf"]
 
 #: Bumped whenever the generated file changes, so cached twins are rebuilt.
-# 5: the real towns (namesakes with their state) and real facilities; 6: populations on boundaries
-TWIN_VERSION = 6
+# 5: the real towns (namesakes with their state) and real facilities; 6: populations on
+# boundaries; 7: namesakes' municipal populations
+TWIN_VERSION = 7
 #: The built-in twins and their radii in km.
 TWIN_RADII: dict[str, float] = {"providence-30km": 30.0, "providence-80km": 80.0}
 

@@ -150,7 +150,12 @@ def _seed_places() -> list[dict[str, str]]:
     # Real municipalities whose centres cities500 lacks (it lists their villages instead).
     for r in _table("providence_towns_extra.csv"):
         rows.append(dict(r, geonameid="-1", km_from_start="0"))
-    return rows
+    # GeoNames gives a New England town the population of its main village (Scituate, MA:
+    # 5,245); a namesake's own count says which of two is the larger (docs/contract.md).
+    town_pop = {(r["name"], r["state"]): r["population"]
+                for r in _table("providence_municipal_populations.csv")}  # fmt: skip
+    return [dict(r, population=town_pop.get((r["name"], r["state"]), r["population"]))
+            for r in rows]  # fmt: skip
 
 
 def _villages() -> dict[tuple[str, str], str]:
