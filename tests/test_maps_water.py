@@ -17,9 +17,11 @@ def test_twin_writes_its_bay_and_the_map_keeps_it_as_water(tmp_path: Path) -> No
     assert hmap.water, "the twin's sea and bay should be read as water"
     water = shapely.union_all(list(hmap.water))
     assert water.contains(shapely.Point(*BAY_HEAD))
-    # Downtown Providence, Pawtucket and Lincoln are dry land.
+    # The sea and the bay stop short of downtown Providence, Pawtucket and Lincoln (the
+    # twin's generated ponds, well under a square kilometre, may lie anywhere).
+    sea = [w for w in hmap.water if w.area * 111.0 * 83.0 > 1.0]
     for lon, lat in [(-71.4128, 41.8240), (-71.3826, 41.8787), (-71.435, 41.921)]:
-        assert not water.contains(shapely.Point(lon, lat))
+        assert not any(w.contains(shapely.Point(lon, lat)) for w in sea)
     # Unnamed water is no landmark: the levels do not see it.
     assert not any(t.get("natural") == "bay" for t in hmap.landmarks.tags)
     loaded = load_bundle(save_bundle(hmap, tmp_path / "b"))

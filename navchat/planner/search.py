@@ -29,7 +29,7 @@ from navchat.maps.hmap import Level
 from navchat.planner.graph import Graph, graph_of
 from navchat.planner.greatcircle import cluster_points, unit_m
 from navchat.planner.labels import EdgeLetters
-from navchat.planner.staged import staged_clusters
+from navchat.planner.staged import next_states, staged_clusters
 
 __all__ = ["Graph", "SearchResult", "graph_of", "product_search", "progress_clusters"]
 
@@ -80,23 +80,6 @@ def labelled_entries(g: Graph, el: EdgeLetters) -> tuple[Seqs, NDArray[np.int64]
     return seqs, bnd
 
 
-@numba.njit(cache=True)
-def _progress(q, bnd, src, dst, letter, seq_ptr, seq_len, seq_flat, delta, live):
-    """Tails of the entries among ``bnd`` that move state ``q`` on to another live state."""
-    out = np.zeros(bnd.shape[0], np.bool_)
-    for k in range(bnd.shape[0]):
-        e = bnd[k]
-        if seq_ptr[e] < 0:
-            lw = letter[dst[e]]
-            q2 = q if lw == letter[src[e]] else delta[q, lw]
-        else:
-            q2 = q
-            for i in range(seq_len[e]):
-                q2 = delta[q2, seq_flat[seq_ptr[e] + i]]
-        out[k] = q2 != q and live[q2]
-    return out
-
-
 def progress_clusters(
     g: Graph,
     el: EdgeLetters,
@@ -121,7 +104,8 @@ def progress_clusters(
         if q in goal or not live[q]:
             ptr.append(len(lat))
             continue
-        moves = _progress(q, bnd, g.src, g.indices, letter, seqs[0], seqs[1], flat, delta, live)
+        nxt = next_states(q, bnd, g.src, g.indices, letter, seqs[0], seqs[1], flat, delta, live)
+        moves = nxt >= 0
         tails = np.unique(g.src[bnd[moves]])
         if tails.size:
             c_lat, c_lon, c_rad = cluster_points(g.lat[tails], g.lon[tails])

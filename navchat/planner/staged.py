@@ -28,14 +28,14 @@ from navchat.planner.graph import Graph
 from navchat.planner.greatcircle import cluster_points, unit_m
 from navchat.planner.labels import EdgeLetters
 
-__all__ = ["Staged", "staged_clusters"]
+__all__ = ["Staged", "next_states", "staged_clusters"]
 
 Staged = tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
 Seqs = tuple[NDArray[np.int32], NDArray[np.int32], NDArray[np.int32]]  # as in search.py
 
 
 @numba.njit(cache=True)
-def _next_states(q, bnd, src, dst, letter, seq_ptr, seq_len, seq_flat, delta, live):
+def next_states(q, bnd, src, dst, letter, seq_ptr, seq_len, seq_flat, delta, live):
     """For each entry among ``bnd``, the live state it moves ``q`` on to (-1: none)."""
     out = np.full(bnd.shape[0], -1, np.int64)
     for k in range(bnd.shape[0]):
@@ -67,7 +67,7 @@ def staged_clusters(
     ptr, lat, lon, rad, nxt = [0], [], [], [], []
     for q in range(dfa.n_states):
         if q not in dfa.accepting and live[q]:
-            q2 = _next_states(q, bnd, g.src, g.indices, letter, seqs[0], seqs[1], flat, delta,
+            q2 = next_states(q, bnd, g.src, g.indices, letter, seqs[0], seqs[1], flat, delta,
                               live)  # fmt: skip
             for target in np.unique(q2[q2 >= 0]):
                 tails = np.unique(g.src[bnd[q2 == target]])

@@ -1,9 +1,8 @@
 """The real places the Providence twin is built on: towns, their parts, protected areas.
 
-Reads the seed tables shipped in ``navchat/data/places/`` (GeoNames populated
-places within 100 km of the start, two hand-placed extras, 20 protected
-areas) and turns them into the twin's skeleton, in the twin's local metric
-projection:
+Reads the seed tables shipped in ``navchat/data/places/`` (GeoNames populated places within
+100 km of the start, hand-placed extras, 20 protected areas) into the twin's skeleton, in the
+twin's local metric projection:
 
 - towns (the future ``admin_level=8`` cities): every municipality under its
   own name, namesakes in two states both kept (Scituate, RI and Scituate,
@@ -11,14 +10,12 @@ projection:
   its centre and of its villages (so Chepachet lies in Glocester), each
   piece cut to :data:`TOWN_MAX_RADIUS_M` around the seed so that coastal
   towns do not run out to sea forever;
-- parts: GeoNames places that are villages or neighbourhoods of a larger
-  municipality (``Dorchester`` in Boston, ``Valley Falls`` in Cumberland,
-  ``providence_villages.csv`` names their town), which become
-  ``place=neighbourhood|suburb`` nodes of that town;
+- parts: GeoNames places that are villages or neighbourhoods of a municipality (``Dorchester``
+  in Boston; ``providence_villages.csv`` names their town): ``place=neighbourhood`` nodes;
 - the protected areas with a rough polygon of their real area.
 
-Everything here is deterministic and independent of the twin's radius, so
-the 30 km twin is a window onto the same world as the 80 km one.
+Everything here is deterministic and independent of the twin's radius: the 30 km twin is a
+window onto the same world as the 80 km one.
 """
 
 from __future__ import annotations
@@ -55,6 +52,8 @@ TWIN_CENTER: tuple[float, float] = (41.82616165, -71.40328014)
 TOWN_MAX_RADIUS_M = 9_000.0
 #: Land kept around every real place centre where the coast trace is coarse.
 _KEEP_LAND_M = 600.0
+#: Towns' own counts: GeoNames gives a New England town its main village's (Scituate, MA: 5,245).
+_MUNICIPAL = "providence_municipal_populations.csv"
 #: Pieces of a town cell cut off by the sea smaller than this are dropped.
 _MIN_PIECE_M2 = 300_000.0
 #: A small place this close to a much larger town centre is part of that town.
@@ -150,12 +149,8 @@ def _seed_places() -> list[dict[str, str]]:
     # Real municipalities whose centres cities500 lacks (it lists their villages instead).
     for r in _table("providence_towns_extra.csv"):
         rows.append(dict(r, geonameid="-1", km_from_start="0"))
-    # GeoNames gives a New England town the population of its main village (Scituate, MA:
-    # 5,245); a namesake's own count says which of two is the larger (docs/contract.md).
-    town_pop = {(r["name"], r["state"]): r["population"]
-                for r in _table("providence_municipal_populations.csv")}  # fmt: skip
-    return [dict(r, population=town_pop.get((r["name"], r["state"]), r["population"]))
-            for r in rows]  # fmt: skip
+    pop = {(r["name"], r["state"]): r["population"] for r in _table(_MUNICIPAL)}
+    return [dict(r, population=pop.get((r["name"], r["state"]), r["population"])) for r in rows]
 
 
 def _villages() -> dict[tuple[str, str], str]:
