@@ -37,7 +37,7 @@ A gap with cues both ways states nothing.
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping, Sequence, Set
 from dataclasses import dataclass, field
 from itertools import pairwise
 
@@ -46,6 +46,7 @@ from navchat.ltl.formula import Always, And, Eventually, Formula, Not, Or, Prop,
 __all__ = [
     "OrderCues",
     "choice_reading",
+    "held_parts",
     "order_cues",
     "order_disagreements",
     "ordered_reading",
@@ -323,16 +324,34 @@ def choice_reading(roles: Mapping[str, Sequence[str]], cues: OrderCues) -> Formu
     """
     if not cues.either or cues.before:
         return None
-    chosen = set().union(*cues.either)
+    if any(len(set(r)) != 1 for r in roles.values()):
+        return None
+    rest = held_parts(roles, set().union(*cues.either))
+    if rest is None:
+        return None
     parts: list[Formula] = [Eventually(Or(tuple(Prop(x) for x in sorted(g)))) for g in cues.either]
+    parts += rest
+    return parts[0] if len(parts) == 1 else And(tuple(parts))
+
+
+def held_parts(
+    roles: Mapping[str, Sequence[str]], chosen: Set[str] = frozenset()
+) -> list[Formula] | None:
+    """The reading the roles alone give, one part per role, in place order.
+
+    ``F(x)`` for every goal not among ``chosen``, ``G(!x)`` for every place to
+    avoid, ``G(x)`` for every place to stay in; None when a place has no role
+    or another one.
+    """
+    parts: list[Formula] = []
     for name in sorted(roles, key=lambda p: int(p[1:])):
         kinds = set(roles[name])
-        if not kinds <= {"goal", "avoid", "within"} or len(kinds) != 1:
+        if not kinds or not kinds <= {"goal", "avoid", "within"}:
             return None
         if "goal" in kinds and name not in chosen:
             parts.append(Eventually(Prop(name)))
-        elif "avoid" in kinds:
+        if "avoid" in kinds:
             parts.append(Always(Not(Prop(name))))
-        elif "within" in kinds:
+        if "within" in kinds:
             parts.append(Always(Prop(name)))
-    return parts[0] if len(parts) == 1 else And(tuple(parts))
+    return parts

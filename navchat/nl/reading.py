@@ -47,7 +47,13 @@ from navchat.ltl.formula import (
 )
 from navchat.nl.beam import Candidate
 from navchat.nl.lifting import canonical, from_tokens
-from navchat.nl.order import OrderCues, choice_reading, order_disagreements, ordered_reading
+from navchat.nl.order import (
+    OrderCues,
+    choice_reading,
+    held_parts,
+    order_disagreements,
+    ordered_reading,
+)
 from navchat.nl.roles import agrees, limited
 
 __all__ = [
@@ -93,17 +99,7 @@ def role_reading(roles: Mapping[str, Sequence[str]], text: str) -> Formula | Non
     """
     if _ORDER.search(text):
         return None
-    parts: list[Formula] = []
-    for name in sorted(roles, key=lambda p: int(p[1:])):
-        kinds = set(roles[name])
-        if not kinds or not kinds <= {"goal", "avoid", "within"}:
-            return None
-        if "goal" in kinds:
-            parts.append(Eventually(Prop(name)))
-        if "avoid" in kinds:
-            parts.append(Always(Not(Prop(name))))
-        if "within" in kinds:
-            parts.append(Always(Prop(name)))
+    parts = held_parts(roles)
     if not parts:
         return None
     return canonical(parts[0] if len(parts) == 1 else And(tuple(parts)))
