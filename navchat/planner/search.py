@@ -26,12 +26,20 @@ from numpy.typing import NDArray
 
 from navchat.ltl.dfa import DFA
 from navchat.maps.hmap import Level
+from navchat.planner.crossings import Crossings, crossing_entries
 from navchat.planner.graph import Graph, graph_of
 from navchat.planner.greatcircle import cluster_points, unit_m
 from navchat.planner.labels import EdgeLetters
 from navchat.planner.staged import next_states, staged_clusters
 
-__all__ = ["Graph", "SearchResult", "graph_of", "product_search", "progress_clusters"]
+__all__ = [
+    "Graph",
+    "SearchResult",
+    "entry_sequences",
+    "graph_of",
+    "product_search",
+    "progress_clusters",
+]
 
 
 Seqs = tuple[NDArray[np.int32], NDArray[np.int32], NDArray[np.int32]]
@@ -53,60 +61,26 @@ def entry_sequences(g: Graph, el: EdgeLetters) -> Seqs:
     return ptr, length, np.asarray(flat, np.int32)
 
 
-def labelled_entries(g: Graph, el: EdgeLetters) -> tuple[Seqs, NDArray[np.int64]]:
-    """Entry sequences and the entries that can change the DFA state (cached per labelling).
-
-    Only an entry whose ends carry different letters, or that crosses a region
-    boundary, can move the DFA; all such entries touch a landmark with a
-    non-empty letter or carry a sequence, so they are found from those alone.
-    """
-    # Kept on the labelling itself, which lives as long as its task.
-    hit: tuple[Graph, Seqs, NDArray[np.int64]] | None = getattr(el, "_entries", None)
-    if hit is not None and hit[0] is g:
-        return hit[1], hit[2]
-    seqs = entry_sequences(g, el)
-    nz = np.flatnonzero(el.node)
-    starts, counts = g.indptr[nz], g.indptr[nz + 1] - g.indptr[nz]
-    total = int(counts.sum())
-    out = (
-        np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts) + np.repeat(starts, counts)
-    )
-    rev = np.where(g.forward[out], g.entry_bwd[g.eid[out]], g.entry_fwd[g.eid[out]])
-    ids = np.fromiter(el.edges.keys(), np.int64, len(el.edges))
-    cand = np.unique(np.concatenate([out, rev, g.entry_fwd[ids], g.entry_bwd[ids]]))
-    moves = (el.node[g.src[cand]] != el.node[g.indices[cand]]) | (seqs[0][cand] >= 0)
-    bnd = cand[moves].astype(np.int64)
-    object.__setattr__(el, "_entries", (g, seqs, bnd))
-    return seqs, bnd
-
-
 def progress_clusters(
     g: Graph,
-    el: EdgeLetters,
+    cr: Crossings,
     dfa: DFA,
     live: NDArray[np.bool_],
-    seqs: Seqs,
     accepting: frozenset[int] | None = None,
-    bnd: NDArray[np.int64] | None = None,
 ) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Per DFA state, clusters (centre lat/lon in radians, radius m) of the progress landmarks."""
     goal = dfa.accepting if accepting is None else accepting
-    if bnd is None:
-        bnd = labelled_entries(g, el)[1]
     ptr = [0]
     lat: list[float] = []
     lon: list[float] = []
     rad: list[float] = []
-    letter = el.node.astype(np.int64)
     delta = dfa.table.astype(np.int64)
-    flat = seqs[2].astype(np.int64)
     for q in range(dfa.n_states):
         if q in goal or not live[q]:
             ptr.append(len(lat))
             continue
-        nxt = next_states(q, bnd, g.src, g.indices, letter, seqs[0], seqs[1], flat, delta, live)
-        moves = nxt >= 0
-        tails = np.unique(g.src[bnd[moves]])
+        nxt = next_states(q, cr.entry, cr.ptr, cr.length, cr.flat, delta, live)
+        tails = np.unique(g.src[cr.entry[nxt >= 0]])
         if tails.size:
             c_lat, c_lon, c_rad = cluster_points(g.lat[tails], g.lon[tails])
             lat.extend(c_lat)
@@ -149,7 +123,7 @@ def _xyz(g: Graph) -> NDArray[np.float64]:
 
 @numba.njit(cache=True)
 def _astar(
-    indptr, indices, weight, letter, seq_ptr, seq_len, seq_flat, delta, live, accepting,
+    indptr, indices, weight, cr_entry, cr_ptr, cr_len, cr_flat, hot, delta, live, accepting,
     cl_ptr, cl_xyz, cl_rad, cl_k, xyz, src_node, src_q, src_cost, node_ok, g, pred, state,
 ):  # fmt: skip
     # g and pred come uninitialised and state (0 new, 1 open, 2 closed) zeroed by calloc, so
@@ -178,17 +152,18 @@ def _astar(
         q = s % nq
         if accepting[q]:
             return s, expanded, touched
+        n_cr = cr_entry.shape[0]
+        # the crossing entries of v, in order (entries off a region boundary keep q)
+        k = np.searchsorted(cr_entry, indptr[v]) if hot[v] else n_cr
         for e in range(indptr[v], indptr[v + 1]):
+            q2 = q
+            if k < n_cr and cr_entry[k] == e:
+                for i in range(cr_len[k]):
+                    q2 = delta[q2, cr_flat[cr_ptr[k] + i]]
+                k += 1
             w = indices[e]
             if not node_ok[w]:
                 continue
-            if seq_ptr[e] < 0:
-                lw = letter[w]
-                q2 = q if lw == letter[v] else delta[q, lw]
-            else:
-                q2 = q
-                for k in range(seq_len[e]):
-                    q2 = delta[q2, seq_flat[seq_ptr[e] + k]]
             if not live[q2]:
                 continue
             t = w * nq + q2
@@ -270,11 +245,11 @@ def product_search(
         both are consistent, so the path is as short either way.
     """
     g = graph_of(level)
-    seqs, bnd = labelled_entries(g, el)
+    cr = crossing_entries(g, el)
     if staged and accepting is None:
-        cl_ptr, cl_xyz, cl_rad, cl_k = staged_clusters(g, el, dfa, live, seqs, bnd)
+        cl_ptr, cl_xyz, cl_rad, cl_k = staged_clusters(g, cr, dfa, live)
     else:
-        ptr, lat, lon, rad = progress_clusters(g, el, dfa, live, seqs, accepting, bnd)
+        ptr, lat, lon, rad = progress_clusters(g, cr, dfa, live, accepting)
         cl_ptr, cl_xyz, cl_rad, cl_k = ptr, unit_m(lat, lon), rad, np.zeros(rad.shape[0])
     acc = np.zeros(dfa.n_states, np.bool_)
     acc[list(dfa.accepting if accepting is None else accepting)] = True
@@ -284,8 +259,8 @@ def product_search(
     cost, pred = np.empty(size), np.empty(size, np.int64)
     state = np.zeros(size, np.int8)
     goal, expanded, touched = _astar(
-        g.indptr, g.indices, g.weight, el.node.astype(np.int64), seqs[0], seqs[1],
-        seqs[2].astype(np.int64), dfa.table.astype(np.int64), live.astype(np.bool_), acc,
+        g.indptr, g.indices, g.weight, cr.entry, cr.ptr, cr.length, cr.flat, cr.hot,
+        dfa.table.astype(np.int64), live.astype(np.bool_), acc,
         cl_ptr, cl_xyz, cl_rad, cl_k, _xyz(g), src_node.astype(np.int64),
         src_q.astype(np.int64), src_cost.astype(np.float64), node_ok.astype(np.bool_),
         cost, pred, state,

@@ -24,53 +24,37 @@ import numpy as np
 from numpy.typing import NDArray
 
 from navchat.ltl.dfa import DFA
+from navchat.planner.crossings import Crossings
 from navchat.planner.graph import Graph
 from navchat.planner.greatcircle import cluster_points, unit_m
-from navchat.planner.labels import EdgeLetters
 
 __all__ = ["Staged", "next_states", "staged_clusters"]
 
 Staged = tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
-Seqs = tuple[NDArray[np.int32], NDArray[np.int32], NDArray[np.int32]]  # as in search.py
 
 
 @numba.njit(cache=True)
-def next_states(q, bnd, src, dst, letter, seq_ptr, seq_len, seq_flat, delta, live):
-    """For each entry among ``bnd``, the live state it moves ``q`` on to (-1: none)."""
-    out = np.full(bnd.shape[0], -1, np.int64)
-    for k in range(bnd.shape[0]):
-        e = bnd[k]
-        if seq_ptr[e] < 0:
-            lw = letter[dst[e]]
-            q2 = q if lw == letter[src[e]] else delta[q, lw]
-        else:
-            q2 = q
-            for i in range(seq_len[e]):
-                q2 = delta[q2, seq_flat[seq_ptr[e] + i]]
+def next_states(q, entry, ptr, length, flat, delta, live):
+    """For each crossing entry, the live state its letters move ``q`` on to (-1: none)."""
+    out = np.full(entry.shape[0], -1, np.int64)
+    for k in range(entry.shape[0]):
+        q2 = q
+        for i in range(length[k]):
+            q2 = delta[q2, flat[ptr[k] + i]]
         if q2 != q and live[q2]:
             out[k] = q2
     return out
 
 
-def staged_clusters(
-    g: Graph,
-    el: EdgeLetters,
-    dfa: DFA,
-    live: NDArray[np.bool_],
-    seqs: Seqs,
-    bnd: NDArray[np.int64],
-) -> Staged:
+def staged_clusters(g: Graph, cr: Crossings, dfa: DFA, live: NDArray[np.bool_]) -> Staged:
     """Per DFA state, its progress clusters as ``(ptr, xyz, radius, K)`` (metres, chords)."""
-    letter = el.node.astype(np.int64)
     delta = dfa.table.astype(np.int64)
-    flat = seqs[2].astype(np.int64)
     ptr, lat, lon, rad, nxt = [0], [], [], [], []
     for q in range(dfa.n_states):
         if q not in dfa.accepting and live[q]:
-            q2 = next_states(q, bnd, g.src, g.indices, letter, seqs[0], seqs[1], flat, delta,
-                              live)  # fmt: skip
+            q2 = next_states(q, cr.entry, cr.ptr, cr.length, cr.flat, delta, live)
             for target in np.unique(q2[q2 >= 0]):
-                tails = np.unique(g.src[bnd[q2 == target]])
+                tails = np.unique(g.src[cr.entry[q2 == target]])
                 c_lat, c_lon, c_rad = cluster_points(g.lat[tails], g.lon[tails])
                 lat += c_lat
                 lon += c_lon
