@@ -12,7 +12,10 @@ from navchat.planner.search import entry_sequences
 from navchat.planner.task import prepare
 
 TASKS = (
-    ("(!c U b) & F(b & F(a)) & G(!d)", {"a": "Balzers", "b": "Ruggell", "c": "Eschen", "d": "Vaduz"}),
+    (
+        "(!c U b) & F(b & F(a)) & G(!d)",
+        {"a": "Balzers", "b": "Ruggell", "c": "Eschen", "d": "Vaduz"},
+    ),
     ("F(a) & G(!b)", {"a": "Triesenberg", "b": "Schaan"}),
     ("F(a & F(b))", {"a": "Gamprin", "b": "Mauren"}),
 )
