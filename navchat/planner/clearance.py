@@ -155,6 +155,13 @@ def dilate(region: Region, clearance_m: float) -> Region:
     if clearance_m < 0:
         msg = f"a clearance must not be negative, not {clearance_m}"
         raise ValueError(msg)
+    done = region.dilations
+    if clearance_m not in done:
+        done[clearance_m] = _dilated(region, clearance_m)
+    return done[clearance_m]
+
+
+def _dilated(region: Region, clearance_m: float) -> Region:
     key = (region.key[0], region.key[1], region.key[2], float(clearance_m))
     if clearance_m == 0:
         return replace(region, key=key)

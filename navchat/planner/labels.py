@@ -274,7 +274,7 @@ def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLette
     seqs = segment_letters(pack(regions), level.lat[a], level.lon[a], level.lat[b], level.lon[b],
                            node[a], node[b])  # fmt: skip
     edges: dict[int, list[int]] = {}
-    letters = set(np.unique(node).tolist())
+    letters = set(np.flatnonzero(np.bincount(node)).tolist())
     for k, seq in enumerate(seqs):
         letters.update(seq)
         if len(seq) > 2 or (len(seq) == 2 and seq[0] != seq[1]):

@@ -8,6 +8,7 @@ clearance where the formula forbids it, :mod:`navchat.planner.clearance`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -53,6 +54,26 @@ class Region:
         dy = (lat - self.lat) * DEG_M
         return np.asarray(dx * dx + dy * dy <= self.radius_m**2)
 
+    @cached_property
+    def rings(self) -> list[NDArray[np.float64]]:
+        """The polygon's rings as (n, 2) lon/lat arrays (none for a disk), read once."""
+        out: list[NDArray[np.float64]] = []
+        if self.polygon is None:
+            return out
+        for poly in shapely.get_parts(self.polygon):
+            if shapely.get_dimensions(poly) != 2:
+                continue
+            rings = [shapely.get_exterior_ring(poly)]
+            rings += [shapely.get_interior_ring(poly, k)
+                      for k in range(shapely.get_num_interior_rings(poly))]  # fmt: skip
+            out += [np.asarray(shapely.get_coordinates(r), np.float64) for r in rings]
+        return out
+
+    @cached_property
+    def dilations(self) -> dict[float, Region]:
+        """This region grown by each clearance asked so far (filled by ``clearance.dilate``)."""
+        return {}
+
     def bounds(self) -> tuple[float, float, float, float]:
         """``(minlon, minlat, maxlon, maxlat)``."""
         if self.polygon is not None:
@@ -76,7 +97,16 @@ class Region:
 
 
 def region_of(level: Level, index: int, accept_m: float) -> Region:
-    """The region of location ``index`` of ``level``."""
+    """The region of location ``index`` of ``level`` (kept on the level, so what a
+    region derives -- its rings, its dilations -- is derived once per map)."""
+    cache: dict[tuple[int, float], Region] = level.derived.get("planner.regions", dict)
+    key = (int(index), float(accept_m))
+    if key not in cache:
+        cache[key] = _new_region(level, index, accept_m)
+    return cache[key]
+
+
+def _new_region(level: Level, index: int, accept_m: float) -> Region:
     geom = level.geometry[int(index)]
     poly = geom if geom is not None and shapely.get_dimensions(geom) == 2 else None
     if poly is not None:

@@ -18,7 +18,6 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
-import shapely
 from numpy.typing import NDArray
 
 from navchat.planner.greatcircle import distance_m
@@ -76,8 +75,7 @@ def pack(regions: Sequence[Sequence[Region]]) -> Packed:
                 kind.append(1)
             else:
                 kind.append(0)
-                for ring in _rings(reg.polygon):
-                    xy = shapely.get_coordinates(ring)
+                for xy in reg.rings:
                     xs.append(xy[:, 0])
                     ys.append(xy[:, 1])
                     n_xy += xy.shape[0]
@@ -95,18 +93,6 @@ def pack(regions: Sequence[Sequence[Region]]) -> Packed:
         cy=np.asarray(cy, np.float64),
         rad=np.asarray(rad, np.float64),
     )
-
-
-def _rings(geom: object) -> list[object]:
-    out = []
-    for poly in shapely.get_parts(geom):
-        if shapely.get_dimensions(poly) != 2:
-            continue
-        out.append(shapely.get_exterior_ring(poly))
-        out.extend(
-            shapely.get_interior_ring(poly, k) for k in range(shapely.get_num_interior_rings(poly))
-        )
-    return out
 
 
 @numba.njit(cache=True, inline="always")
