@@ -13,8 +13,9 @@ semantics.
 Clearance: the robot must be outside a place at a moment when being inside it
 there (and only there) would make the formula fail on the flown trace; at
 such moments the flight must keep ``clearance_m`` metres from the place. The
-distance is measured at every sample, which include the closest approach of
-every segment to every nearby feature, in a local metric plane per feature.
+distance is measured from the flown polyline of every stretch of such moments
+(from its first sample to its last, through the route's corners between) to
+the place, in a local metric plane per feature.
 
 This module deliberately shares no code with the planners: it is the judge.
 """
@@ -64,13 +65,41 @@ def _polygonal(geom: Any) -> bool:
     return geom is not None and int(shapely.get_dimensions(geom)) == 2
 
 
+class _View:
+    """What one check derives from an area, computed once per check: its outline, its plane."""
+
+    def __init__(self, area: Area) -> None:
+        self.area = area
+        self.polygonal = _polygonal(area.geometry)
+        self._boundary: Any = None
+        self._scaled: Any = None
+        self.plane = np.array([np.cos(np.radians(area.lat)), 1.0]) * 111_195.0
+
+    @property
+    def boundary(self) -> Any:
+        """The outline in lon/lat."""
+        if self._boundary is None:
+            self._boundary = shapely.boundary(self.area.geometry)
+        return self._boundary
+
+    @property
+    def scaled(self) -> Any:
+        """The geometry in the area's local metric plane (metres)."""
+        if self._scaled is None:
+            s = self.plane
+            self._scaled = shapely.transform(self.area.geometry, lambda c: c * s)
+            shapely.prepare(self._scaled)
+        return self._scaled
+
+
 def _cuts(
-    area: Area, a: NDArray[np.float64], b: NDArray[np.float64], radius_m: float
+    view: _View, a: NDArray[np.float64], b: NDArray[np.float64], radius_m: float
 ) -> list[float]:
     """Parameters along ``a→b`` where the segment enters or leaves the area."""
-    if _polygonal(area.geometry):
+    area = view.area
+    if view.polygonal:
         seg = shapely.LineString([tuple(a), tuple(b)])
-        inter = shapely.intersection(seg, shapely.boundary(area.geometry))
+        inter = shapely.intersection(seg, view.boundary)
         pts = shapely.get_coordinates(inter)
         d = b - a
         nn = float(d @ d)
@@ -146,11 +175,13 @@ def check_route(
     pts = np.asarray([start, *waypoints], dtype=float).reshape(-1, 2)  # lat, lon
     lonlat = pts[:, ::-1]
     flat = [(p, area) for p, group in areas.items() for area in group]
+    views = [_View(area) for _, area in flat]
     # bounding boxes (lon/lat), widened by the accept radius, to skip far features quickly
     pad = accept_m / 111_195.0 * 1.5
     boxes = np.asarray([_box(area, pad) for _, area in flat]).reshape(-1, 4)
     pad_clear = max(4 * clearance_m, 1000.0) / 111_195.0
     samples: list[NDArray[np.float64]] = [lonlat[:1]]
+    seg_of: list[NDArray[np.int64]] = [np.zeros(1, np.int64)]
     length = 0.0
     for i in range(len(pts) - 1):
         a, b = lonlat[i], lonlat[i + 1]
@@ -164,18 +195,20 @@ def check_route(
             & (boxes[:, 1] <= hi[1])
             & (boxes[:, 3] >= lo[1])
         )
-        cuts = {t for k in near for t in _cuts(flat[k][1], a, b, accept_m)}
-        cuts |= _closest(flat, boxes, a, b, pad_clear)
+        cuts = {t for k in near for t in _cuts(views[k], a, b, accept_m)}
+        cuts |= _closest(views, boxes, a, b, pad_clear)
         # Sample between boundary crossings, not on them: a point exactly on a shared
         # boundary belongs to both sides and is not a place the robot stays.
         every = np.unique(np.concatenate([uniform, np.fromiter(cuts, float, len(cuts))]))
         grid = np.unique(np.concatenate([uniform, 0.5 * (every[1:] + every[:-1])]))
         grid = grid[grid > 0.0]
         samples.append(a + grid[:, None] * (b - a))
+        seg_of.append(np.full(grid.shape[0], i, np.int64))
     xy = np.concatenate(samples)
     trace, pos = _trace(xy, list(areas), flat, boxes, accept_m)
     formula_ok = evaluate(formula, trace)
-    clear, closest = _clearance(formula, trace, pos, xy, flat, accept_m, pad_clear)
+    flight = _Flight(xy, np.concatenate(seg_of), lonlat)
+    clear, closest = _clearance(formula, trace, pos, flight, flat, views, accept_m)
     clear_ok = clear is None or clear >= clearance_m * 0.98 - 1e-6
     return CheckResult(
         ok=formula_ok and clear_ok,
@@ -224,56 +257,79 @@ def _must_avoid(formula: Formula, trace: list[frozenset[str]], props: Sequence[s
     return must
 
 
+@dataclass(frozen=True)
+class _Flight:
+    """The samples (lon/lat), the segment each lies on, and the route's corners."""
+
+    xy: NDArray[np.float64]
+    seg: NDArray[np.int64]
+    corners: NDArray[np.float64]
+
+    def stretches(self, sel: NDArray[np.int64]) -> list[NDArray[np.float64]]:
+        """The flown polylines through each run of consecutive samples in ``sel``.
+
+        A run's polyline starts and ends at its first and last sample and bends
+        at the route's corners between them, so it is the flight itself, not
+        only its samples.
+        """
+        if sel.size == 0:
+            return []
+        breaks = np.flatnonzero(np.diff(sel) != 1)
+        firsts, lasts = np.r_[sel[0], sel[breaks + 1]], np.r_[sel[breaks], sel[-1]]
+        return [
+            np.vstack([self.xy[i : i + 1], self.corners[self.seg[i] + 1 : self.seg[j] + 1],
+                       self.xy[j : j + 1]])
+            for i, j in zip(firsts, lasts, strict=True)
+        ]  # fmt: skip
+
+
 def _clearance(
     formula: Formula,
     trace: list[frozenset[str]],
     pos: NDArray[np.int64],
-    xy: NDArray[np.float64],
+    flight: _Flight,
     flat: list[tuple[str, Area]],
+    views: list[_View],
     accept_m: float,
-    pad: float,
 ) -> tuple[float | None, str | None]:
     """The smallest distance to a place while it must be avoided, and its proposition."""
     props = sorted({p for p, _ in flat})
     must = _must_avoid(formula, trace, props)
     best: float | None = None
     who: str | None = None
-    for p, area in flat:
+    for (p, _), view in zip(flat, views, strict=True):
         sel = np.flatnonzero(must[pos, props.index(p)])
         if sel.size == 0:
             continue
-        x0, y0, x1, y1 = _box(area, pad)
-        inbox = (xy[sel, 0] >= x0) & (xy[sel, 0] <= x1) & (xy[sel, 1] >= y0) & (xy[sel, 1] <= y1)
-        near = sel[inbox]
-        pts = near if near.size else sel[:: max(1, sel.size // 500)]
-        d = float(_distance_m(area, xy[pts, 0], xy[pts, 1], accept_m).min())
+        d = min(_distance_m(view, line, accept_m) for line in flight.stretches(sel))
         if best is None or d < best:
             best, who = d, p
     return best, who
 
 
-def _plane(area: Area) -> NDArray[np.float64]:
-    """Metres per degree (lon, lat) in the local plane of ``area``."""
-    return np.array([np.cos(np.radians(area.lat)), 1.0]) * 111_195.0
-
-
-def _scaled(geom: Any, s: NDArray[np.float64]) -> Any:
-    return shapely.transform(geom, lambda c: c * s)
-
-
-def _distance_m(
-    area: Area, lon: NDArray[np.float64], lat: NDArray[np.float64], accept_m: float
-) -> NDArray[np.float64]:
-    """Metres from each point to the area (0 inside)."""
-    if _polygonal(area.geometry):
-        s = _plane(area)
-        geom = _scaled(area.geometry, s)
-        return np.asarray(shapely.distance(shapely.points(lon * s[0], lat * s[1]), geom))
-    return np.maximum(np.asarray(haversine_m(lat, lon, area.lat, area.lon)) - accept_m, 0.0)
+def _distance_m(view: _View, line: NDArray[np.float64], accept_m: float) -> float:
+    """Metres from a flown polyline (lon/lat) to the area (0 where it enters)."""
+    area = view.area
+    if view.polygonal:
+        s = view.plane
+        pts = line * s
+        geom = shapely.LineString(pts) if pts.shape[0] > 1 else shapely.Point(pts[0])
+        return float(shapely.distance(geom, view.scaled))
+    # a disk: the polyline's closest approach to its centre, in its local plane
+    s = view.plane
+    c = np.array([area.lon, area.lat]) * s
+    pts = line * s
+    if pts.shape[0] == 1:
+        return max(float(np.hypot(*(pts[0] - c))) - accept_m, 0.0)
+    a, d = pts[:-1], pts[1:] - pts[:-1]
+    nn = np.maximum((d * d).sum(1), 1e-18)
+    t = np.clip(((c - a) * d).sum(1) / nn, 0.0, 1.0)
+    gap = np.hypot(*(a + t[:, None] * d - c).T)
+    return max(float(gap.min()) - accept_m, 0.0)
 
 
 def _closest(
-    flat: list[tuple[str, Area]],
+    views: list[_View],
     boxes: NDArray[np.float64],
     a: NDArray[np.float64],
     b: NDArray[np.float64],
@@ -286,13 +342,12 @@ def _closest(
     hit = (boxes[:, 0] <= hi[0]) & (boxes[:, 2] >= lo[0])
     hit &= (boxes[:, 1] <= hi[1]) & (boxes[:, 3] >= lo[1])
     for k in np.flatnonzero(hit):
-        area = flat[k][1]
-        if not _polygonal(area.geometry):
+        view = views[k]
+        if not view.polygonal:
             continue  # the disk cuts already hold the closest approach
-        s = _plane(area)
+        s = view.plane
         seg = shapely.LineString([tuple(a * s), tuple(b * s)])
-        geom = _scaled(area.geometry, s)
-        ends = shapely.get_coordinates(shapely.shortest_line(seg, geom))
+        ends = shapely.get_coordinates(shapely.shortest_line(seg, view.scaled))
         if ends.shape[0] == 0:
             continue
         p = ends[0] / s
