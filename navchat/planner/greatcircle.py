@@ -31,9 +31,12 @@ def distance_m(lat1: float, lon1: float, lat2: float, lon2: float) -> float:
 
 
 def spread_m(
-    lat: float, lon: float, lats: NDArray[np.float64], lons: NDArray[np.float64]
+    lat: float | NDArray[np.float64],
+    lon: float | NDArray[np.float64],
+    lats: NDArray[np.float64],
+    lons: NDArray[np.float64],
 ) -> NDArray[np.float64]:
-    """Metres from one point to many, all in radians (numpy)."""
+    """Metres from one point to many (or pairwise from as many points), in radians (numpy)."""
     a = np.sin((lats - lat) / 2) ** 2 + np.cos(lat) * np.cos(lats) * np.sin((lons - lon) / 2) ** 2
     return np.asarray(2 * EARTH_RADIUS_M * np.arcsin(np.sqrt(np.clip(a, 0.0, 1.0))))
 
@@ -58,12 +61,13 @@ def cluster_points(
         if inv.max() < 96:
             break
         cell *= 2
-    out_lat, out_lon, out_rad = [], [], []
-    for c in range(int(inv.max()) + 1):
-        sel = inv == c
-        clat, clon = float(lat[sel].mean()), float(lon[sel].mean())
-        r = float(spread_m(clat, clon, lat[sel], lon[sel]).max())
-        out_lat.append(clat)
-        out_lon.append(clon)
-        out_rad.append(r * (1 + 1e-9) + 1e-6)
+    n = int(inv.max()) + 1
+    count = np.bincount(inv, minlength=n)
+    clat = np.bincount(inv, lat, n) / count
+    clon = np.bincount(inv, lon, n) / count
+    d = spread_m(clat[inv], clon[inv], lat, lon)
+    r = np.zeros(n)
+    np.maximum.at(r, inv, d)
+    out_lat, out_lon = clat.tolist(), clon.tolist()
+    out_rad = (r * (1 + 1e-9) + 1e-6).tolist()
     return out_lat, out_lon, out_rad
