@@ -39,6 +39,7 @@ from navchat.errors import (
 )
 from navchat.maps.hmap import HierarchicalMap
 from navchat.planner.bind import resolve
+from navchat.planner.clearance import DEFAULT_CLEARANCE_M
 from navchat.planner.core import plan_ltl
 from navchat.planner.options import PLANNERS
 
@@ -107,7 +108,8 @@ def run_tasks(
                                     time_cap_s=time_cap_s)  # fmt: skip
                     rec = plan.to_dict()
                     res: dict[str, Any] = {"ok": True, "length_m": plan.length_m, **plan.stats,
-                                           "waypoints": len(plan.waypoints)}  # fmt: skip
+                                           "waypoints": len(plan.waypoints),
+                                           "clear_m": plan.min_clearance_m}  # fmt: skip
                 except NavChatError as err:
                     rec = error_record(err, lifted=task.formula)
                     code = "time_cap" if isinstance(err, TimeCapError) else err.code
@@ -192,6 +194,9 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
                 if ok
                 else None,
                 "median_waypoints": _median(ok, "waypoints"),
+                "closest_m": min(
+                    (r["clear_m"] for r in ok if r.get("clear_m") is not None), default=None
+                ),
                 "median_path_nodes": _median(ok, "path_nodes"),
                 "length_vs_exact": statistics.median(ratios) if ratios else None,
                 "shortest": sum(
@@ -244,7 +249,7 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
     table = Table(title=f"paper benchmark on {map_name} (pvd.csv)", show_lines=False)
     cols = ("template", "planner", "solved", "median s", "max s", "exact ÷", "backups",
             "length km", "graph km", "× exact", "waypoints", "nodes", "shortest",
-            "longer")  # fmt: skip
+            "longer", "closest m")  # fmt: skip
     for col in cols:
         table.add_column(col, justify="left" if col in ("template", "planner") else "right")
     totals = {p: [0, 0] for p in planners}
@@ -261,7 +266,8 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
                           fmt(c["median_backups"], ",.0f"), fmt(c["median_length_km"], ".2f"),
                           fmt(c["median_graph_km"], ".2f"), fmt(c["length_vs_exact"], ".3f"),
                           fmt(c["median_waypoints"], ".0f"), fmt(c["median_path_nodes"], ".0f"),
-                          f"{c['shortest']}/{c['tasks']}", longer)  # fmt: skip
+                          f"{c['shortest']}/{c['tasks']}", longer,
+                          fmt(c.get("closest_m"), ".1f"))  # fmt: skip
         table.add_section()
     console = Console(width=max(Console().width, 150))
     console.print(table)
@@ -270,7 +276,9 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
         "the graph path before thinning; × exact: flown length over exact's; waypoints / nodes: "
         "after / before thinning; shortest: the graph path is the shortest any paper "
         "configuration found; exact ÷: exact's median time over this planner's (same run); "
-        "longer: tasks where exact's flown route is longer than some paper configuration's"
+        "longer: tasks where exact's flown route is longer than some paper configuration's; "
+        "closest m: the checker's smallest distance, over the template's tasks, from the flight "
+        f"to a place while the task forbids it (asked: {DEFAULT_CLEARANCE_M:g} m)"
     )
     for p, (solved, n) in totals.items():
         console.print(f"{p}: {solved}/{n} planned and verified")
