@@ -125,3 +125,23 @@ def test_frame_is_never_a_sliver() -> None:
     ground_w = (x1 - x0) * math.cos(math.radians((y0 + y1) / 2))
     assert ground_w >= 0.75 * (y1 - y0) - 1e-9
     assert y0 < 47.0 and y1 > 47.3  # both ends in frame
+
+
+def test_close_up_of_the_closest_approach_agrees_with_the_checker(
+    liechtenstein: HierarchicalMap, tmp_path: Path
+) -> None:
+    from navchat.output.plan_picture import closest_approach
+    from navchat.planner.core import plan_ltl
+
+    plan = plan_ltl(liechtenstein, "F(a) & G(!b)", {"a": "Balzers", "b": "Vaduz"},
+                    start="Schaan")  # fmt: skip
+    record = {**plan.to_dict(), "status": "ok"}
+    near = closest_approach(record, liechtenstein)
+    assert near is not None
+    letter, _, _, _, metres = near
+    assert letter == "b"
+    # the picture's own measure (route polyline to Vaduz) is the checker's, to a metre
+    assert plan.min_clearance_m is not None
+    assert abs(metres - plan.min_clearance_m) < 1.0
+    assert metres >= 0.98 * 25.0
+    assert render_plan(record, liechtenstein, tmp_path / "c.png").stat().st_size > 10_000

@@ -30,6 +30,7 @@ from navchat.output.records import route_points
 from navchat.planner.areas import feature_geometry, whole_task_letters
 
 __all__ = [
+    "closest_approach",
     "goal_geometries",
     "legend_label",
     "metres_to_degrees",
@@ -176,3 +177,38 @@ def touches_route(geom: Any, record: Mapping[str, Any]) -> bool:
     pts = route_points(record)
     line = shapely.LineString([(lon, lat) for lat, lon, _ in pts]) if len(pts) > 1 else None
     return line is not None and bool(geom.buffer(0.002).intersects(line))
+
+
+def closest_approach(
+    record: Mapping[str, Any], hmap: HierarchicalMap
+) -> tuple[str, Any, tuple[float, float], tuple[float, float], float] | None:
+    """Where the route passes nearest an area it avoids (and never enters).
+
+    Returns the area's letter, its geometry, the two nearest points (lon/lat,
+    on the route and on the area) and the distance in metres, or None when no
+    avoided area is near or the route enters it (an avoid-until constraint
+    that ends). Distances are taken in the local metric plane of the route.
+    """
+    pts = route_points(record)
+    if len(pts) < 2:
+        return None
+    lat0 = float(np.mean([p[0] for p in pts]))
+    dx, dy = metres_to_degrees(lat0)
+    to_m = np.array([1 / dx, 1 / dy])
+    line = shapely.LineString([(lon / dx, lat / dy) for lat, lon, _ in pts])
+    roles = roles_of(str(record.get("lifted") or "true"))
+    best: tuple[str, Any, tuple[float, float], tuple[float, float], float] | None = None
+    for letter, prop in sorted(dict(record.get("propositions", {})).items()):
+        if roles.get(letter) != "avoid":
+            continue
+        for feat in prop.get("features", []):
+            geom = feature_geometry(hmap, feat) if isinstance(feat, Mapping) else None
+            if geom is None:
+                continue
+            local = shapely.transform(geom, lambda c: c * to_m)
+            d = float(shapely.distance(line, local))
+            if d <= 0 or (best is not None and d >= best[4]):
+                continue
+            a, b = shapely.get_coordinates(shapely.shortest_line(line, local))
+            best = (letter, geom, (a[0] * dx, a[1] * dy), (b[0] * dx, b[1] * dy), d)
+    return best

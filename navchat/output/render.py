@@ -20,6 +20,7 @@ import shapely.affinity
 from navchat.errors import BadInputError
 from navchat.maps.hmap import HierarchicalMap
 from navchat.output.plan_picture import (
+    closest_approach,
     goal_geometries,
     legend_label,
     metres_to_degrees,
@@ -80,6 +81,7 @@ def render_plan_png(
     ax.set_ylim(box[1], box[3])
     ax.set_aspect(1 / np.cos(np.radians((box[1] + box[3]) / 2)))
     _scale_and_north(ax, box, points)
+    _closest_inset(ax, record, hmap, points)
     title = str(record.get("utterance") or record.get("lifted") or "plan")
     length = float(record.get("length_m") or 0.0)
     ax.set_title(f"{title}\n{record.get('lifted', '')} · {length / 1000:.1f} km", fontsize=10)
@@ -120,6 +122,59 @@ def _draw_propositions(ax: Any, record: Mapping[str, Any], hmap: HierarchicalMap
                 label=legend_label(letter, role, prop, tuple(used)))  # fmt: skip
     if clearance > 0:
         ax.plot([], [], "--", color=_AVOID, lw=0.9, label=f"clearance band, {clearance:g} m")
+
+
+def _closest_inset(
+    ax: Any,
+    record: Mapping[str, Any],
+    hmap: HierarchicalMap,
+    points: list[tuple[float, float, str]],
+) -> None:
+    """A close-up of the route's closest approach to an avoided area, with its clearance band.
+
+    At a town's scale a 25 m band is thinner than the line that draws it; the
+    close-up (about ten clearances across) shows the band, the route and the
+    measured distance, on the side away from the approach.
+    """
+    clearance = float(record.get("clearance_m") or 0.0)
+    near = closest_approach(record, hmap)
+    if clearance <= 0 or near is None:
+        return
+    letter, geom, on_route, on_area, metres = near
+    half_m = max(5 * clearance, 4 * metres, 100.0)
+    dx, dy = metres_to_degrees(on_route[1])
+    cx, cy = (on_route[0] + on_area[0]) / 2, (on_route[1] + on_area[1]) / 2
+    lim = (cx - half_m * dx, cy - half_m * dy, cx + half_m * dx, cy + half_m * dy)
+    x0, x1 = ax.get_xlim()
+    right = abs(on_route[0] - x0) > abs(on_route[0] - x1)  # away from the approach
+    inset = ax.inset_axes([0.02 if right else 0.6, 0.5, 0.38, 0.36])  # below the north arrow
+    inset.set_facecolor("#f7f5f0")
+    window = shapely.box(*lim)
+    roles = roles_of(str(record.get("lifted") or "true"))
+    for other, prop in dict(record.get("propositions", {})).items():
+        if roles.get(other, "goal") == "goal":  # where the route goes on to, for context
+            for feat in prop.get("features", []):
+                area = feature_geometry(hmap, feat) if isinstance(feat, Mapping) else None
+                if area is not None and area.intersects(window):
+                    _draw(inset, area.intersection(window), edge=_GOAL[0], face=_GOAL[0],
+                          width=1.2, alpha=0.22, z=1.5)  # fmt: skip
+    _draw(inset, _grown(geom, clearance).intersection(window), edge=_AVOID, face="none",
+          width=1.2, z=1.8, style="--")  # fmt: skip
+    _draw(inset, geom.intersection(window), edge=_AVOID, face=_AVOID, width=1.4, alpha=0.22,
+          z=2, hatch="////")  # fmt: skip
+    inset.plot([p[1] for p in points], [p[0] for p in points], "-", color=_ROUTE, lw=2.2, zorder=3)
+    inset.plot([on_route[0], on_area[0]], [on_route[1], on_area[1]], ":", color="black", lw=1,
+               zorder=4)  # fmt: skip
+    name = next((str(f.get("name")) for f in record["propositions"][letter]["features"]), letter)
+    inset.set_xlabel(f"closest approach: {metres:.0f} m to {name} ({letter})\n"
+                     f"dashed: the {clearance:g} m clearance band", fontsize=7,
+                     bbox={"facecolor": "white", "alpha": 0.9, "edgecolor": "none"})  # fmt: skip
+    inset.set_xlim(lim[0], lim[2])
+    inset.set_ylim(lim[1], lim[3])
+    inset.set_aspect(1 / np.cos(np.radians(cy)))
+    inset.set_xticks([])
+    inset.set_yticks([])
+    ax.indicate_inset((*lim[:2], lim[2] - lim[0], lim[3] - lim[1]), inset, edgecolor="#333333")
 
 
 def _grown(geom: Any, metres: float) -> Any:
