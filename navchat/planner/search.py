@@ -124,10 +124,11 @@ def _xyz(g: Graph) -> NDArray[np.float64]:
 @numba.njit(cache=True)
 def _astar(
     indptr, indices, weight, cr_entry, cr_ptr, cr_len, cr_flat, hot, delta, live, accepting,
-    cl_ptr, cl_xyz, cl_rad, cl_k, xyz, src_node, src_q, src_cost, node_ok, g, pred, state,
+    cl_ptr, cl_xyz, cl_rad, cl_k, xyz, src_node, src_q, src_cost, node_ok, g, pred, state, hs,
 ):  # fmt: skip
-    # g and pred come uninitialised and state (0 new, 1 open, 2 closed) zeroed by calloc, so
-    # a search pays for the pages of the states it touches, not for the whole product
+    # g, pred and hs (the heuristic, computed once per state) come uninitialised and state
+    # (0 new, 1 open, 2 closed) zeroed by calloc, so a search pays for the pages of the
+    # states it touches, not for the whole product
     nq = delta.shape[0]
     heap = [(0.0, np.int64(0))]
     heap.pop()
@@ -135,12 +136,13 @@ def _astar(
     for i in range(src_node.shape[0]):
         s = src_node[i] * nq + src_q[i]
         if state[s] == 0 or src_cost[i] < g[s]:
-            touched += state[s] == 0
+            if state[s] == 0:
+                touched += 1
+                hs[s] = _h(src_node[i], src_q[i], accepting, cl_ptr, cl_xyz, cl_rad, cl_k, xyz)
             state[s] = 1
             g[s] = src_cost[i]
             pred[s] = -2 - i
-            hh = _h(src_node[i], src_q[i], accepting, cl_ptr, cl_xyz, cl_rad, cl_k, xyz)
-            heapq.heappush(heap, (g[s] + hh, np.int64(s)))
+            heapq.heappush(heap, (g[s] + hs[s], np.int64(s)))
     expanded = 0
     while len(heap) > 0:
         _, s = heapq.heappop(heap)
@@ -171,12 +173,13 @@ def _astar(
                 continue
             ng = g[s] + weight[e]
             if state[t] == 0 or ng < g[t]:
-                touched += state[t] == 0
+                if state[t] == 0:
+                    touched += 1
+                    hs[t] = _h(w, q2, accepting, cl_ptr, cl_xyz, cl_rad, cl_k, xyz)
                 state[t] = 1
                 g[t] = ng
                 pred[t] = s
-                hh = _h(w, q2, accepting, cl_ptr, cl_xyz, cl_rad, cl_k, xyz)
-                heapq.heappush(heap, (ng + hh, np.int64(t)))
+                heapq.heappush(heap, (ng + hs[t], np.int64(t)))
     return np.int64(-1), expanded, touched
 
 
@@ -263,7 +266,7 @@ def product_search(
         dfa.table.astype(np.int64), live.astype(np.bool_), acc,
         cl_ptr, cl_xyz, cl_rad, cl_k, _xyz(g), src_node.astype(np.int64),
         src_q.astype(np.int64), src_cost.astype(np.float64), node_ok.astype(np.bool_),
-        cost, pred, state,
+        cost, pred, state, np.empty(size),
     )  # fmt: skip
     if goal < 0:
         return SearchResult([], [], -1, float("inf"), int(expanded), int(touched))
