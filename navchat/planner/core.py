@@ -261,16 +261,20 @@ def _flown(task: Task, planner: str, graph_nodes: list[int]) -> list[int]:
     """The corners flown: thinning, corner moves and, for ``exact``, the visibility search.
 
     Every step keeps the trace and never lengthens the route. The paper's
-    configurations stop after the corner moves; ``exact`` then flies the
-    shortest route over its candidate corners (:mod:`navchat.planner.visibility`).
+    configurations thin and move corners; ``exact`` flies the shortest route
+    over its candidate corners (:mod:`navchat.planner.visibility`) between the
+    two, so the corner moves start from the corners that search found.
     """
     lm = task.hmap.landmarks
     idx = np.asarray(graph_nodes, dtype=np.int64)
     keep = thin_route(task.regions, task.start, lm.lat[idx], lm.lon[idx])
-    nodes = refine_corners(lm, task.regions, task.start, [graph_nodes[k] for k in keep])
+    nodes = [graph_nodes[k] for k in keep]
     if planner == "exact":
+        # the shortest flight over the corners of the places; the corner moves then
+        # polish its corners among their nearest landmarks (the search's candidates
+        # near a corner are few)
         nodes = visibility_route(lm, task.regions, task.start, nodes)
-    return nodes
+    return refine_corners(lm, task.regions, task.start, nodes)
 
 
 def _explanation(

@@ -3,11 +3,13 @@
 Thinning and corner moves choose corners near the graph path. The shortest
 flight may bend elsewhere: around another corner of a place it must avoid,
 or into a place it must visit at another point. A shortest path around
-polygons bends only at their corners, so the candidates are the landmarks
-nearest to every corner of every region (regions dilated by the clearance
-where the formula forbids them), the ends of the edges across every region's
-boundary (where a flight enters a place or skirts it), the route's own
-corners and their neighbours, and the landmarks around its end.
+polygons bends only at their corners, so the candidates are the few landmarks
+just inside and just outside every corner of every region (regions dilated by
+the clearance where the formula forbids them), the ends of the edges across
+the boundary of every place the trace enters (where a flight touches or clips
+it), the route's own corners and their neighbours, and the landmarks around
+its end. :func:`navchat.planner.core._flown` then moves the corners found to
+better landmarks nearby (:mod:`navchat.planner.corners`).
 
 A state is ``(candidate, position in the route's collapsed trace)``; a straight
 segment between any two candidates is a move when the compiled reader reads
@@ -41,6 +43,7 @@ from navchat.planner.seglabels import _letters_one as read_segment
 __all__ = ["visibility_route"]
 
 _PER_VERTEX = 16  # landmarks nearest to each corner of a region
+_PER_SIDE = 2  # of them, the nearest inside and the nearest outside
 _PER_CORNER = 48  # landmarks nearest to each corner of the route
 _AT_END = 64  # landmarks with the last letter nearest to the route's end
 _VERTICES = 96  # corners per region at most
@@ -129,7 +132,13 @@ def _search(lat, lon, letter, want, bound, h, budget, box, bit, kind, ring_ptr, 
 
 
 def _vertex_landmarks(level: Level, reg: Region) -> NDArray[np.int64]:
-    """Landmarks nearest to each corner of a region's polygon (cached on the level)."""
+    """Landmarks just inside and just outside each corner of a region (cached on the level).
+
+    A shortest flight bends at a corner of a place only on one side of it
+    (outside, going round a place it avoids; inside, touching or staying in one
+    it visits), so of the landmarks nearest to each corner the few nearest on
+    each side are the candidates.
+    """
 
     def build() -> NDArray[np.int64]:
         if reg.polygon is None:
@@ -141,10 +150,30 @@ def _vertex_landmarks(level: Level, reg: Region) -> NDArray[np.int64]:
         while xy.shape[0] > _VERTICES:
             xy = shapely.get_coordinates(shapely.simplify(outline, tol))
             tol *= 2
-        near = [nearest(level, float(p[1]), float(p[0]), _PER_VERTEX)[0] for p in xy]
-        return np.unique(np.concatenate(near)) if near else np.zeros(0, np.int64)
+        out = []
+        for p in xy:
+            near = nearest(level, float(p[1]), float(p[0]), _PER_VERTEX)[0]
+            inside = reg.contains(level.lat[near], level.lon[near])
+            out += [near[inside][:_PER_SIDE], near[~inside][:_PER_SIDE]]
+        return np.unique(np.concatenate(out)) if out else np.zeros(0, np.int64)
 
     return level.derived.get(f"planner.vertex_landmarks.{reg.key}", build)
+
+
+def _touch_landmarks(
+    level: Level, regions: Sequence[Sequence[Region]], want: Sequence[int]
+) -> list[NDArray[np.int64]]:
+    """The ends of the edges across the boundary of every place the trace enters.
+
+    A flight touches such a place at a landmark just inside, or clips it
+    between two just outside; round a place it never enters it bends only at a
+    corner (:func:`_vertex_landmarks`).
+    """
+    entered = 0
+    for m in want:
+        entered |= int(m)
+    return [boundary_landmarks(level, r) for b, group in enumerate(regions) if entered >> b & 1
+            for r in group]  # fmt: skip
 
 
 def visibility_route(
@@ -184,7 +213,7 @@ def visibility_route(
                 want.append(m)
     pool = [np.asarray(route, np.int64)]
     # where the flight enters a place or skirts it: the ends of the edges across its boundary
-    pool += [boundary_landmarks(level, r) for group in regions for r in group]
+    pool += _touch_landmarks(level, regions, want)
     pool += [_vertex_landmarks(level, r) for group in regions for r in group]
     pool += [nearest(level, float(lat[c]), float(lon[c]), _PER_CORNER)[0] for c in route]
     end = route[-1]
