@@ -3,9 +3,9 @@
 Thinning and corner moves choose corners near the graph path. The shortest
 flight may bend elsewhere: around another corner of a place it must avoid,
 or into a place it must visit at another point. A shortest path around
-polygons bends only at their corners, so the candidates are the few landmarks
-just inside and just outside every corner of every region (regions dilated by
-the clearance where the formula forbids them), the ends of the edges across
+polygons bends only at their corners, so the candidates are the landmarks
+nearest to every corner of every region (regions dilated by the clearance
+where the formula forbids them), the ends of the edges across
 the boundary of every place the trace enters (where a flight touches or clips
 it), the route's own corners and their neighbours, and the landmarks around
 its end. :func:`navchat.planner.core._flown` then moves the corners found to
@@ -43,9 +43,10 @@ from navchat.planner.seglabels import _letters_one as read_segment
 __all__ = ["visibility_route"]
 
 _PER_VERTEX = 16  # landmarks nearest to each corner of a region
-_PER_SIDE = 2  # of them, the nearest inside and the nearest outside
-_PER_CORNER = 48  # landmarks nearest to each corner of the route
-_AT_END = 64  # landmarks with the last letter nearest to the route's end
+# landmarks nearest to each corner of the route, and with the last letter to its end
+# (the corner moves after the search try 96 more around each corner it found)
+_PER_CORNER = 24
+_AT_END = 16
 _VERTICES = 96  # corners per region at most
 # segments read at most, fewer where the regions have more vertices
 # (a reading costs in proportion); then the route stays as it was
@@ -132,13 +133,7 @@ def _search(lat, lon, letter, want, bound, h, budget, box, bit, kind, ring_ptr, 
 
 
 def _vertex_landmarks(level: Level, reg: Region) -> NDArray[np.int64]:
-    """Landmarks just inside and just outside each corner of a region (cached on the level).
-
-    A shortest flight bends at a corner of a place only on one side of it
-    (outside, going round a place it avoids; inside, touching or staying in one
-    it visits), so of the landmarks nearest to each corner the few nearest on
-    each side are the candidates.
-    """
+    """Landmarks nearest to each corner of a region's polygon (cached on the level)."""
 
     def build() -> NDArray[np.int64]:
         if reg.polygon is None:
@@ -150,12 +145,8 @@ def _vertex_landmarks(level: Level, reg: Region) -> NDArray[np.int64]:
         while xy.shape[0] > _VERTICES:
             xy = shapely.get_coordinates(shapely.simplify(outline, tol))
             tol *= 2
-        out = []
-        for p in xy:
-            near = nearest(level, float(p[1]), float(p[0]), _PER_VERTEX)[0]
-            inside = reg.contains(level.lat[near], level.lon[near])
-            out += [near[inside][:_PER_SIDE], near[~inside][:_PER_SIDE]]
-        return np.unique(np.concatenate(out)) if out else np.zeros(0, np.int64)
+        near = [nearest(level, float(p[1]), float(p[0]), _PER_VERTEX)[0] for p in xy]
+        return np.unique(np.concatenate(near)) if near else np.zeros(0, np.int64)
 
     return level.derived.get(f"planner.vertex_landmarks.{reg.key}", build)
 
@@ -221,7 +212,7 @@ def visibility_route(
     d_end = (lat[same] - lat[end]) ** 2 + (
         (lon[same] - lon[end]) * np.cos(np.radians(lat[end]))
     ) ** 2
-    pool.append(same[np.argsort(d_end, kind="stable")[:_AT_END]])
+    pool.append(same[_smallest(d_end, _AT_END)])
     cand = np.unique(np.concatenate(pool))
     cand = cand[np.isin(mask[cand], want)]
     c_lat = np.concatenate([[start[0]], lat[cand]])
@@ -241,6 +232,12 @@ def visibility_route(
     if chain.size == 0:
         return route
     return [int(cand[k - 1]) for k in chain]
+
+
+def _smallest(d: NDArray[np.float64], k: int) -> NDArray[np.int64]:
+    """Indices of the ``k`` smallest of ``d``, smallest first, ties by index (as argsort)."""
+    part = np.flatnonzero(d <= np.partition(d, k - 1)[k - 1]) if d.size > k else np.arange(d.size)
+    return part[np.lexsort((part, d[part]))][:k]
 
 
 @numba.njit(cache=True)
