@@ -85,3 +85,22 @@ def test_a_route_the_search_cannot_improve_is_returned_as_it_is() -> None:
     nodes = [int(np.flatnonzero((lm.lat == w.lat) & (lm.lon == w.lon))[0]) for w in plan.waypoints]
     assert visibility_route(lm, task.regions, START, nodes) == nodes
     assert visibility_route(lm, task.regions, START, []) == []
+
+
+@pytest.mark.slow
+def test_exact_never_flies_longer_than_a_paper_configuration_on_the_80km_twin() -> None:
+    # issue #13: with the corner moves before the search, exact flew 1.8-3.6 m longer than
+    # na-s on 6 of the 112 tasks (Wrentham or Bedford via Cumberland, avoiding Pawtucket)
+    from navchat.maps.store import open_map
+    from navchat.planner.suite import _fits, load_tasks
+
+    m = open_map("providence-80km", progress=False)
+    tasks = [t for t in load_tasks() if _fits(m, t)]
+    assert len(tasks) == 112
+    longer = []
+    for k, t in enumerate(tasks):
+        exact = plan_ltl(m, t.formula, t.bindings).length_m
+        paper = {p: plan_ltl(m, t.formula, t.bindings, planner=p).length_m for p in ("a-s", "na-s")}
+        if exact > min(paper.values()) + 1e-6:
+            longer.append((k, t.bindings, exact, paper))
+    assert longer == []

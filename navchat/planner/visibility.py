@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import heapq
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numba
 import numpy as np
@@ -63,12 +64,17 @@ def _all_done(done, want, letter_j, base, t, nt):
 
 
 @numba.njit(cache=True)
-def _search(lat, lon, letter, want, bound, h, budget, box, bit, kind, ring_ptr, ring_start, x,
-            y, cx, cy, rad):  # fmt: skip
+def _search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_pass, h_state, budget, box,
+            bit, kind, ring_ptr, ring_start, x, y, cx, cy, rad):  # fmt: skip
     """Lazy A* over (candidate, trace position); candidate 0 is the start. Returns the chain.
 
     The heap holds segments, not states: a segment is read only when it is the
     cheapest way left to reach a state, so most pairs of candidates are never read.
+    A segment from position ``t`` is keyed by the bound of the positions it can
+    reach: before the next place the trace enters (``h_stay``), or, only when it
+    can pass through that place (its ends' distances to it, ``d_pass``, fit in
+    its length), from there on (``h_pass``). A segment read is keyed again by
+    the bound of the state it reached (``h_state``) before that state is settled.
     After ``budget`` readings the search gives up (an empty chain: keep the route).
     """
     n, nt = lat.shape[0], want.shape[0]
@@ -90,17 +96,32 @@ def _search(lat, lon, letter, want, bound, h, budget, box, bit, kind, ring_ptr, 
             break
         for j in range(1, n):  # the start is never entered again
             if j != i and not _all_done(done, want, letter[j], j * nt, t, nt):
+                hl = h_stay[j, t]
+                if h_pass[j, t] < hl and d_pass[i, t] + d_pass[j, t] <= np.hypot(
+                    px[j] - px[i], py[j] - py[i]
+                ):
+                    hl = h_pass[j, t]
                 d = g[s] + distance_m(rlat[i], rlon[i], rlat[j], rlon[j])
-                if d + h[j, t] < bound:
-                    heapq.heappush(heap, (d + h[j, t], s, np.int64(j)))
+                if d + hl < bound:
+                    heapq.heappush(heap, (d + hl, s, np.int64(j)))
         s = np.int64(-1)
         while len(heap) > 0:
             key, a, jj = heapq.heappop(heap)
-            j = int(jj)
             if key >= bound:
                 heap.clear()
                 break
             ia, ta = a // nt, a % nt
+            if jj < 0:  # a segment already read, keyed by the state it reaches
+                s2 = -jj - 1
+                if not done[s2]:
+                    j = s2 // nt
+                    done[s2] = True
+                    g[s2] = g[a] + distance_m(rlat[ia], rlon[ia], rlat[j], rlon[j])
+                    pred[s2] = a
+                    s = s2
+                    break
+                continue
+            j = int(jj)
             if _all_done(done, want, letter[j], j * nt, ta, nt):
                 continue  # every state this segment could reach is settled: no need to read it
             budget -= 1
@@ -118,8 +139,13 @@ def _search(lat, lon, letter, want, bound, h, budget, box, bit, kind, ring_ptr, 
                     break
             s2 = j * nt + ta + m - 1
             if same and not done[s2]:
+                g2 = g[a] + distance_m(rlat[ia], rlon[ia], rlat[j], rlon[j])
+                if g2 + h_state[j, ta + m - 1] > key + 1e-9:
+                    if g2 + h_state[j, ta + m - 1] < bound:
+                        heapq.heappush(heap, (g2 + h_state[j, ta + m - 1], a, -s2 - 1))
+                    continue
                 done[s2] = True
-                g[s2] = key - h[j, ta]
+                g[s2] = g2
                 pred[s2] = a
                 s = s2
                 break
@@ -225,10 +251,10 @@ def visibility_route(
     keep = _to_nearest(c_lat, c_lon, np.array([0])) + h < bound
     keep[0] = True
     cand, c_lat, c_lon, c_letter = cand[keep[1:]], c_lat[keep], c_lon[keep], c_letter[keep]
-    h2 = _staged(regions, c_lat, c_lon, c_letter, w, h[keep])
+    st = _staged(regions, c_lat, c_lon, c_letter, w, h[keep])
     budget = _BUDGET * _BUDGET_VERTICES // max(_BUDGET_VERTICES, int(packed.x.size))
-    chain = _search(c_lat, c_lon, c_letter, w, bound, h2, budget,
-                    *packed.arrays())  # fmt: skip
+    chain = _search(c_lat, c_lon, st.px, st.py, c_letter, w, bound, st.h_stay, st.h_pass,
+                    st.d_pass, st.h_state, budget, *packed.arrays())  # fmt: skip
     if chain.size == 0:
         return route
     return [int(cand[k - 1]) for k in chain]
@@ -263,6 +289,18 @@ def _to_nearest(
     return np.asarray(d * (1 - 1e-9) - 1e-6, np.float64)
 
 
+@dataclass(frozen=True)
+class _Bounds:
+    """Lower bounds of the flight left, per candidate and trace position (see :func:`_staged`)."""
+
+    px: NDArray[np.float64]
+    py: NDArray[np.float64]
+    h_state: NDArray[np.float64]
+    h_stay: NDArray[np.float64]
+    h_pass: NDArray[np.float64]
+    d_pass: NDArray[np.float64]
+
+
 def _staged(
     regions: Sequence[Sequence[Region]],
     lat: NDArray[np.float64],
@@ -270,14 +308,20 @@ def _staged(
     letter: NDArray[np.int64],
     want: NDArray[np.int64],
     h: NDArray[np.float64],
-) -> NDArray[np.float64]:
-    """``h2[j, t]``: a lower bound of the flight left from candidate ``j`` at trace position ``t``.
+) -> _Bounds:
+    """Lower bounds of the flight left from candidate ``j`` at trace position ``t``.
 
-    It is the larger of the distance to the nearest end, and the distance to
-    the next place the trace must still enter plus that place's distance to
-    the nearest end (both in a local plane, shrunk by 2 % to stay below the
-    great circle over the map). For a segment whose end position is not known
-    before it is read, the smallest bound over the positions it could reach.
+    ``h_state[j, t]`` is the larger of the distance to the nearest end, and the
+    distance to the next place the trace must still enter plus that place's
+    distance to the nearest end (both in a local plane, shrunk by 2 % to stay
+    below the great circle over the map); infinite where ``j`` cannot be at
+    ``t``. A segment read from position ``t`` ends at a position not known
+    before: ``h_stay`` is the smallest bound over those before the next place
+    entered, ``h_pass`` over those from it on. In the plane a straight segment
+    through a place is at least as long as its ends' distances to the place
+    (``d_pass``, shrunk too, with a metre to spare; :func:`_search` compares
+    them with the plane coordinates ``px, py``), so most segments keep the
+    bound of staying before the place.
     """
     nt = want.shape[0]
     lat0 = float(np.mean(lat))
@@ -285,22 +329,41 @@ def _staged(
     pts = shapely.points(lon * sx, lat * sy)
     ends = pts[letter == want[-1]]
     per_t = np.tile(h[:, None], (1, nt))
+    d_pass = np.zeros((lat.shape[0], nt))
+    nxt = np.full(nt, nt)
     for t in range(nt - 1):
-        nxt = [k for k in range(t + 1, nt - 1) if want[k] != 0]
-        if not nxt or not ends.size:
+        later = [k for k in range(t + 1, nt - 1) if want[k] != 0]
+        if not later or not ends.size:
             continue
-        bit = int(want[nxt[0]]).bit_length() - 1
+        nxt[t] = later[0]
+        bit = int(want[later[0]]).bit_length() - 1
         shapes = [shapely.transform(r.polygon, lambda c: c * [sx, sy]) if r.polygon is not None
                   else shapely.Point(r.lon * sx, r.lat * sy).buffer(r.radius_m)
                   for r in regions[bit]]  # fmt: skip
         place = shapely.union_all(shapes)
         to_end = float(shapely.distance(ends, place).min())
-        per_t[:, t] = np.maximum(h, 0.98 * (np.asarray(shapely.distance(pts, place)) + to_end))
+        to_place = np.asarray(shapely.distance(pts, place))
+        per_t[:, t] = np.maximum(h, 0.98 * (to_place + to_end))
+        # a disk is read as a circle but measured here as a polygon inside it
+        spare = 1.0 + max([0.01 * r.radius_m for r in regions[bit] if r.polygon is None] or [0])
+        d_pass[:, t] = np.maximum(0.98 * to_place - spare, 0.0)
     ok = letter[:, None] == want[None, :]
     vals = np.where(ok, per_t, np.inf)
-    out = np.minimum.accumulate(vals[:, ::-1], axis=1)[:, ::-1]  # the best from t onwards
-    out[~np.isfinite(out)] = 0.0
-    return np.ascontiguousarray(out)
+    after = np.minimum.accumulate(vals[:, ::-1], axis=1)[:, ::-1]  # the best from t onwards
+    h_stay = np.full_like(vals, np.inf)
+    h_pass = np.full_like(vals, np.inf)
+    for t in range(nt):
+        h_stay[:, t] = vals[:, t : nxt[t]].min(axis=1)
+        if nxt[t] < nt:
+            h_pass[:, t] = after[:, nxt[t]]
+    return _Bounds(
+        px=np.ascontiguousarray(lon * sx),
+        py=np.ascontiguousarray(lat * sy),
+        h_state=np.ascontiguousarray(vals),
+        h_stay=h_stay,
+        h_pass=h_pass,
+        d_pass=d_pass,
+    )
 
 
 def _length(lat: NDArray[np.float64], lon: NDArray[np.float64]) -> float:
