@@ -33,7 +33,7 @@ import numpy as np
 import shapely
 from numpy.typing import NDArray
 
-from navchat.maps.hmap import Level
+from navchat.maps.hmap import EARTH_RADIUS_M, Level
 from navchat.planner.greatcircle import distance_m
 from navchat.planner.labels import Region, boundary_landmarks, level_mask, point_mask
 from navchat.planner.nearby import nearest
@@ -271,13 +271,17 @@ def _nearest_of(rlat, rlon, goal):
     out = np.zeros(rlat.shape[0])
     if goal.shape[0] == 0:
         return out
+    # the nearest by chord through the sphere is the nearest by great circle: three
+    # products a pair, then one arcsine a point (the haversine's, 2R asin(chord / 2))
+    cl = np.cos(rlat)
+    ux, uy, uz = cl * np.cos(rlon), cl * np.sin(rlon), np.sin(rlat)
     for k in range(rlat.shape[0]):
         best = np.inf
         for j in goal:
-            d = distance_m(rlat[k], rlon[k], rlat[j], rlon[j])
-            if d < best:
-                best = d
-        out[k] = best
+            c2 = (ux[k] - ux[j]) ** 2 + (uy[k] - uy[j]) ** 2 + (uz[k] - uz[j]) ** 2
+            if c2 < best:
+                best = c2
+        out[k] = 2 * EARTH_RADIUS_M * np.arcsin(min(np.sqrt(best) / 2, 1.0))
     return out
 
 
