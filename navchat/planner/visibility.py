@@ -64,18 +64,39 @@ def _all_done(done, want, letter_j, base, t, nt):
 
 
 @numba.njit(cache=True)
+def _push_segments(heap, s, g_s, rlat, rlon, px, py, letter, want, done, bound, h_stay, h_pass,
+                   d_pass):  # fmt: skip
+    """Push the segments from state ``s`` whose key is below the bound.
+
+    A segment from position ``t`` is keyed by the bound of the positions it can
+    reach: before the next place the trace enters (``h_stay``), or, only when it
+    can pass through that place (its ends' distances to it, ``d_pass``, fit in
+    its length), from there on (``h_pass``).
+    """
+    n, nt = rlat.shape[0], want.shape[0]
+    i, t = s // nt, s % nt
+    for j in range(1, n):  # the start is never entered again
+        if j != i and not _all_done(done, want, letter[j], j * nt, t, nt):
+            hl = h_stay[j, t]
+            if h_pass[j, t] < hl and d_pass[i, t] + d_pass[j, t] <= np.hypot(
+                px[j] - px[i], py[j] - py[i]
+            ):
+                hl = h_pass[j, t]
+            d = g_s + distance_m(rlat[i], rlon[i], rlat[j], rlon[j])
+            if d + hl < bound:
+                heapq.heappush(heap, (d + hl, s, np.int64(j)))
+
+
+@numba.njit(cache=True)
 def _search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_pass, h_state, budget, box,
             bit, kind, ring_ptr, ring_start, x, y, cx, cy, rad):  # fmt: skip
     """Lazy A* over (candidate, trace position); candidate 0 is the start. Returns the chain.
 
     The heap holds segments, not states: a segment is read only when it is the
-    cheapest way left to reach a state, so most pairs of candidates are never read.
-    A segment from position ``t`` is keyed by the bound of the positions it can
-    reach: before the next place the trace enters (``h_stay``), or, only when it
-    can pass through that place (its ends' distances to it, ``d_pass``, fit in
-    its length), from there on (``h_pass``). A segment read is keyed again by
-    the bound of the state it reached (``h_state``) before that state is settled.
-    After ``budget`` readings the search gives up (an empty chain: keep the route).
+    cheapest way left to reach a state, so most pairs of candidates are never read
+    (:func:`_push_segments` keys them). A segment read is keyed again by the bound
+    of the state it reached (``h_state``) before that state is settled. After
+    ``budget`` readings the search gives up (an empty chain: keep the route).
     """
     n, nt = lat.shape[0], want.shape[0]
     rlat, rlon = np.radians(lat), np.radians(lon)
@@ -91,19 +112,10 @@ def _search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_pass, h_sta
     heap.pop()
     s = np.int64(0)
     while True:
-        i, t = s // nt, s % nt
-        if t == nt - 1:
+        if s % nt == nt - 1:
             break
-        for j in range(1, n):  # the start is never entered again
-            if j != i and not _all_done(done, want, letter[j], j * nt, t, nt):
-                hl = h_stay[j, t]
-                if h_pass[j, t] < hl and d_pass[i, t] + d_pass[j, t] <= np.hypot(
-                    px[j] - px[i], py[j] - py[i]
-                ):
-                    hl = h_pass[j, t]
-                d = g[s] + distance_m(rlat[i], rlon[i], rlat[j], rlon[j])
-                if d + hl < bound:
-                    heapq.heappush(heap, (d + hl, s, np.int64(j)))
+        _push_segments(heap, s, g[s], rlat, rlon, px, py, letter, want, done, bound, h_stay,
+                       h_pass, d_pass)  # fmt: skip
         s = np.int64(-1)
         while len(heap) > 0:
             key, a, jj = heapq.heappop(heap)
