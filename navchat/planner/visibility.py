@@ -5,9 +5,11 @@ flight may bend elsewhere: around another corner of a place it must avoid,
 or into a place it must visit at another point. A shortest path around
 polygons bends only at their corners, so the candidates are the landmarks
 nearest to every corner of every region (regions dilated by the clearance
-where the formula forbids them), the ends of the edges across every region's
-boundary (where a flight enters a place or skirts it), the route's own
-corners and their neighbours, and the landmarks around its end.
+where the formula forbids them), the ends of the edges across
+the boundary of every place the trace enters (where a flight touches or clips
+it), the route's own corners and their neighbours, and the landmarks around
+its end. :func:`navchat.planner.core._flown` then moves the corners found to
+better landmarks nearby (:mod:`navchat.planner.corners`).
 
 A state is ``(candidate, position in the route's collapsed trace)``; a straight
 segment between any two candidates is a move when the compiled reader reads
@@ -24,13 +26,14 @@ from __future__ import annotations
 
 import heapq
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numba
 import numpy as np
 import shapely
 from numpy.typing import NDArray
 
-from navchat.maps.hmap import Level
+from navchat.maps.hmap import EARTH_RADIUS_M, Level
 from navchat.planner.greatcircle import distance_m
 from navchat.planner.labels import Region, boundary_landmarks, level_mask, point_mask
 from navchat.planner.nearby import nearest
@@ -41,8 +44,10 @@ from navchat.planner.seglabels import _letters_one as read_segment
 __all__ = ["visibility_route"]
 
 _PER_VERTEX = 16  # landmarks nearest to each corner of a region
-_PER_CORNER = 48  # landmarks nearest to each corner of the route
-_AT_END = 64  # landmarks with the last letter nearest to the route's end
+# landmarks nearest to each corner of the route, and with the last letter to its end
+# (the corner moves after the search try 96 more around each corner it found)
+_PER_CORNER = 24
+_AT_END = 16
 _VERTICES = 96  # corners per region at most
 # segments read at most, fewer where the regions have more vertices
 # (a reading costs in proportion); then the route stays as it was
@@ -59,13 +64,39 @@ def _all_done(done, want, letter_j, base, t, nt):
 
 
 @numba.njit(cache=True)
-def _search(lat, lon, letter, want, bound, h, budget, box, bit, kind, ring_ptr, ring_start, x,
-            y, cx, cy, rad):  # fmt: skip
+def _push_segments(heap, s, g_s, rlat, rlon, px, py, letter, want, done, bound, h_stay, h_pass,
+                   d_pass):  # fmt: skip
+    """Push the segments from state ``s`` whose key is below the bound.
+
+    A segment from position ``t`` is keyed by the bound of the positions it can
+    reach: before the next place the trace enters (``h_stay``), or, only when it
+    can pass through that place (its ends' distances to it, ``d_pass``, fit in
+    its length), from there on (``h_pass``).
+    """
+    n, nt = rlat.shape[0], want.shape[0]
+    i, t = s // nt, s % nt
+    for j in range(1, n):  # the start is never entered again
+        if j != i and not _all_done(done, want, letter[j], j * nt, t, nt):
+            hl = h_stay[j, t]
+            if h_pass[j, t] < hl and d_pass[i, t] + d_pass[j, t] <= np.hypot(
+                px[j] - px[i], py[j] - py[i]
+            ):
+                hl = h_pass[j, t]
+            d = g_s + distance_m(rlat[i], rlon[i], rlat[j], rlon[j])
+            if d + hl < bound:
+                heapq.heappush(heap, (d + hl, s, np.int64(j)))
+
+
+@numba.njit(cache=True)
+def _search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_pass, h_state, budget, box,
+            bit, kind, ring_ptr, ring_start, x, y, cx, cy, rad):  # fmt: skip
     """Lazy A* over (candidate, trace position); candidate 0 is the start. Returns the chain.
 
     The heap holds segments, not states: a segment is read only when it is the
-    cheapest way left to reach a state, so most pairs of candidates are never read.
-    After ``budget`` readings the search gives up (an empty chain: keep the route).
+    cheapest way left to reach a state, so most pairs of candidates are never read
+    (:func:`_push_segments` keys them). A segment read is keyed again by the bound
+    of the state it reached (``h_state``) before that state is settled. After
+    ``budget`` readings the search gives up (an empty chain: keep the route).
     """
     n, nt = lat.shape[0], want.shape[0]
     rlat, rlon = np.radians(lat), np.radians(lon)
@@ -81,22 +112,28 @@ def _search(lat, lon, letter, want, bound, h, budget, box, bit, kind, ring_ptr, 
     heap.pop()
     s = np.int64(0)
     while True:
-        i, t = s // nt, s % nt
-        if t == nt - 1:
+        if s % nt == nt - 1:
             break
-        for j in range(1, n):  # the start is never entered again
-            if j != i and not _all_done(done, want, letter[j], j * nt, t, nt):
-                d = g[s] + distance_m(rlat[i], rlon[i], rlat[j], rlon[j])
-                if d + h[j, t] < bound:
-                    heapq.heappush(heap, (d + h[j, t], s, np.int64(j)))
+        _push_segments(heap, s, g[s], rlat, rlon, px, py, letter, want, done, bound, h_stay,
+                       h_pass, d_pass)  # fmt: skip
         s = np.int64(-1)
         while len(heap) > 0:
             key, a, jj = heapq.heappop(heap)
-            j = int(jj)
             if key >= bound:
                 heap.clear()
                 break
             ia, ta = a // nt, a % nt
+            if jj < 0:  # a segment already read, keyed by the state it reaches
+                s2 = -jj - 1
+                if not done[s2]:
+                    j = s2 // nt
+                    done[s2] = True
+                    g[s2] = g[a] + distance_m(rlat[ia], rlon[ia], rlat[j], rlon[j])
+                    pred[s2] = a
+                    s = s2
+                    break
+                continue
+            j = int(jj)
             if _all_done(done, want, letter[j], j * nt, ta, nt):
                 continue  # every state this segment could reach is settled: no need to read it
             budget -= 1
@@ -114,8 +151,13 @@ def _search(lat, lon, letter, want, bound, h, budget, box, bit, kind, ring_ptr, 
                     break
             s2 = j * nt + ta + m - 1
             if same and not done[s2]:
+                g2 = g[a] + distance_m(rlat[ia], rlon[ia], rlat[j], rlon[j])
+                if g2 + h_state[j, ta + m - 1] > key + 1e-9:
+                    if g2 + h_state[j, ta + m - 1] < bound:
+                        heapq.heappush(heap, (g2 + h_state[j, ta + m - 1], a, -s2 - 1))
+                    continue
                 done[s2] = True
-                g[s2] = key - h[j, ta]
+                g[s2] = g2
                 pred[s2] = a
                 s = s2
                 break
@@ -145,6 +187,22 @@ def _vertex_landmarks(level: Level, reg: Region) -> NDArray[np.int64]:
         return np.unique(np.concatenate(near)) if near else np.zeros(0, np.int64)
 
     return level.derived.get(f"planner.vertex_landmarks.{reg.key}", build)
+
+
+def _touch_landmarks(
+    level: Level, regions: Sequence[Sequence[Region]], want: Sequence[int]
+) -> list[NDArray[np.int64]]:
+    """The ends of the edges across the boundary of every place the trace enters.
+
+    A flight touches such a place at a landmark just inside, or clips it
+    between two just outside; round a place it never enters it bends only at a
+    corner (:func:`_vertex_landmarks`).
+    """
+    entered = 0
+    for m in want:
+        entered |= int(m)
+    return [boundary_landmarks(level, r) for b, group in enumerate(regions) if entered >> b & 1
+            for r in group]  # fmt: skip
 
 
 def visibility_route(
@@ -184,7 +242,7 @@ def visibility_route(
                 want.append(m)
     pool = [np.asarray(route, np.int64)]
     # where the flight enters a place or skirts it: the ends of the edges across its boundary
-    pool += [boundary_landmarks(level, r) for group in regions for r in group]
+    pool += _touch_landmarks(level, regions, want)
     pool += [_vertex_landmarks(level, r) for group in regions for r in group]
     pool += [nearest(level, float(lat[c]), float(lon[c]), _PER_CORNER)[0] for c in route]
     end = route[-1]
@@ -192,7 +250,7 @@ def visibility_route(
     d_end = (lat[same] - lat[end]) ** 2 + (
         (lon[same] - lon[end]) * np.cos(np.radians(lat[end]))
     ) ** 2
-    pool.append(same[np.argsort(d_end, kind="stable")[:_AT_END]])
+    pool.append(same[_smallest(d_end, _AT_END)])
     cand = np.unique(np.concatenate(pool))
     cand = cand[np.isin(mask[cand], want)]
     c_lat = np.concatenate([[start[0]], lat[cand]])
@@ -205,13 +263,19 @@ def visibility_route(
     keep = _to_nearest(c_lat, c_lon, np.array([0])) + h < bound
     keep[0] = True
     cand, c_lat, c_lon, c_letter = cand[keep[1:]], c_lat[keep], c_lon[keep], c_letter[keep]
-    h2 = _staged(regions, c_lat, c_lon, c_letter, w, h[keep])
+    st = _staged(regions, c_lat, c_lon, c_letter, w, h[keep])
     budget = _BUDGET * _BUDGET_VERTICES // max(_BUDGET_VERTICES, int(packed.x.size))
-    chain = _search(c_lat, c_lon, c_letter, w, bound, h2, budget,
-                    *packed.arrays())  # fmt: skip
+    chain = _search(c_lat, c_lon, st.px, st.py, c_letter, w, bound, st.h_stay, st.h_pass,
+                    st.d_pass, st.h_state, budget, *packed.arrays())  # fmt: skip
     if chain.size == 0:
         return route
     return [int(cand[k - 1]) for k in chain]
+
+
+def _smallest(d: NDArray[np.float64], k: int) -> NDArray[np.int64]:
+    """Indices of the ``k`` smallest of ``d``, smallest first, ties by index (as argsort)."""
+    part = np.flatnonzero(d <= np.partition(d, k - 1)[k - 1]) if d.size > k else np.arange(d.size)
+    return part[np.lexsort((part, d[part]))][:k]
 
 
 @numba.njit(cache=True)
@@ -219,13 +283,17 @@ def _nearest_of(rlat, rlon, goal):
     out = np.zeros(rlat.shape[0])
     if goal.shape[0] == 0:
         return out
+    # the nearest by chord through the sphere is the nearest by great circle: three
+    # products a pair, then one arcsine a point (the haversine's, 2R asin(chord / 2))
+    cl = np.cos(rlat)
+    ux, uy, uz = cl * np.cos(rlon), cl * np.sin(rlon), np.sin(rlat)
     for k in range(rlat.shape[0]):
         best = np.inf
         for j in goal:
-            d = distance_m(rlat[k], rlon[k], rlat[j], rlon[j])
-            if d < best:
-                best = d
-        out[k] = best
+            c2 = (ux[k] - ux[j]) ** 2 + (uy[k] - uy[j]) ** 2 + (uz[k] - uz[j]) ** 2
+            if c2 < best:
+                best = c2
+        out[k] = 2 * EARTH_RADIUS_M * np.arcsin(min(np.sqrt(best) / 2, 1.0))
     return out
 
 
@@ -237,6 +305,18 @@ def _to_nearest(
     return np.asarray(d * (1 - 1e-9) - 1e-6, np.float64)
 
 
+@dataclass(frozen=True)
+class _Bounds:
+    """Lower bounds of the flight left, per candidate and trace position (see :func:`_staged`)."""
+
+    px: NDArray[np.float64]
+    py: NDArray[np.float64]
+    h_state: NDArray[np.float64]
+    h_stay: NDArray[np.float64]
+    h_pass: NDArray[np.float64]
+    d_pass: NDArray[np.float64]
+
+
 def _staged(
     regions: Sequence[Sequence[Region]],
     lat: NDArray[np.float64],
@@ -244,14 +324,20 @@ def _staged(
     letter: NDArray[np.int64],
     want: NDArray[np.int64],
     h: NDArray[np.float64],
-) -> NDArray[np.float64]:
-    """``h2[j, t]``: a lower bound of the flight left from candidate ``j`` at trace position ``t``.
+) -> _Bounds:
+    """Lower bounds of the flight left from candidate ``j`` at trace position ``t``.
 
-    It is the larger of the distance to the nearest end, and the distance to
-    the next place the trace must still enter plus that place's distance to
-    the nearest end (both in a local plane, shrunk by 2 % to stay below the
-    great circle over the map). For a segment whose end position is not known
-    before it is read, the smallest bound over the positions it could reach.
+    ``h_state[j, t]`` is the larger of the distance to the nearest end, and the
+    distance to the next place the trace must still enter plus that place's
+    distance to the nearest end (both in a local plane, shrunk by 2 % to stay
+    below the great circle over the map); infinite where ``j`` cannot be at
+    ``t``. A segment read from position ``t`` ends at a position not known
+    before: ``h_stay`` is the smallest bound over those before the next place
+    entered, ``h_pass`` over those from it on. In the plane a straight segment
+    through a place is at least as long as its ends' distances to the place
+    (``d_pass``, shrunk too, with a metre to spare; :func:`_search` compares
+    them with the plane coordinates ``px, py``), so most segments keep the
+    bound of staying before the place.
     """
     nt = want.shape[0]
     lat0 = float(np.mean(lat))
@@ -259,22 +345,41 @@ def _staged(
     pts = shapely.points(lon * sx, lat * sy)
     ends = pts[letter == want[-1]]
     per_t = np.tile(h[:, None], (1, nt))
+    d_pass = np.zeros((lat.shape[0], nt))
+    nxt = np.full(nt, nt)
     for t in range(nt - 1):
-        nxt = [k for k in range(t + 1, nt - 1) if want[k] != 0]
-        if not nxt or not ends.size:
+        later = [k for k in range(t + 1, nt - 1) if want[k] != 0]
+        if not later or not ends.size:
             continue
-        bit = int(want[nxt[0]]).bit_length() - 1
+        nxt[t] = later[0]
+        bit = int(want[later[0]]).bit_length() - 1
         shapes = [shapely.transform(r.polygon, lambda c: c * [sx, sy]) if r.polygon is not None
                   else shapely.Point(r.lon * sx, r.lat * sy).buffer(r.radius_m)
                   for r in regions[bit]]  # fmt: skip
         place = shapely.union_all(shapes)
         to_end = float(shapely.distance(ends, place).min())
-        per_t[:, t] = np.maximum(h, 0.98 * (np.asarray(shapely.distance(pts, place)) + to_end))
+        to_place = np.asarray(shapely.distance(pts, place))
+        per_t[:, t] = np.maximum(h, 0.98 * (to_place + to_end))
+        # a disk is read as a circle but measured here as a polygon inside it
+        spare = 1.0 + max([0.01 * r.radius_m for r in regions[bit] if r.polygon is None] or [0])
+        d_pass[:, t] = np.maximum(0.98 * to_place - spare, 0.0)
     ok = letter[:, None] == want[None, :]
     vals = np.where(ok, per_t, np.inf)
-    out = np.minimum.accumulate(vals[:, ::-1], axis=1)[:, ::-1]  # the best from t onwards
-    out[~np.isfinite(out)] = 0.0
-    return np.ascontiguousarray(out)
+    after = np.minimum.accumulate(vals[:, ::-1], axis=1)[:, ::-1]  # the best from t onwards
+    h_stay = np.full_like(vals, np.inf)
+    h_pass = np.full_like(vals, np.inf)
+    for t in range(nt):
+        h_stay[:, t] = vals[:, t : nxt[t]].min(axis=1)
+        if nxt[t] < nt:
+            h_pass[:, t] = after[:, nxt[t]]
+    return _Bounds(
+        px=np.ascontiguousarray(lon * sx),
+        py=np.ascontiguousarray(lat * sy),
+        h_state=np.ascontiguousarray(vals),
+        h_stay=h_stay,
+        h_pass=h_pass,
+        d_pass=d_pass,
+    )
 
 
 def _length(lat: NDArray[np.float64], lon: NDArray[np.float64]) -> float:
