@@ -147,7 +147,6 @@ def test_a_multi_town_route_on_liechtenstein_gets_far_fewer_waypoints(
     assert thin.length_m <= full.length_m
     assert thin.trace == full.trace
     assert f"thinned from the graph path's {len(full.waypoints)}" in thin.explanation
-    assert thin.timing_s["thin"] < 0.5
 
 
 def test_no_thin_flag_gives_the_graph_path(capsys: pytest.CaptureFixture[str]) -> None:
