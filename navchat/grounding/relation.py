@@ -206,7 +206,7 @@ class _Frame:
 def _anchor(hmap: HierarchicalMap, level: str, index: int) -> tuple[_Frame, shapely.Geometry]:
     lv = hmap.level(level)
     frame = _Frame(float(lv.lat[index]), float(lv.lon[index]))
-    return frame, frame.project(lv.geometry[index])
+    return frame, frame.project(lv.geometry_at(index))
 
 
 def anchor_distance_m(

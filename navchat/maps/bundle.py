@@ -34,7 +34,6 @@ shapely's WKB reader, the rest through ``json``. Loading never re-reads OSM.
 from __future__ import annotations
 
 import hashlib
-import itertools
 import json
 import os
 import shutil
@@ -54,6 +53,7 @@ from navchat.maps.indexes import EXTRA as INDEX_EXTRA
 from navchat.maps.indexes import attach, index_fields
 from navchat.maps.tagstore import LazyTags, encode_tags
 from navchat.maps.water import WATER_FILE, water_from_wkb, water_to_wkb
+from navchat.maps.wkbgeoms import DeferredGeometries
 
 __all__ = [
     "FORMAT_VERSION",
@@ -265,9 +265,6 @@ def _load_levels(r: BundleReader, manifest: dict[str, Any]) -> dict[str, Level]:
     if offsets.shape != (total + 1,) or int(offsets[-1]) != len(blob):
         msg = f"map bundle {d} is damaged: the geometry index does not match; rebuild it"
         raise MapError(msg)
-    chunks = np.empty(total, dtype=object)
-    chunks[:] = [blob[a:b] for a, b in itertools.pairwise(offsets.tolist())]
-    geometry = np.asarray(shapely.from_wkb(chunks), dtype=object) if total else chunks
     names_of = json.loads(r.read("names.json"))
     tag_data, tag_offsets = r.read("tags.json"), r.array("tags_offsets.npy")
     if tag_offsets.shape != (total + 1,) or int(tag_offsets[-1]) != len(tag_data):
@@ -298,10 +295,12 @@ def _load_levels(r: BundleReader, manifest: dict[str, Any]) -> dict[str, Level]:
             name=name,
             names=names,
             tags=tags,
-            geometry=geometry[node],
+            geometry=np.empty(0, dtype=object),
             parents=parents,
             **columns,
         )
+        # decoded on first use: a plan reads a few of the 250k landmark shapes
+        levels[name].defer_geometry(DeferredGeometries(blob, offsets[start : start + n + 1]))
         start, estart = start + n, estart + e
     if pstart != parents_all.shape[0]:
         raise ValueError("parents.npy has the wrong length")

@@ -14,13 +14,14 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import shapely
 from numpy.typing import NDArray
 
 from navchat.maps.derived import DerivedState
+from navchat.maps.wkbgeoms import DeferredGeometries, Geometries
 
 __all__ = [
     "EARTH_RADIUS_M",
@@ -154,7 +155,8 @@ class Level:
     names : list of str
     tags : list of dict
     geometry : ndarray of object
-        Shapely geometries (lon/lat); points for point features.
+        Shapely geometries (lon/lat); points for point features. A bundle's
+        are decoded on first use (:class:`DeferredGeometries`).
     approximated : ndarray of bool
     edges : ndarray of int32, shape (E, 2)
         Delaunay edges ``(i, j)`` with ``i < j``.
@@ -174,7 +176,10 @@ class Level:
     lon: NDArray[np.float64]
     names: list[str]
     tags: Sequence[dict[str, str]]
-    geometry: NDArray[np.object_]
+    if TYPE_CHECKING:
+        geometry: NDArray[np.object_]
+    else:
+        geometry: Geometries = Geometries()
     approximated: NDArray[np.bool_]
     edges: NDArray[np.int32]
     edge_length_m: NDArray[np.float64]
@@ -183,6 +188,23 @@ class Level:
 
     def __len__(self) -> int:
         return int(self.lat.shape[0])
+
+    def defer_geometry(self, geometries: DeferredGeometries) -> None:
+        """Take the geometries as WKB, to be decoded when :attr:`geometry` is first read."""
+        if len(geometries) != len(self):
+            msg = f"{len(geometries)} geometries for {len(self)} {self.name} locations"
+            raise ValueError(msg)
+        self.__dict__["_geometry"] = geometries
+
+    @property
+    def geometry_decoded(self) -> bool:
+        """True when :attr:`geometry` is an array already (nothing left to decode)."""
+        return isinstance(self.__dict__["_geometry"], np.ndarray)
+
+    def geometry_at(self, index: int) -> Any:
+        """Geometry ``index``, without decoding the others while they wait as WKB."""
+        value = self.__dict__["_geometry"]
+        return value[int(index)] if isinstance(value, np.ndarray) else value.one(int(index))
 
     def feature(self, index: int) -> Feature:
         """Return location ``index`` as a :class:`Feature`."""
@@ -196,7 +218,7 @@ class Level:
             lat=float(self.lat[i]),
             lon=float(self.lon[i]),
             tags=self.tags[i],
-            approximated_area=self.geometry[i] if bool(self.approximated[i]) else None,
+            approximated_area=self.geometry_at(i) if bool(self.approximated[i]) else None,
         )
 
     @cached_property

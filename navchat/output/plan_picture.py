@@ -126,7 +126,7 @@ def water_geometries(hmap: HierarchicalMap, view: Any) -> list[Any]:
         if not len(level):
             continue
         for i in np.sort(level.geometry_tree.query(view, predicate="intersects")):
-            geom = level.geometry[int(i)]
+            geom = level.geometry_at(int(i))
             if shapely.get_dimensions(geom) == 2 and is_water(level.tags[int(i)]):
                 out.append(geom)
     return out

@@ -82,7 +82,7 @@ def feature_geometry(hmap: HierarchicalMap, feature: Mapping[str, Any]) -> Any |
         return None
     code = OSM_TYPES.index(str(feature["osm_type"]))
     hits = np.flatnonzero((level.osm_id == int(feature["osm_id"])) & (level.osm_type == code))
-    return level.geometry[int(hits[0])] if hits.size else None
+    return level.geometry_at(int(hits[0])) if hits.size else None
 
 
 def _geojson(geom: Any) -> dict[str, Any]:

@@ -79,7 +79,7 @@ def areas_of(
 ) -> dict[str, list[Area]]:
     """The checker's view of the bound features."""
     return {
-        p: [Area(hmap.levels[ft.level].geometry[ft.index], ft.lat, ft.lon) for ft in feats]
+        p: [Area(hmap.levels[ft.level].geometry_at(ft.index), ft.lat, ft.lon) for ft in feats]
         for p, feats in bound.items()
     }
 

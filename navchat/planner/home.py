@@ -65,7 +65,7 @@ def outside_at_start(
     for p, feats in bound.items():
         inside = False
         for ft in feats:
-            geom = hmap.levels[ft.level].geometry[ft.index]
+            geom = hmap.levels[ft.level].geometry_at(ft.index)
             if geom is not None and shapely.get_dimensions(geom) == 2:
                 inside = inside or bool(shapely.covers(geom, point))
         if not inside:

@@ -119,7 +119,7 @@ def _abstract_entries(
         if table[qk, 1 << b] == qk:
             continue  # crossing this proposition alone keeps q_k: harmless
         for ft in task.bound[task.dfa.props[b]]:
-            geom = task.hmap.levels[ft.level].geometry[ft.index]
+            geom = task.hmap.levels[ft.level].geometry_at(ft.index)
             hit = np.asarray(shapely.intersects(lines, geom))[g.eid]
             # V - s': the crossed state is neither where the edge starts nor ends
             inside = ((label[g.src] >> b) & 1).astype(bool) | ((label[g.indices] >> b) & 1).astype(
@@ -206,7 +206,7 @@ def _project(
 ) -> list[int] | None:
     """A* on the landmark edges meeting the abstract path's locations (Fig. 3)."""
     lm = task.hmap.landmarks
-    geoms = [level.geometry[s] for s in path]
+    geoms = [level.geometry_at(s) for s in path]
     edges = np.unique(
         np.concatenate([lm.edge_tree.query(gm, predicate="intersects") for gm in geoms])
     )

@@ -77,7 +77,7 @@ class Region:
 
 def region_of(level: Level, index: int, accept_m: float) -> Region:
     """The region of location ``index`` of ``level``."""
-    geom = level.geometry[int(index)]
+    geom = level.geometry_at(int(index))
     poly = geom if geom is not None and shapely.get_dimensions(geom) == 2 else None
     if poly is not None:
         shapely.prepare(poly)
