@@ -35,20 +35,27 @@ def graph_of(level: Level) -> Graph:
 
 
 def _build_graph(level: Level) -> Graph:
-    # The entry order is the map's (built with it and kept in its bundle).
+    # The entry order is the map's (built with it and kept in its bundle). The entries are
+    # sorted by source, so the sources are a run per row, and each entry's edge and
+    # direction give its target and length: one gather each, no concatenated copies.
     m = int(level.edges.shape[0])
     indptr, order = csr_order(level)
-    src = np.concatenate([level.edges[:, 0], level.edges[:, 1]])[order].astype(np.int64)
-    dst = np.concatenate([level.edges[:, 1], level.edges[:, 0]])[order].astype(np.int64)
-    w = np.concatenate([level.edge_length_m, level.edge_length_m])[order].astype(np.float64)
+    indptr = np.asarray(indptr, np.int64)
+    order = np.asarray(order, np.int64)
+    forward = order < m
+    eid = np.where(forward, order, order - m)
+    ends = np.ascontiguousarray(level.edges).reshape(-1)  # i0, j0, i1, j1, ...
+    dst = ends[2 * eid + forward].astype(np.int64)
+    w = np.asarray(level.edge_length_m, np.float64)[eid]
+    src = np.repeat(np.arange(len(level), dtype=np.int64), np.diff(indptr))
     pos = np.empty(2 * m, np.int64)
     pos[order] = np.arange(2 * m)
     return Graph(
-        indptr=np.asarray(indptr, np.int64),
+        indptr=indptr,
         indices=dst,
         weight=w,
-        eid=(order % max(m, 1)).astype(np.int64),
-        forward=np.asarray(order < m),
+        eid=eid,
+        forward=forward,
         src=src,
         lat=np.radians(np.asarray(level.lat, float)),
         lon=np.radians(np.asarray(level.lon, float)),
