@@ -25,6 +25,7 @@ import shapely
 from numpy.typing import NDArray
 
 from navchat.maps.hmap import Level
+from navchat.planner.boundgrid import near_boundary
 from navchat.planner.regions import DEG_M, Region, RegionKey, region_of
 
 __all__ = [
@@ -162,6 +163,8 @@ def _crossing_edges(level: Level, reg: Region) -> NDArray[np.int64]:
         cand = np.flatnonzero(
             (bb[:, 0] <= x1) & (bb[:, 2] >= x0) & (bb[:, 1] <= y1) & (bb[:, 3] >= y0)
         )
+        if reg.polygon is not None:  # most of a big city's edges are nowhere near its boundary
+            cand = cand[near_boundary(reg.polygon, bb[cand])]
         e = level.edges[cand]
         a_lon, a_lat = level.lon[e[:, 0]], level.lat[e[:, 0]]
         b_lon, b_lat = level.lon[e[:, 1]], level.lat[e[:, 1]]
