@@ -28,7 +28,6 @@ from navchat.errors import (
 from navchat.ltl.formula import Formula, parse
 from navchat.maps.hmap import Feature, HierarchicalMap
 from navchat.planner.areas import plan_areas
-from navchat.planner.core import parse_start, plan_ltl
 from navchat.planner.options import PlanOptions
 from navchat.planner.record import Plan
 
@@ -51,12 +50,24 @@ class Navigator:
     def __init__(self, hmap: HierarchicalMap, name: str | None = None) -> None:
         self._map = hmap
         self._name = name
+        self.warm_s: dict[str, float] = {}
 
     @classmethod
     def open(
-        cls, map_spec: str | os.PathLike[str] | None = None, *, progress: bool = False
+        cls,
+        map_spec: str | os.PathLike[str] | None = None,
+        *,
+        progress: bool = False,
+        warm: bool = True,
     ) -> Navigator:
         """Open a map by built-in name, bundle directory or OSM file (default map when None).
+
+        With ``warm`` (the default) the navigator is warmed up before it is
+        returned (:func:`navchat.warmup.warm_up`): the models, the map's
+        indexes and the planner's kernels are loaded by planning a command
+        of its own, so that the first real command is answered as fast as
+        the next ones; the seconds of each step are in :attr:`warm_s`.
+        ``warm=False`` opens only the map, for a one-shot script.
 
         Raises
         ------
@@ -66,7 +77,12 @@ class Navigator:
         from navchat.maps.store import DEFAULT_MAP, open_map
 
         name = os.fspath(map_spec) if map_spec is not None else DEFAULT_MAP
-        return cls(open_map(map_spec, progress=progress), name=name)
+        nav = cls(open_map(map_spec, progress=progress), name=name)
+        if warm:
+            from navchat.warmup import warm_up
+
+            nav.warm_s = warm_up(nav)
+        return nav
 
     @property
     def map(self) -> HierarchicalMap:
@@ -119,6 +135,9 @@ class Navigator:
         UnsatisfiableError, UnreachableError
             No plan exists.
         """
+        # The planner (numba and its kernels) loads on the first plan: grounding needs none of it.
+        from navchat.planner.core import plan_ltl
+
         plan = plan_ltl(self._map, formula, bindings, PlanOptions.of(options, **overrides))
         # The whole-task areas' shapes go into the record: exports make geofences of them.
         areas = plan_areas(self._map, plan.lifted, plan.propositions, plan.accept_radius_m)
@@ -296,6 +315,8 @@ class Navigator:
         return {**plan.to_dict(), "map": self._name}
 
     def _plan(self, utterance: str, partial: dict[str, Any], opts: PlanOptions) -> Plan:
+        from navchat.planner.task import parse_start
+
         t0 = time.perf_counter()
         translation = self.translate(utterance)
         t1 = time.perf_counter()

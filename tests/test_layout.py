@@ -26,6 +26,7 @@ FORBIDDEN: dict[str, set[str]] = {
     "output": {"nl", "grounding", "faces", "cli", "api"},
     "faces": {"cli"},
     "api": {"cli", "faces"},
+    "warmup": {"cli", "faces"},
 }
 KERNELS = {"errors", "ltl", "minilm", "paths", "textcheck"}
 

@@ -114,7 +114,7 @@ def eval_ground(
         from navchat.api import Navigator
         from navchat.faces.figure7 import draw_figure7, run_figure7
 
-        nav = Navigator.open("providence-80km")
+        nav = Navigator.open("providence-80km", warm=False)
         chosen = [p.strip() for p in planners.split(",") if p.strip()]
         lifted, fig_rows = run_figure7(nav, chosen)
         draw_figure7(fig_rows, figure)

@@ -8,7 +8,6 @@ from typing import Annotated
 
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from navchat.cli.options import (
     CLEARANCE_DEFAULT,
@@ -51,6 +50,8 @@ def batch(
     clearance_m: ClearanceOption = CLEARANCE_DEFAULT,
 ) -> int:
     """Plan every line of a file; one result record per line, errors included."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
     from navchat.api import Navigator
     from navchat.faces.batch import run_batch
     from navchat.faces.lines import iter_lines, open_lines
@@ -62,7 +63,7 @@ def batch(
     if out is not None:
         check_output_path(out, "records")
     total = _count_lines(file)
-    nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
+    nav = Navigator.open(map_spec, progress=sys.stderr.isatty(), warm=False)
     ok = failed = 0
     columns = (TextColumn("planning"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
     with (

@@ -50,7 +50,7 @@ def ground(
     if file is None and not expression.strip():
         msg = "give an expression to ground, or --file FILE with one per line"
         raise BadInputError(msg)
-    nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
+    nav = Navigator.open(map_spec, progress=sys.stderr.isatty(), warm=False)
     if file is not None:
         _ground_file(nav, file, k, threshold)
         return

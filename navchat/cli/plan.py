@@ -66,7 +66,7 @@ def plan(
 
     if picture is not None:  # before the work: a finished plan is never lost to a bad path
         check_output_path(picture, "picture")
-    nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
+    nav = Navigator.open(map_spec, progress=sys.stderr.isatty(), warm=False)
     record = nav.plan_record(
         utterance,
         start=start,
@@ -152,7 +152,7 @@ def plan_ltl(
     try:
         bindings = parse_binds(bind or [])
         _warn_unused(formula, bindings)
-        nav = Navigator.open(map_spec, progress=sys.stderr.isatty())
+        nav = Navigator.open(map_spec, progress=sys.stderr.isatty(), warm=False)
         result = nav.plan_ltl(
             formula,
             bindings,

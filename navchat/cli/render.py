@@ -48,7 +48,7 @@ def render(
     if map_spec is None and not isinstance(planned_on, str | None):
         msg = f"the record's 'map' is {planned_on!r}, not a map name: give --map"
         raise BadInputError(msg)
-    nav = Navigator.open(map_spec or planned_on, progress=sys.stderr.isatty())
+    nav = Navigator.open(map_spec or planned_on, progress=sys.stderr.isatty(), warm=False)
     nav.render(record, out)
     typer.echo(f"wrote {out}")
     return 0

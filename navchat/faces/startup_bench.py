@@ -6,9 +6,9 @@ the fastest wall time, the median CPU time (user + system of the child
 process), and the median wall time over the median of ``python -c "import
 numpy"`` measured in the same run, so a busy or slow machine shows as a
 slower baseline rather than as a slower nav-chat; on a busy machine the CPU
-column is the steadier one. The first and second plan after
-``Navigator.open()`` are timed inside one process (the open itself not
-included; their CPU time is that process's own).
+column is the steadier one. ``Navigator.open()`` (with its warm-up) and
+the first and second plan after it are timed inside one process (their
+CPU time is that process's own).
 """
 
 from __future__ import annotations
@@ -27,12 +27,15 @@ _UTTERANCE = "go to Boston and go through the state forest on the way"
 _IN_PROCESS = """
 import json, time
 from navchat import Navigator
+o0, s0 = time.process_time(), time.perf_counter()
 nav = Navigator.open({map!r})
 c0, t0 = time.process_time(), time.perf_counter(); nav.plan({utt!r})
 c1, t1 = time.process_time(), time.perf_counter(); nav.plan({utt!r})
 c2, t2 = time.process_time(), time.perf_counter()
-print(json.dumps([t1 - t0, t2 - t1, c1 - c0, c2 - c1]))
+print(json.dumps([t0 - s0, t1 - t0, t2 - t1, c0 - o0, c1 - c0, c2 - c1]))
 """
+_INNER = ("Navigator.open() (warm-up included)", "first plan after open()",
+          "second plan after open()")  # fmt: skip
 
 
 _AVOID = ("F(a) & G(!b)", "--bind", "a=lincoln", "--bind", "b=pawtucket")
@@ -89,8 +92,8 @@ def measure(map_spec: str, repeat: int) -> list[dict[str, Any]]:
     for _ in range(repeat):
         out = _run([sys.executable, "-c", script])[2]
         inner.append(json.loads(out.strip().splitlines()[-1]))
-    for k, name in enumerate(("first plan after open()", "second plan after open()")):
-        rows.append(_row(name, [r[k] for r in inner], [r[k + 2] for r in inner]))
+    for k, name in enumerate(_INNER):
+        rows.append(_row(name, [r[k] for r in inner], [r[k + 3] for r in inner]))
     return rows
 
 
@@ -115,7 +118,7 @@ def run_startup_bench(*, map_spec: str, repeat: int = 3, as_json: bool = False) 
     console = Console(width=110)
     console.print(table)
     console.print(
-        "the two plans after open() are timed inside one process (open not included); "
+        "open() and the two plans after it are timed inside one process; "
         f"baseline: python -c 'import numpy', {base:.3f} s median in this run"
     )
     return 0

@@ -48,6 +48,10 @@ class DerivedState:
         with self._lock:
             self._values[key] = value
 
+    def names(self) -> list[str]:
+        """The keys of what was built or kept so far, sorted."""
+        return sorted(self._values)
+
     def __contains__(self, key: str) -> bool:
         return key in self._values
 
