@@ -15,7 +15,7 @@ from collections import defaultdict
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -27,7 +27,7 @@ from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap
 from navchat.maps.indexes import KeyIndex
 from navchat.maps.normalize import name_words
 
-__all__ = ["GroundingIndex", "tokenize"]
+__all__ = ["GroundingIndex", "KeyEntries", "tokenize"]
 
 
 def tokenize(text: str) -> list[str]:
@@ -39,6 +39,53 @@ def tokenize(text: str) -> list[str]:
     ['douglas', 'state', 'forest']
     """
     return name_words(text)
+
+
+class KeyEntries(Sequence[list[tuple[str, int]]]):
+    """For each key, its ``(level, index)`` locations, read from the map's key of each location.
+
+    The 80 km map has 250k named locations under 70k keys: making every list
+    at start costs a quarter of a second, and a query reads a few hundred.
+
+    Parameters
+    ----------
+    key_of : ndarray of int
+        The key of every location (levels concatenated in ``LEVEL_NAMES`` order), or -1.
+    sizes : sequence of int
+        How many locations each level has.
+    n_keys : int
+        How many keys there are.
+    """
+
+    def __init__(self, key_of: NDArray[np.integer], sizes: Sequence[int], n_keys: int) -> None:
+        key_of = np.asarray(key_of, np.int64)
+        self._order = np.argsort(key_of, kind="stable")  # a key's locations stay in map order
+        named = key_of[self._order]
+        self._indptr = np.searchsorted(named, np.arange(n_keys + 1), side="left")
+        self._starts = np.cumsum([0, *sizes])
+        self._n = n_keys
+
+    def __len__(self) -> int:
+        return self._n
+
+    @overload
+    def __getitem__(self, k: int) -> list[tuple[str, int]]: ...
+
+    @overload
+    def __getitem__(self, k: slice) -> list[list[tuple[str, int]]]: ...
+
+    def __getitem__(self, k: int | slice) -> Any:
+        if isinstance(k, slice):
+            return [self[i] for i in range(*k.indices(self._n))]
+        if not -self._n <= k < self._n:
+            raise IndexError(k)
+        k %= self._n
+        rows = self._order[self._indptr[k] : self._indptr[k + 1]]
+        level = np.searchsorted(self._starts, rows, side="right") - 1
+        return [
+            (LEVEL_NAMES[lv], i)
+            for lv, i in zip(level.tolist(), (rows - self._starts[level]).tolist(), strict=True)
+        ]
 
 
 @dataclass(eq=False)
@@ -63,7 +110,7 @@ class GroundingIndex:
     """
 
     keys: list[tuple[str, str]]
-    entries: list[list[tuple[str, int]]]
+    entries: Sequence[list[tuple[str, int]]]
     #: What the map stored at build (``hmap.extras["grounding"]``), lexical indexes included.
     stored: Mapping[str, Any] = field(default_factory=dict)
 
@@ -95,15 +142,8 @@ class GroundingIndex:
             (n, kinds[j])
             for n, j in zip(stored["names"], stored["key_kind"].tolist(), strict=False)
         ]
-        entries: list[list[tuple[str, int]]] = [[] for _ in keys]
-        key_of = np.asarray(stored["key_of"])
-        start = 0
-        for level in LEVEL_NAMES:
-            n = len(hmap.level(level))
-            for i, key in enumerate(key_of[start : start + n].tolist()):
-                if key >= 0:
-                    entries[key].append((level, i))
-            start += n
+        sizes = [len(hmap.level(level)) for level in LEVEL_NAMES]
+        entries = KeyEntries(np.asarray(stored["key_of"]), sizes, len(keys))
         return cls(keys=keys, entries=entries, stored=stored)
 
     @classmethod
@@ -150,12 +190,12 @@ class GroundingIndex:
         """Normalised name without its leading compass word → keys (see the class)."""
         short: dict[str, list[int]] = defaultdict(list)
         exact = self.by_exact_name
-        pairs = (
-            ((norm, exact.row_range(k).tolist()) for k, norm in enumerate(exact.texts))
-            if isinstance(exact, KeyIndex)
-            else exact.items()
-        )
-        for norm, keys in pairs:
+        if isinstance(exact, KeyIndex):  # few names start with a compass word: read their rows
+            for k, norm in enumerate(exact.texts):
+                if stem := without_direction(norm):
+                    short[stem].extend(exact.row_range(k).tolist())
+            return dict(short)
+        for norm, keys in exact.items():
             if stem := without_direction(norm):
                 short[stem].extend(keys)
         return dict(short)

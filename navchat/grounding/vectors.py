@@ -39,14 +39,16 @@ class KeyVectors:
         self, stored: dict[str, Any] | None = None, encoder: SentenceEncoder | None = None
     ) -> None:
         self._encoder = encoder
-        self._row: dict[str, tuple[NDArray[Any], int]] = {}
+        # text -> row, names before kinds; of equal texts the first row is read (a dict
+        # made from the reversed pairs keeps the last it is given: the first)
+        self._tables: list[tuple[dict[str, int], NDArray[Any]]] = []
         if stored:
             for texts, vecs in (
                 (stored["names"], stored["name_vectors"]),
                 (stored["kinds"], stored["kind_vectors"]),
             ):
-                for i, t in enumerate(texts):
-                    self._row.setdefault(t, (vecs, i))
+                rows = dict(zip(reversed(texts), range(len(texts) - 1, -1, -1), strict=True))
+                self._tables.append((rows, vecs))
 
     @property
     def encoder(self) -> SentenceEncoder:
@@ -61,16 +63,25 @@ class KeyVectors:
     @property
     def stored(self) -> int:
         """How many texts have a stored vector."""
-        return len(self._row)
+        return len(set().union(*(rows for rows, _ in self._tables)))
+
+    def _stored_vector(self, text: str) -> NDArray[Any] | None:
+        for rows, vecs in self._tables:
+            i = rows.get(text)
+            if i is not None:
+                return np.asarray(vecs[i])
+        return None
 
     def encode(self, texts: Sequence[str]) -> Vectors:
         """Unit vectors for ``texts``, stored ones read, the others embedded."""
         out = np.zeros((len(texts), 384), np.float32)
-        missing = [i for i, t in enumerate(texts) if t not in self._row]
+        missing = []
         for i, t in enumerate(texts):
-            hit = self._row.get(t)
-            if hit is not None:
-                out[i] = hit[0][hit[1]]
+            vec = self._stored_vector(t)
+            if vec is None:
+                missing.append(i)
+            else:
+                out[i] = vec
         if missing:
             out[missing] = self.encoder.encode([texts[i] for i in missing])
         return out
