@@ -47,7 +47,7 @@ import shapely
 from shapely.errors import GEOSException
 
 from navchat.errors import MapError
-from navchat.maps.bundlefiles import MMAP_BYTES, BundleReader, sha256_file
+from navchat.maps.bundlefiles import MMAP_BYTES, BundleReader, LazyExtra, sha256_file
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap, Level
 from navchat.maps.indexes import EXTRA as INDEX_EXTRA
 from navchat.maps.indexes import attach, index_fields
@@ -122,11 +122,11 @@ def _write_extras(d: Path, extras: dict[str, Any]) -> dict[str, dict[str, str]]:
 def _load_extras(r: BundleReader, listing: dict[str, dict[str, str]]) -> dict[str, Any]:
     extras: dict[str, Any] = {}
     for extra, fields in listing.items():
-        plain = json.loads(r.read(f"{extra}.json"))
-        extras[extra] = {
-            name: r.array(f"{extra}.{name}.npy") if how == "npy" else plain[name]
-            for name, how in fields.items()
-        }
+        text = r.read(f"{extra}.json")
+        arrays = {name: r.array(f"{extra}.{name}.npy") for name, how in fields.items()
+                  if how == "npy"}  # fmt: skip
+        plain = [name for name, how in fields.items() if how != "npy"]
+        extras[extra] = LazyExtra(arrays, plain, text)
     return extras
 
 

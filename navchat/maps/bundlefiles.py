@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import hashlib
 import io
+import json
 import os
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -12,7 +14,7 @@ import numpy as np
 
 from navchat.errors import MapError
 
-__all__ = ["MMAP_BYTES", "BundleReader", "sha256_file"]
+__all__ = ["MMAP_BYTES", "BundleReader", "LazyExtra", "sha256_file"]
 
 #: Arrays larger than this are memory-mapped read-only.
 MMAP_BYTES = 16 << 20
@@ -64,3 +66,39 @@ class BundleReader:
                 msg = f"map bundle {self.d} lists a file outside the bundle: {name!r}; rebuild it"
                 raise MapError(msg)
             self._path(name)
+
+
+class LazyExtra(Mapping[str, Any]):
+    """One extra's fields: its arrays as read, its JSON fields parsed when first asked for.
+
+    Grounding's extra holds 5 MB of names as JSON, which ``plan-ltl`` never
+    reads; the bytes are read (and checked) with the bundle, parsed on use.
+
+    Parameters
+    ----------
+    arrays : dict
+        The extra's array fields.
+    plain : list of str
+        The names of its JSON fields.
+    text : bytes
+        The (checked) JSON object holding them.
+    """
+
+    def __init__(self, arrays: dict[str, Any], plain: list[str], text: bytes) -> None:
+        self._arrays, self._plain, self._text = arrays, plain, text
+        self._parsed: dict[str, Any] | None = None
+
+    def __getitem__(self, name: str) -> Any:
+        if name in self._arrays:
+            return self._arrays[name]
+        if name not in self._plain:
+            raise KeyError(name)
+        if self._parsed is None:
+            self._parsed = json.loads(self._text)
+        return self._parsed[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter([*self._arrays, *self._plain])
+
+    def __len__(self) -> int:
+        return len(self._arrays) + len(self._plain)

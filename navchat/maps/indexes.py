@@ -242,7 +242,7 @@ def _checked(lv: Level, f: dict[str, Any]) -> bool:
     )
 
 
-def attach(hmap: HierarchicalMap, stored: dict[str, Any]) -> None:
+def attach(hmap: HierarchicalMap, stored: Mapping[str, Any]) -> None:
     """Keep a bundle's stored indexes on the levels of ``hmap``.
 
     Raises
