@@ -7,7 +7,9 @@ disk cache and builds the map's planning graph. ``Navigator.open`` (unless
 ``warm=False``) does all of that here, by real work on the real objects: it
 translates, grounds and plans a command of its own about places of the map
 itself (chosen near the map's centre, not the ones a user will ask about), so
-that a robot front-end that opens once answers its first command at once.
+that a robot front-end that opens once answers its first command at once. It
+also makes the index of the landmark edges' boxes, which a one-shot command
+does without (:mod:`navchat.maps.edgeboxes`).
 
 Nothing here is an answer kept for later: the warm-up's own places and
 expressions differ from any command's, and every later plan is computed in
@@ -25,6 +27,7 @@ import numpy as np
 import shapely
 
 from navchat.errors import NavChatError
+from navchat.maps.edgeboxes import box_index
 from navchat.maps.hmap import Feature, HierarchicalMap, Level, haversine_m
 
 __all__ = ["warm_places", "warm_up"]
@@ -109,6 +112,7 @@ def warm_up(nav: Navigator) -> dict[str, float]:
     flight path).
     """
     times: dict[str, float] = {}
+    _step(times, "indexes", box_index, nav.map.landmarks)  # kept for a long-lived navigator
     choices = warm_places(nav.map)
     if choices:
         a, b = (choices[0][p][0].name for p in "ab")

@@ -47,7 +47,7 @@ def warmed() -> Navigator:
 
 
 def test_warm_up_is_reported_and_does_each_step(warmed: Navigator) -> None:
-    assert set(warmed.warm_s) == {"plan", "ground", "plan_ltl"}
+    assert set(warmed.warm_s) == {"indexes", "plan", "ground", "plan_ltl"}
     assert Navigator.open(MAP, warm=False).warm_s == {}
 
 

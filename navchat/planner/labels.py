@@ -24,6 +24,7 @@ import numpy as np
 import shapely
 from numpy.typing import NDArray
 
+from navchat.maps.edgeboxes import edges_meeting_box
 from navchat.maps.hmap import Level
 from navchat.planner.boundgrid import near_boundary
 from navchat.planner.regions import DEG_M, Region, RegionKey, region_of
@@ -160,9 +161,7 @@ def _crossing_edges(level: Level, reg: Region) -> NDArray[np.int64]:
             return cache[reg.key]
         x0, y0, x1, y1 = reg.bounds()
         bb = _edge_boxes(level)
-        cand = np.flatnonzero(
-            (bb[:, 0] <= x1) & (bb[:, 2] >= x0) & (bb[:, 1] <= y1) & (bb[:, 3] >= y0)
-        )
+        cand = edges_meeting_box(level, x0, y0, x1, y1)
         if reg.polygon is not None:  # most of a big city's edges are nowhere near its boundary
             cand = cand[near_boundary(reg.polygon, bb[cand])]
         e = level.edges[cand]
