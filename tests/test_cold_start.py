@@ -14,15 +14,18 @@ _PROBE = """
 import json, sys
 from navchat.cli import main
 code = main({args!r})
-from numba.core.registry import CPUDispatcher
-misses = sorted(
-    f"{{name}}.{{k}}" for name, mod in list(sys.modules.items()) if name.startswith("navchat")
-    for k, v in vars(mod).items()
-    if isinstance(v, CPUDispatcher) and sum(v.stats.cache_misses.values())
-)
-heavy = ("torch", "ltlf2dfa", "sklearn", "scipy.spatial", "osmium", "transformers")
-print(json.dumps({{"code": code, "loaded": [m for m in heavy if m in sys.modules],
-                   "misses": misses}}))
+heavy = ("torch", "ltlf2dfa", "sklearn", "scipy.spatial", "osmium", "transformers",
+         "sentence_transformers", "numba")
+loaded = [m for m in heavy if m in sys.modules]
+misses = []
+if "numba" in loaded:
+    from numba.core.registry import CPUDispatcher
+    misses = sorted(
+        f"{{name}}.{{k}}" for name, mod in list(sys.modules.items()) if name.startswith("navchat")
+        for k, v in vars(mod).items()
+        if isinstance(v, CPUDispatcher) and sum(v.stats.cache_misses.values())
+    )
+print(json.dumps({{"code": code, "loaded": loaded, "misses": misses}}))
 """
 
 
@@ -43,7 +46,13 @@ def test_plan_ltl_needs_no_torch_no_mona_and_no_compiling(liechtenstein: Hierarc
             "--map", "liechtenstein", "--json")  # fmt: skip
     first = _probe(*args)
     assert first["code"] == 0
-    assert "torch" not in first["loaded"]  # type: ignore[operator]
+    assert not {"torch", "transformers", "sentence_transformers"} & set(first["loaded"])  # type: ignore[arg-type]
     # The second process finds the automaton and the kernels on disk: no ltlf2dfa, no LLVM.
     second = _probe(*args)
-    assert second == {"code": 0, "loaded": [], "misses": []}
+    assert second == {"code": 0, "loaded": ["numba"], "misses": []}
+
+
+def test_ground_loads_no_planner_and_no_torch(liechtenstein: HierarchicalMap) -> None:
+    # Grounding embeds with numpy and needs no compiled planner kernels.
+    probe = _probe("ground", "the castle", "--map", "liechtenstein", "--json")
+    assert probe == {"code": 0, "loaded": [], "misses": []}
