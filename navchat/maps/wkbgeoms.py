@@ -57,6 +57,9 @@ class DeferredGeometries:
 
     def __init__(self, blob: bytes, offsets: NDArray[np.int64]) -> None:
         self._blob, self._offsets = blob, offsets
+        # each one read alone is kept: the same object every time (shapely keeps a prepared
+        # geometry's index on the object, so the planner prepares it once)
+        self._one: dict[int, Any] = {}
 
     def __len__(self) -> int:
         return int(self._offsets.shape[0]) - 1
@@ -66,9 +69,14 @@ class DeferredGeometries:
         bounds = self._offsets.tolist()
         chunks = np.empty(len(self), dtype=object)
         chunks[:] = [self._blob[a:b] for a, b in itertools.pairwise(bounds)]
-        return np.asarray(shapely.from_wkb(chunks), dtype=object) if len(self) else chunks
+        out = np.asarray(shapely.from_wkb(chunks), dtype=object) if len(self) else chunks
+        for i, geom in self._one.items():
+            out[i] = geom
+        return out
 
     def one(self, index: int) -> Any:
         """Geometry ``index`` alone."""
-        a, b = int(self._offsets[index]), int(self._offsets[index + 1])
-        return shapely.from_wkb(self._blob[a:b])
+        if index not in self._one:
+            a, b = int(self._offsets[index]), int(self._offsets[index + 1])
+            self._one[index] = shapely.from_wkb(self._blob[a:b])
+        return self._one[index]
