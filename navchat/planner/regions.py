@@ -107,7 +107,7 @@ def region_of(level: Level, index: int, accept_m: float) -> Region:
 
 
 def _new_region(level: Level, index: int, accept_m: float) -> Region:
-    geom = level.geometry[int(index)]
+    geom = level.geometry_at(int(index))
     poly = geom if geom is not None and shapely.get_dimensions(geom) == 2 else None
     if poly is not None:
         shapely.prepare(poly)
