@@ -14,6 +14,7 @@ CPU time is that process's own).
 from __future__ import annotations
 
 import json
+import os
 import resource
 import statistics
 import subprocess
@@ -65,10 +66,20 @@ def _children_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
+def _child_env() -> dict[str, str]:
+    """The environment of the timed processes: this one's, with Python's default bytecode cache.
+
+    With ``PYTHONDONTWRITEBYTECODE`` set (some sandboxes set it), every fresh
+    process compiles nav-chat's modules from source again, which a user's
+    install does not do; the table says when it was lifted.
+    """
+    return {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def _run(cmd: list[str]) -> tuple[float, float, str]:
     """Wall and CPU seconds of one fresh process, and its standard output."""
     cpu0, t0 = _children_cpu(), time.perf_counter()
-    done = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    done = subprocess.run(cmd, capture_output=True, text=True, check=False, env=_child_env())
     wall, cpu = time.perf_counter() - t0, _children_cpu() - cpu0
     if done.returncode != 0:
         msg = f"{cmd[-1][:60]!r} exited {done.returncode}: {done.stderr.strip()[-200:]}"
@@ -121,4 +132,9 @@ def run_startup_bench(*, map_spec: str, repeat: int = 3, as_json: bool = False) 
         "open() and the two plans after it are timed inside one process; "
         f"baseline: python -c 'import numpy', {base:.3f} s median in this run"
     )
+    if "PYTHONDONTWRITEBYTECODE" in os.environ:
+        console.print(
+            "PYTHONDONTWRITEBYTECODE is set here; the timed processes ran without it, so they "
+            "read compiled modules from __pycache__ as a default Python install does"
+        )
     return 0
