@@ -18,7 +18,6 @@ import contextlib
 import statistics
 import time
 
-import torch
 from rich.console import Console
 from rich.table import Table
 
@@ -49,7 +48,6 @@ def main() -> None:
         "people/check": [e.utterance for e in checkset()],
     }
     table = Table("set", "n", "greedy, no net: mean ms", "beam + roles: mean ms", "ratio")
-    torch.set_num_threads(1)
     for name, texts in sets.items():
         base, net = [], []
         for text in texts:

@@ -32,7 +32,7 @@ from navchat.planner.core import parse_start, plan_ltl
 from navchat.planner.options import PlanOptions
 from navchat.planner.record import Plan
 
-if TYPE_CHECKING:  # the translation model (torch) loads only when used
+if TYPE_CHECKING:  # the translation model loads only when used
     from navchat.grounding.resolver import Grounding
     from navchat.nl.translate import Translation
 

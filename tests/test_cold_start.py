@@ -47,3 +47,10 @@ def test_plan_ltl_needs_no_torch_no_mona_and_no_compiling(liechtenstein: Hierarc
     # The second process finds the automaton and the kernels on disk: no ltlf2dfa, no LLVM.
     second = _probe(*args)
     assert second == {"code": 0, "loaded": [], "misses": []}
+
+
+def test_plan_from_english_imports_no_torch(liechtenstein: HierarchicalMap) -> None:
+    # The translator runs in numpy: reading the command costs no torch import (issue 13).
+    out = _probe("plan", "go to Vaduz but never enter Schaan", "--map", "liechtenstein", "--json")
+    assert out["code"] == 0
+    assert "torch" not in out["loaded"]  # type: ignore[operator]

@@ -179,12 +179,13 @@ import sys
 from navchat.nl.translate import Translator
 from navchat.grounding.encoder import SentenceEncoder
 import navchat.grounding.resolver
-import navchat.minilm.encoder as m
+import navchat.minilm.npencoder as m
 t = Translator.load().translate("go to Boston but avoid the state forest")
 assert t.propositions["a"] == "Boston", t
 SentenceEncoder.shared().encode(["vaduz castle"])
 heavy = sorted(
-    n for n in sys.modules if n.split(".")[0] in ("transformers", "sentence_transformers")
+    n for n in sys.modules
+    if n.split(".")[0] in ("torch", "transformers", "sentence_transformers")
 )
 print(heavy, m._load.cache_info().currsize)
 """
@@ -193,9 +194,9 @@ print(heavy, m._load.cache_info().currsize)
 @pytest.mark.skipif(
     not (default_model_path() / "model.safetensors").is_file(), reason="no shipped model"
 )
-def test_run_time_imports_neither_transformers_nor_sentence_transformers() -> None:
+def test_run_time_imports_no_torch_nor_transformers_and_shares_one_minilm() -> None:
     out = subprocess.run(
         [sys.executable, "-c", _RUNTIME], capture_output=True, text=True, check=True, timeout=120
     )
-    # Nothing heavy imported, and one MiniLM shared by the translator and grounding.
+    # Nothing heavy imported, and one numpy MiniLM shared by the translator and grounding.
     assert out.stdout.split() == ["[]", "1"], out.stdout + out.stderr

@@ -1,14 +1,15 @@
-"""The cached decoder gives the training decoder's logits, step by step."""
+"""The numpy decoder's cached steps give the torch training decoder's logits, step by step."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
-import torch
 
-from navchat.nl.decode import IncrementalDecoder
-from navchat.nl.features import mention_numbers
+from navchat.nl.features import lift_text, mention_ids, mention_numbers
 from navchat.nl.lifting import VOCAB
 from navchat.nl.translate import Translator, default_model_path
+
+torch = pytest.importorskip("torch")
 
 pytestmark = pytest.mark.skipif(
     not (default_model_path() / "model.safetensors").is_file(), reason="no shipped model"
@@ -25,25 +26,39 @@ pytestmark = pytest.mark.skipif(
 )  # fmt: skip
 def test_cached_steps_equal_full_prefix_decoding(text: str, places: list[str]) -> None:
     tr = Translator.load()
+    model = Translator.load(backend="torch").net.model
     spans = [(text.index(p), text.index(p) + len(p)) for p in places]
     numbers = mention_numbers(text, spans)
+    lifted, pseudo = lift_text(text, spans, numbers)
+    ids, mask, offsets = tr._pieces(lifted)
+    h = tr.net.encode(ids, mask)
+    ment, keep = mention_ids(offsets, pseudo, numbers)
+    steps = tr.net.steps(tr.net.memory(h, ment, keep))
     with torch.inference_mode():
-        h, ment, keep = tr._lifted(text, spans, numbers)
-        mem, pad, slots = tr.model.memory(
-            h, torch.from_numpy(ment)[None], torch.from_numpy(keep)[None]
+        mem, pad, slots = model.memory(
+            torch.from_numpy(h)[None], torch.from_numpy(ment)[None], torch.from_numpy(keep)[None]
         )
-        inc = IncrementalDecoder(tr.model, mem, pad, slots)
         # Any prefix will do: the two forms must agree on every position.
-        prefix = [
-            VOCAB.index("<s>"),
-            VOCAB.index("&"),
-            VOCAB.index("F"),
-            VOCAB.index("p1"),
-            VOCAB.index("U"),
-            VOCAB.index("!"),
-            VOCAB.index("p2"),
-            VOCAB.index("p1"),
-        ]
+        prefix = [VOCAB.index(t) for t in ("<s>", "&", "F", "p1", "U", "!", "p2", "p1")]
         for t, token in enumerate(prefix):
-            full = tr.model.decode_logits(mem, pad, slots, torch.tensor([prefix[: t + 1]]))
-            assert torch.allclose(inc.step(token), full[0, -1], atol=1e-4), t
+            full = model.decode_logits(mem, pad, slots, torch.tensor([prefix[: t + 1]]))
+            np.testing.assert_allclose(steps.step([token])[0], full[0, -1].numpy(), atol=1e-4)
+
+
+def test_steps_reorder_rows_as_separate_decoders() -> None:
+    tr = Translator.load()
+    text = "go to Warwick through Cranston"
+    ids, mask, offsets = tr._pieces(text)
+    h = tr.net.encode(ids, mask)
+    spans = [(6, 13), (22, 30)]
+    memory = tr.net.memory(h, *mention_ids(offsets, spans, [1, 2]))
+    batch, one = tr.net.steps(memory), tr.net.steps(memory)
+    tok = VOCAB.index
+    batch.step([tok("<s>")])
+    batch.reorder([0, 0])
+    batch.step([tok("F"), tok("&")])
+    batch.reorder([1])  # keep the row that read "&"
+    got = batch.step([tok("p1")])[0]
+    one.step([tok("<s>")])
+    one.step([tok("&")])
+    np.testing.assert_allclose(got, one.step([tok("p1")])[0], atol=1e-5)

@@ -112,7 +112,7 @@ def eval_nl(
     console.print(
         f"model load {tr.load_seconds:.2f} s (weights + MiniLM, after imports); "
         f"importing MiniLM's libraries {tr.import_seconds:.2f} s; "
-        f"{load:.2f} s in all; a fresh process (Python and torch imports included) "
+        f"{load:.2f} s in all; a fresh process (Python and its imports included) "
         f"is ready to translate in {cold:.2f} s"
     )
     if errors:

@@ -13,55 +13,14 @@ scratch on the same word pieces). Two heads share it:
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
-from typing import Any
-
 import torch
 from torch import Tensor, nn
 
 from navchat.minilm.encoder import load_minilm, minilm_path
 from navchat.nl.lifting import MAX_MENTIONS, VOCAB
+from navchat.nl.netconfig import TAGS, ModelConfig
 
-__all__ = ["Encoder", "ModelConfig", "NLModel", "load_minilm", "minilm_path"]
-
-TAGS = ("O", "B", "I")
-
-
-@dataclass(frozen=True)
-class ModelConfig:
-    """Hyper-parameters saved beside the weights (``config.json``)."""
-
-    encoder: str = "minilm"  # or "scratch"
-    d_in: int = 384
-    d_model: int = 256
-    heads: int = 4
-    dec_layers: int = 2
-    mem_layers: int = 2
-    ff: int = 512
-    tag_hidden: int = 128
-    max_len: int = 48
-    scratch_vocab: int = 30522
-    scratch_layers: int = 2
-    dropout: float = 0.1
-    # Decoder memory from a second encoder pass over the lifted utterance
-    # (places replaced by stand-in words) rather than from the first pass.
-    lifted_pass: bool = False
-
-    def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready dict."""
-        return asdict(self)
-
-
-def import_minilm_code() -> None:
-    """Import the libraries MiniLM loads with (``tokenizers``, ``safetensors``).
-
-    Timed apart from loading: milliseconds once torch is imported, since the
-    encoder is the hand-written :mod:`navchat.minilm.encoder`, not transformers'.
-    """
-    import safetensors.torch  # noqa: F401
-    import tokenizers  # noqa: F401
-
-    import navchat.minilm.encoder  # noqa: F401
+__all__ = ["TAGS", "Encoder", "ModelConfig", "NLModel", "load_minilm", "minilm_path"]
 
 
 class Encoder(nn.Module):

@@ -16,13 +16,9 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-import torch
-from safetensors.torch import load_file
-
 from navchat.errors import BadInputError, InternalError
 from navchat.ltl.formula import parse, substitute, to_str
-from navchat.nl.beam import Candidate, beam_decode
-from navchat.nl.decode import IncrementalDecoder
+from navchat.nl.beam import Candidate, beam_decode, greedy_decode
 from navchat.nl.features import (
     MAX_PIECES,
     lift_text,
@@ -31,8 +27,8 @@ from navchat.nl.features import (
     spans_from_tags,
 )
 from navchat.nl.inputs import MAX_CHARS, check_english, check_utterance
-from navchat.nl.lifting import EOS, VOCAB, Grammar
-from navchat.nl.model import ModelConfig, NLModel, import_minilm_code, load_minilm
+from navchat.nl.lifting import VOCAB
+from navchat.nl.netconfig import ModelConfig
 from navchat.nl.reading import sure_alone
 from navchat.nl.spans import tidy_spans
 from navchat.nl.translation import START_EXPRESSION, Proposal, Translation, settle
@@ -50,7 +46,6 @@ __all__ = [
     "settle",
 ]
 
-_TOK = {t: i for i, t in enumerate(VOCAB)}
 BEAM = 5  # readings the decoder proposes per utterance
 _DEICTIC = {
     "there", "here", "it", "that", "this", "them", "home", "somewhere", "anywhere", "everywhere",
@@ -73,13 +68,19 @@ def default_model_path() -> Path:
 
 
 class Translator:
-    """The trained translation model; load once, translate many."""
+    """The trained translation model; load once, translate many.
 
-    def __init__(self, model: NLModel, config: dict[str, Any], path: Path) -> None:
-        self.model = model.eval()
+    The network runs in numpy (:class:`navchat.nl.npnet.NumpyNet`): reading a
+    command never imports torch. ``backend="torch"`` runs the training model
+    instead (:class:`navchat.nl.torchnet.TorchNet`), the reference the tests
+    hold the numpy network to.
+    """
+
+    def __init__(self, net: Any, tokenizer: Any, config: dict[str, Any], path: Path) -> None:
+        self.net = net
+        self.tokenizer = tokenizer
         self.config = config
         self.path = path
-        self.tokenizer, self.encoder = load_minilm()
         self.load_seconds = 0.0  # weights and MiniLM, after imports
         # False reads as before the safety net (the decoder's best, never asking):
         # only for measuring what the net is worth (``nav-chat eval nl --unchecked``).
@@ -88,8 +89,15 @@ class Translator:
         self.import_seconds = 0.0  # MiniLM's libraries (tokenizers, safetensors), once per process
 
     @classmethod
-    def load(cls, path: str | Path | None = None) -> Translator:
+    def load(cls, path: str | Path | None = None, backend: str = "numpy") -> Translator:
         """Load weights and config from ``path`` (default: :func:`default_model_path`).
+
+        Parameters
+        ----------
+        path : str or Path, optional
+            The model folder (``config.json``, ``model.safetensors``).
+        backend : {"numpy", "torch"}
+            What runs the network: numpy (the run time), or torch (the reference).
 
         Raises
         ------
@@ -99,7 +107,11 @@ class Translator:
             When the shipped model is missing or damaged.
         """
         t_imp = time.perf_counter()
-        import_minilm_code()
+        from safetensors.numpy import load_file
+
+        from navchat.minilm.npencoder import load_numpy_minilm
+        from navchat.nl.npnet import NumpyNet
+
         t0 = time.perf_counter()
         folder = Path(path) if path is not None else default_model_path()
         err = BadInputError if path is not None else InternalError
@@ -115,12 +127,19 @@ class Translator:
             if weights.stat().st_size > 200_000_000:
                 msg = f"{weights} is implausibly large for a translation model"
                 raise err(msg)
-            model = NLModel(ModelConfig(**config["model"]))
-            model.load_state_dict(load_file(str(weights)))
+            cfg = ModelConfig(**config["model"])
+            tensors = load_file(str(weights))
+            tokenizer, minilm = load_numpy_minilm()
+            if backend == "torch":
+                from navchat.nl.torchnet import TorchNet
+
+                net: Any = TorchNet(cfg, tensors)
+            else:
+                net = NumpyNet(cfg, tensors, minilm)
         except (ValueError, KeyError, TypeError, RuntimeError, OSError) as ex:
             msg = f"cannot load the translation model in {folder}: {ex}"
             raise err(msg) from ex
-        tr = cls(model, config, folder)
+        tr = cls(net, tokenizer, config, folder)
         tr.load_seconds = time.perf_counter() - t0
         tr.import_seconds = t0 - t_imp
         return tr
@@ -134,15 +153,12 @@ class Translator:
             When the utterance is unusable (see :func:`check_utterance`), names
             no place, or is not English.
         """
-        # One utterance is a small job: extra threads only contend (measured
+        from threadpoolctl import threadpool_limits
+
+        # One utterance is a small job: extra BLAS threads only contend (measured
         # 40 ms on one thread against 2 s on two on a busy 2-core machine).
-        threads = torch.get_num_threads()
-        torch.set_num_threads(1)
-        try:
-            with torch.inference_mode():
-                return self._translate(utterance)
-        finally:
-            torch.set_num_threads(threads)
+        with threadpool_limits(1, user_api="blas"):
+            return self._translate(utterance)
 
     def _translate(self, utterance: str) -> Translation:
         """Read one command: the model proposes, the words decide (:func:`settle`).
@@ -172,15 +188,10 @@ class Translator:
             As :meth:`translate`.
         """
         text = check_utterance(utterance)
-        enc = self.tokenizer.encode([text], max_length=MAX_PIECES)
-        ids = enc.input_ids
-        pad = torch.zeros_like(ids, dtype=torch.bool)
-        feats = None
-        if self.model.scratch is None:
-            feats = self.encoder(ids, enc.attention_mask)
-        h = self.model.encode(feats, ids, pad)
-        tags = self.model.tag_logits(h)[0].argmax(-1).tolist()
-        offsets = enc.offsets[0]
+        net = self.net
+        ids, mask, offsets = self._pieces(text)
+        h = net.encode(ids, mask)
+        tags = net.tag_logits(h).argmax(-1).tolist()
         spans = [
             (s, e)
             for s, e in tidy_spans(text, spans_from_tags(text, offsets, tags))
@@ -195,56 +206,27 @@ class Translator:
         if n > 6:
             msg = f"the utterance names {n} places: nav-chat reads at most 6 per command"
             raise BadInputError(msg)
-        ment, keep = mention_ids(offsets, spans, numbers)
-        if self.model.cfg.lifted_pass:
-            h, ment, keep = self._lifted(text, spans, numbers)
-        mem, mem_pad, slots = self.model.memory(
-            h, torch.from_numpy(ment)[None], torch.from_numpy(keep)[None]
-        )
-        first = self._decode(mem, mem_pad, slots, n)
+        if net.cfg.lifted_pass:
+            lifted, spans_there = lift_text(text, spans, numbers)
+            ids, mask, offsets = self._pieces(lifted)
+            h = net.encode(ids, mask)
+        else:
+            spans_there = spans
+        memory = net.memory(h, *mention_ids(offsets, spans_there, numbers))
+        max_len = net.cfg.max_len
+        first = greedy_decode(net.steps(memory), n, max_len)
         cands: tuple[Candidate, ...] = ()
         if self.beam > 1 and self.check_roles:
             pre = Proposal(utterance, text, tuple(spans), tuple(numbers), first)
             roles, order = pre.cues()
             if n_best or sure_alone(first, roles, text, order) is None:
-                cands = tuple(beam_decode(self.model, mem, mem_pad, slots, n, self.beam))
+                cands = tuple(beam_decode(net.steps(memory), n, max_len, self.beam))
         return Proposal(utterance, text, tuple(spans), tuple(numbers), first, cands)
 
-    def _lifted(
-        self, text: str, spans: list[tuple[int, int]], numbers: list[int]
-    ) -> tuple[torch.Tensor, Any, Any]:
-        """Encoder states of the lifted utterance and its mention numbers."""
-        lifted, pseudo = lift_text(text, spans, numbers)
-        enc = self.tokenizer.encode([lifted], max_length=MAX_PIECES)
-        ids = enc.input_ids
-        feats = None
-        if self.model.scratch is None:
-            feats = self.encoder(ids, enc.attention_mask)
-        h = self.model.encode(feats, ids, torch.zeros_like(ids, dtype=torch.bool))
-        offsets = enc.offsets[0]
-        ment, keep = mention_ids(offsets, pseudo, numbers)
-        return h, ment, keep
-
-    def _decode(
-        self, mem: torch.Tensor, mem_pad: torch.Tensor, slots: torch.Tensor, n: int
-    ) -> Candidate:
-        """The greedy reading and its log-probability under the grammar-constrained softmax."""
-        grammar = Grammar(n, max_len=self.model.cfg.max_len)
-        decoder = IncrementalDecoder(self.model, mem, mem_pad, slots)
-        logits = decoder.step(_TOK["<s>"])
-        out: list[str] = []
-        logp = 0.0
-        while not grammar.done():
-            allowed = [t for t in grammar.allowed() if t != EOS]
-            scores = torch.log_softmax(logits[[_TOK[t] for t in allowed]], -1)
-            i = int(scores.argmax())
-            best = allowed[i]
-            logp += float(scores[i])
-            grammar.push(best)
-            out.append(best)
-            if not grammar.done():
-                logits = decoder.step(_TOK[best])
-        return Candidate(tuple(out), logp)
+    def _pieces(self, text: str) -> tuple[Any, Any, list[tuple[int, int]]]:
+        """Word-piece ids ``(L,)``, attention mask ``(L,)`` and character offsets of ``text``."""
+        ids, mask, offsets = self.tokenizer.encode_arrays([text], max_length=MAX_PIECES)
+        return ids[0], mask[0], offsets[0]
 
 
 @cache
