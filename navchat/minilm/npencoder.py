@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 
 from navchat.errors import InternalError
 from navchat.minilm.config import MiniLMConfig, resolve_folder, sentence_recipe
-from navchat.minilm.npops import F32, attention, gelu, layer_norm, linear
+from navchat.minilm.npops import F32, attention, blas_threads, gelu, layer_norm, linear
 from navchat.minilm.wordpiece import MiniLMTokenizer
 
 __all__ = ["NumpyMiniLM", "load_numpy_minilm", "sentence_embedding"]
@@ -145,13 +145,10 @@ def sentence_embedding(
     InternalError
         When the model files are missing or damaged.
     """
-    from threadpoolctl import threadpool_limits
-
     max_len = sentence_recipe(resolve_folder(folder))
     tok, enc = load_numpy_minilm(folder)
-    # A query or two: one BLAS thread. On a busy 2-core machine more threads spin
-    # on each other (18 ms on one against 450 ms of CPU on all).
-    with threadpool_limits(1 if len(texts) <= _FEW else None, user_api="blas"):
+    # A query or two: one BLAS thread (see blas_threads).
+    with blas_threads(1 if len(texts) <= _FEW else None):
         return _embed(tok, enc, texts, batch_size, max_len)
 
 

@@ -9,12 +9,24 @@ scaled dot-product attention), equal to float rounding.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+from functools import cache
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["F32", "attention", "gelu", "layer_norm", "linear", "log_softmax", "relu"]
+__all__ = [
+    "F32",
+    "attention",
+    "blas_threads",
+    "gelu",
+    "layer_norm",
+    "linear",
+    "log_softmax",
+    "relu",
+]
 
 F32 = np.float32
 Array = NDArray[Any]
@@ -83,3 +95,26 @@ def attention(q: Array, k: Array, v: Array, heads: int, keep: Array | None = Non
     scores = np.exp(scores - scores.max(-1, keepdims=True))
     out = ((scores / scores.sum(-1, keepdims=True)) @ split(v)).swapaxes(-2, -3)
     return np.asarray(out.reshape(*out.shape[:-2], d), dtype=F32)
+
+
+@cache
+def _controller() -> Any:
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController()
+
+
+@contextmanager
+def blas_threads(n: int | None) -> Iterator[None]:
+    """Run the block with at most ``n`` BLAS threads (``None``: as many as BLAS likes).
+
+    A small job (a query, an utterance) runs on one: on a busy 2-core machine
+    more threads spin on each other (18 ms on one against 450 ms of CPU on
+    all). The controller is made once per process: ``threadpool_limits``
+    looks up the loaded libraries anew on every call (3 ms a call, measured).
+    """
+    if n is None:
+        yield
+        return
+    with _controller().limit(limits=n, user_api="blas"):
+        yield

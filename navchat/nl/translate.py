@@ -153,11 +153,11 @@ class Translator:
             When the utterance is unusable (see :func:`check_utterance`), names
             no place, or is not English.
         """
-        from threadpoolctl import threadpool_limits
+        from navchat.minilm.npops import blas_threads
 
         # One utterance is a small job: extra BLAS threads only contend (measured
         # 40 ms on one thread against 2 s on two on a busy 2-core machine).
-        with threadpool_limits(1, user_api="blas"):
+        with blas_threads(1):
             return self._translate(utterance)
 
     def _translate(self, utterance: str) -> Translation:
