@@ -33,6 +33,9 @@ def main() -> None:
     parser.add_argument("--size", type=int, default=1000)
     args = parser.parse_args()
     backends = {b: Translator.load(args.model, backend=b) for b in ("numpy", "torch")}
+    import torch
+
+    torch.set_num_threads(1)  # as the torch translator read (the numpy one limits BLAS itself)
 
     def read(tr: Translator, text: str) -> tuple[Any, float | None, float, float]:
         w0, c0 = time.perf_counter(), time.process_time()

@@ -145,22 +145,6 @@ class Translator:
         return tr
 
     def translate(self, utterance: str) -> Translation:
-        """Read one command.
-
-        Raises
-        ------
-        BadInputError
-            When the utterance is unusable (see :func:`check_utterance`), names
-            no place, or is not English.
-        """
-        from navchat.minilm.npops import blas_threads
-
-        # One utterance is a small job: extra BLAS threads only contend (measured
-        # 40 ms on one thread against 2 s on two on a busy 2-core machine).
-        with blas_threads(1):
-            return self._translate(utterance)
-
-    def _translate(self, utterance: str) -> Translation:
         """Read one command: the model proposes, the words decide (:func:`settle`).
 
         Raises
@@ -187,6 +171,14 @@ class Translator:
         BadInputError
             As :meth:`translate`.
         """
+        from navchat.minilm.npops import blas_threads
+
+        # One utterance is a small job: extra BLAS threads only contend (measured
+        # 55 ms of CPU on one thread against 750 ms on two on a busy 2-core machine).
+        with blas_threads(1):
+            return self._propose(utterance, n_best)
+
+    def _propose(self, utterance: str, n_best: bool) -> Proposal:
         text = check_utterance(utterance)
         net = self.net
         ids, mask, offsets = self._pieces(text)
