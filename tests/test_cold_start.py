@@ -56,3 +56,10 @@ def test_ground_loads_no_planner_and_no_torch(liechtenstein: HierarchicalMap) ->
     # Grounding embeds with numpy and needs no compiled planner kernels.
     probe = _probe("ground", "the castle", "--map", "liechtenstein", "--json")
     assert probe == {"code": 0, "loaded": [], "misses": []}
+
+
+def test_plan_from_english_imports_no_torch(liechtenstein: HierarchicalMap) -> None:
+    # The translator runs in numpy: reading the command costs no torch import (issue 13).
+    out = _probe("plan", "go to Vaduz but never enter Schaan", "--map", "liechtenstein", "--json")
+    assert out["code"] == 0
+    assert "torch" not in out["loaded"]  # type: ignore[operator]
