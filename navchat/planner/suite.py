@@ -288,7 +288,7 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
     console.print(
         f"exact's graph path longer than some paper configuration's on {longer} tasks; "
         f"exact's thinned route longer on {flown_longer} tasks; "
-        f"one-off warm-up (indexes, compiled search) {warmup_s:.1f} s, not in the times"
+        f"warm-up (every planner planned every task once, untimed) {warmup_s:.1f} s"
     )
 
 
@@ -346,8 +346,11 @@ def run_paper_bench(
     if not tasks:
         msg = f"no task of pvd.csv fits the map {map_spec!r} (its places are not on it)"
         raise BadInputError(msg)
-    t0 = time.perf_counter()  # warm up the map's indexes and the compiled search
-    plan_ltl(hmap, tasks[0].formula, tasks[0].bindings)
+    # Warm times: every planner plans every task once, untimed, so the timed pass finds what a
+    # running navigator keeps after a place's first use (its labelling, outline corners, compiled
+    # kernels), whichever planner happens to meet a place first.
+    t0 = time.perf_counter()
+    run_tasks(hmap, tasks, planners, time_cap_s=time_cap_s, progress=sys.stderr.isatty())
     warmup = time.perf_counter() - t0
     out = records.open("w", encoding="utf-8") if records else None
     try:
