@@ -148,8 +148,10 @@ def plan_ltl(
 ) -> int:
     """Plan a verified route for a formula with named places (no language model)."""
     from navchat.api import Navigator
+    from navchat.ltl.formula import parse
 
     try:
+        parse(formula)  # a malformed formula is refused before any map is opened or built
         bindings = parse_binds(bind or [])
         _warn_unused(formula, bindings)
         nav = Navigator.open(map_spec, progress=sys.stderr.isatty(), warm=False)
