@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -71,25 +72,20 @@ class _View:
     def __init__(self, area: Area) -> None:
         self.area = area
         self.polygonal = _polygonal(area.geometry)
-        self._boundary: Any = None
-        self._scaled: Any = None
         self.plane = np.array([np.cos(np.radians(area.lat)), 1.0]) * 111_195.0
 
-    @property
+    @cached_property
     def boundary(self) -> Any:
         """The outline in lon/lat."""
-        if self._boundary is None:
-            self._boundary = shapely.boundary(self.area.geometry)
-        return self._boundary
+        return shapely.boundary(self.area.geometry)
 
-    @property
+    @cached_property
     def scaled(self) -> Any:
         """The geometry in the area's local metric plane (metres)."""
-        if self._scaled is None:
-            s = self.plane
-            self._scaled = shapely.transform(self.area.geometry, lambda c: c * s)
-            shapely.prepare(self._scaled)
-        return self._scaled
+        s = self.plane
+        out = shapely.transform(self.area.geometry, lambda c: c * s)
+        shapely.prepare(out)
+        return out
 
 
 def _cuts(
