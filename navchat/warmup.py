@@ -1,8 +1,8 @@
 """Warming a :class:`~navchat.api.Navigator` up: what its first plan pays once, paid at open.
 
 The first plan of a process loads the translation model, the grounding
-encoder and the map's grounding index, reads the planner's compiled kernels
-from numba's disk cache (or compiles them), reads the automata from their
+encoder and the map's grounding index, loads the planner's compiled kernels
+(:mod:`navchat.planner.kernels`; numba's JIT where they are stale), reads the automata from their
 disk cache and builds the map's planning graph. ``Navigator.open`` (unless
 ``warm=False``) does all of that here, by real work on the real objects: it
 translates, grounds and plans a command of its own about places of the map

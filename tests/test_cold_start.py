@@ -41,15 +41,16 @@ def _probe(*args: str) -> dict[str, object]:
     return result
 
 
-def test_plan_ltl_needs_no_torch_no_mona_and_no_compiling(liechtenstein: HierarchicalMap) -> None:
+def test_plan_ltl_needs_no_torch_no_mona_and_no_numba(liechtenstein: HierarchicalMap) -> None:
     args = ("plan-ltl", "F(a) & G(!b)", "--bind", "a=Vaduz", "--bind", "b=Schaan",
             "--map", "liechtenstein", "--json")  # fmt: skip
     first = _probe(*args)
     assert first["code"] == 0
     assert not {"torch", "transformers", "sentence_transformers"} & set(first["loaded"])  # type: ignore[arg-type]
-    # The second process finds the automaton and the kernels on disk: no ltlf2dfa, no LLVM.
+    # The second process finds the automaton on disk, and the kernels were compiled at
+    # install: no ltlf2dfa, no numba (its start-up alone cost a fresh process ~1.2 s).
     second = _probe(*args)
-    assert second == {"code": 0, "loaded": ["numba"], "misses": []}
+    assert second == {"code": 0, "loaded": [], "misses": []}
 
 
 def test_ground_loads_no_planner_and_no_torch(liechtenstein: HierarchicalMap) -> None:

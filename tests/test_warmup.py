@@ -11,6 +11,7 @@ import pytest
 
 from navchat.api import Navigator
 from navchat.maps.hmap import HierarchicalMap
+from navchat.planner.kernels.compiled import Kernel
 
 MAP = "liechtenstein"
 # The warm-up's own template (a goal and a via) about other places than its own.
@@ -18,17 +19,9 @@ COMMAND = "go to Balzers and go through the castle on the way"
 START = (47.1410, 9.5215)  # Vaduz
 
 
-def _kernels() -> dict[str, tuple[int, int, int]]:
-    """Every compiled kernel of navchat: (read from disk, compiled, signatures in memory)."""
-    from numba.core.registry import CPUDispatcher
-
-    out = {}
-    for name, mod in list(sys.modules.items()):
-        for k, v in vars(mod).items() if name.startswith("navchat") else ():
-            if isinstance(v, CPUDispatcher):
-                hits, misses = v.stats.cache_hits.values(), v.stats.cache_misses.values()
-                out[f"{name}.{k}"] = (sum(hits), sum(misses), len(v.overloads))
-    return out
+def _kernels() -> dict[str, bool]:
+    """Every planner kernel: whether this process has loaded (or JIT-compiled) it yet."""
+    return {repr(k): k._impl is not None for k in Kernel.registry}
 
 
 def _built(hmap: HierarchicalMap) -> dict[str, Any]:
@@ -56,7 +49,7 @@ def test_first_command_after_a_warm_open_loads_and_builds_nothing(warmed: Naviga
     plan = warmed.plan(COMMAND, start=START)
     assert plan.length_m > 0
     assert sorted(set(sys.modules) - modules) == []  # no model, library or MONA run loaded now
-    assert _kernels() == kernels  # no kernel read from numba's disk cache, none compiled
+    assert _kernels() == kernels  # no kernel loaded or compiled now
     assert _built(warmed.map) == built  # no graph, index, resolver or geometry array built
 
 

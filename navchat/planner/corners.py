@@ -15,14 +15,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import numba
 import numpy as np
 from numpy.typing import NDArray
 
 from navchat.maps.hmap import Level, haversine_m
+from navchat.planner.kernels.corners import first_same
 from navchat.planner.labels import Region, level_mask, point_mask
 from navchat.planner.nearby import nearest
-from navchat.planner.seglabels import _CAP, Packed, _letters_one, pack
+from navchat.planner.seglabels import Packed, pack
 from navchat.planner.thin import thin_route
 
 __all__ = ["refine_corners"]
@@ -119,60 +119,9 @@ def _best_corner(
     pick = np.concatenate([[0], order])
     e_lon2 = np.asarray([e_lon[0], e_lon[-1]], np.float64)
     e_lat2 = np.asarray([e_lat[0], e_lat[-1]], np.float64)
-    hit = _first_same(lon[cand[pick]], lat[cand[pick]], mask[cand[pick]].astype(np.int64),
+    hit = first_same(lon[cand[pick]], lat[cand[pick]], mask[cand[pick]].astype(np.int64),
                       e_lon2, e_lat2, e_mask, last, *packed.arrays())  # fmt: skip
     return int(cand[pick[hit]]) if hit > 0 else c
-
-
-@numba.njit(cache=True)
-def _corner_letters(lon, lat, letter, k, e_lon, e_lat, e_mask, last, box, bit, kind, ring_ptr,
-                    ring_start, x, y, cx, cy, rad, out, seq, cuts, near):  # fmt: skip
-    """The collapsed letters from the previous corner through candidate ``k`` (to the next)."""
-    m = _letters_one(e_lon[0], e_lat[0], lon[k], lat[k], e_mask[0], letter[k], box, bit, kind,
-                     ring_ptr, ring_start, x, y, cx, cy, rad, seq, cuts, near)  # fmt: skip
-    if m < 0:
-        return -1
-    out[:m] = seq[:m]
-    if last:
-        return m
-    m2 = _letters_one(lon[k], lat[k], e_lon[1], e_lat[1], letter[k], e_mask[1], box, bit, kind,
-                      ring_ptr, ring_start, x, y, cx, cy, rad, seq, cuts, near)  # fmt: skip
-    if m2 < 0:
-        return -1
-    for i in range(1, m2):  # its first letter is the candidate's, the last one read above
-        out[m] = seq[i]
-        m += 1
-    return m
-
-
-@numba.njit(cache=True)
-def _first_same(lon, lat, letter, e_lon, e_lat, e_mask, last, box, bit, kind, ring_ptr,
-                ring_start, x, y, cx, cy, rad):  # fmt: skip
-    """The first candidate after the 0th whose route reads the 0th's letters (0 when none)."""
-    seq = np.empty(_CAP, np.int64)
-    cuts = np.empty(4096)
-    near = np.zeros(box.shape[0], np.bool_)
-    want = np.empty(2 * _CAP, np.int64)
-    got = np.empty(2 * _CAP, np.int64)
-    n_want = _corner_letters(lon, lat, letter, 0, e_lon, e_lat, e_mask, last, box, bit, kind,
-                             ring_ptr, ring_start, x, y, cx, cy, rad, want, seq, cuts,
-                             near)  # fmt: skip
-    if n_want < 0:
-        return 0
-    for k in range(1, lon.shape[0]):
-        m = _corner_letters(lon, lat, letter, k, e_lon, e_lat, e_mask, last, box, bit, kind,
-                            ring_ptr, ring_start, x, y, cx, cy, rad, got, seq, cuts,
-                            near)  # fmt: skip
-        if m != n_want:
-            continue
-        same = True
-        for i in range(m):
-            if got[i] != want[i]:
-                same = False
-                break
-        if same:
-            return k
-    return 0
 
 
 def _metres(

@@ -9,49 +9,16 @@ vertices and edges; the AL-MDP of the subtask is solved on it alone.
 
 from __future__ import annotations
 
-import heapq
 import itertools
 from collections.abc import Sequence
 
-import numba
 import numpy as np
 from numpy.typing import NDArray
 
-from navchat.planner.greatcircle import distance_m, spread_m
+from navchat.planner.greatcircle import spread_m
+from navchat.planner.kernels.semantic import nearest_astar
 
 __all__ = ["astar", "filtered_entries"]
-
-
-@numba.njit(cache=True)
-def _astar(indptr, indices, weight, entry_ok, node_ok, source, target, lat, lon, c_lat, c_lon, rad):
-    # A* to the nearest target. Heuristic: great-circle distance to the centre of the
-    # targets minus the radius that holds them all (admissible and consistent).
-    n = indptr.shape[0] - 1
-    dist = np.full(n, np.inf)
-    pred = np.full(n, -1, np.int64)
-    closed = np.zeros(n, np.bool_)
-    dist[source] = 0.0
-    heap = [(0.0, np.int64(source))]
-    expanded = 0
-    while len(heap) > 0:
-        _, v = heapq.heappop(heap)
-        if closed[v]:
-            continue
-        closed[v] = True
-        expanded += 1
-        if target[v]:
-            return v, pred, expanded
-        for e in range(indptr[v], indptr[v + 1]):
-            w = indices[e]
-            if not entry_ok[e] or not node_ok[w] or closed[w]:
-                continue
-            nd = dist[v] + weight[e]
-            if nd < dist[w]:
-                dist[w] = nd
-                pred[w] = v
-                h = distance_m(lat[w], lon[w], c_lat, c_lon) - rad
-                heapq.heappush(heap, (nd + max(h, 0.0), np.int64(w)))
-    return np.int64(-1), pred, expanded
 
 
 def astar(
@@ -79,7 +46,7 @@ def astar(
         return [], 0
     c_lat, c_lon = float(lat[tgt].mean()), float(lon[tgt].mean())
     radius = float(spread_m(c_lat, c_lon, lat[tgt], lon[tgt]).max()) * (1 + 1e-9) + 1e-6
-    goal, pred, expanded = _astar(
+    goal, pred, expanded = nearest_astar(
         indptr, indices, weight, entry_ok, node_ok, np.int64(source), target, lat, lon,
         c_lat, c_lon, radius,
     )  # fmt: skip

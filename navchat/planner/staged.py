@@ -19,7 +19,6 @@ changes the state never lowers the bound by more than the move's length.
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 from numpy.typing import NDArray
 
@@ -27,23 +26,11 @@ from navchat.ltl.dfa import DFA
 from navchat.planner.crossings import Crossings
 from navchat.planner.graph import Graph
 from navchat.planner.greatcircle import cluster_points, unit_m
+from navchat.planner.kernels.staged import next_states
 
-__all__ = ["Staged", "next_states", "staged_clusters"]
+__all__ = ["Staged", "staged_clusters"]
 
 Staged = tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
-
-
-@numba.njit(cache=True)
-def next_states(q, entry, ptr, length, flat, delta, live):
-    """For each crossing entry, the live state its letters move ``q`` on to (-1: none)."""
-    out = np.full(entry.shape[0], -1, np.int64)
-    for k in range(entry.shape[0]):
-        q2 = q
-        for i in range(length[k]):
-            q2 = delta[q2, flat[ptr[k] + i]]
-        if q2 != q and live[q2]:
-            out[k] = q2
-    return out
 
 
 def staged_clusters(g: Graph, cr: Crossings, dfa: DFA, live: NDArray[np.bool_]) -> Staged:

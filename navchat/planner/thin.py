@@ -25,8 +25,9 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
+from navchat.planner.kernels.segments import shortest_shortcuts
 from navchat.planner.labels import Region, point_mask, segment_sequences
-from navchat.planner.seglabels import pack, segment_letters, shortest_shortcuts
+from navchat.planner.seglabels import pack, segment_letters
 
 __all__ = ["collapse", "route_sequence", "thin_route"]
 

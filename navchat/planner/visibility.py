@@ -24,22 +24,20 @@ stops and keeps the route, which bounds its cost.
 
 from __future__ import annotations
 
-import heapq
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 import shapely
 from numpy.typing import NDArray
 
-from navchat.maps.hmap import EARTH_RADIUS_M, Level
-from navchat.planner.greatcircle import distance_m
+from navchat.maps.hmap import Level
+from navchat.planner.kernels.greatcircle import distance_m
+from navchat.planner.kernels.visibility import nearest_of, visibility_search
 from navchat.planner.labels import Region, boundary_landmarks, level_mask, point_mask
 from navchat.planner.nearby import nearest
 from navchat.planner.regions import DEG_M
-from navchat.planner.seglabels import _CAP, pack, segment_letters
-from navchat.planner.seglabels import _letters_one as read_segment
+from navchat.planner.seglabels import pack, segment_letters
 
 __all__ = ["visibility_route"]
 
@@ -53,121 +51,6 @@ _VERTICES = 96  # corners per region at most
 # (a reading costs in proportion); then the route stays as it was
 _BUDGET = 150_000
 _BUDGET_VERTICES = 100
-
-
-@numba.njit(cache=True, inline="always")
-def _all_done(done, want, letter_j, base, t, nt):
-    for t2 in range(t, nt):  # noqa: SIM110 (numba compiles loops, not generators)
-        if want[t2] == letter_j and not done[base + t2]:
-            return False
-    return True
-
-
-@numba.njit(cache=True)
-def _push_segments(heap, s, g_s, rlat, rlon, px, py, letter, want, done, bound, h_stay, h_pass,
-                   d_pass):  # fmt: skip
-    """Push the segments from state ``s`` whose key is below the bound.
-
-    A segment from position ``t`` is keyed by the bound of the positions it can
-    reach: before the next place the trace enters (``h_stay``), or, only when it
-    can pass through that place (its ends' distances to it, ``d_pass``, fit in
-    its length), from there on (``h_pass``).
-    """
-    n, nt = rlat.shape[0], want.shape[0]
-    i, t = s // nt, s % nt
-    for j in range(1, n):  # the start is never entered again
-        if j != i and not _all_done(done, want, letter[j], j * nt, t, nt):
-            hl = h_stay[j, t]
-            if h_pass[j, t] < hl and d_pass[i, t] + d_pass[j, t] <= np.hypot(
-                px[j] - px[i], py[j] - py[i]
-            ):
-                hl = h_pass[j, t]
-            d = g_s + distance_m(rlat[i], rlon[i], rlat[j], rlon[j])
-            if d + hl < bound:
-                heapq.heappush(heap, (d + hl, s, np.int64(j)))
-
-
-@numba.njit(cache=True)
-def _search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_pass, h_state, budget, box,
-            bit, kind, ring_ptr, ring_start, x, y, cx, cy, rad):  # fmt: skip
-    """Lazy A* over (candidate, trace position); candidate 0 is the start. Returns the chain.
-
-    The heap holds segments, not states: a segment is read only when it is the
-    cheapest way left to reach a state, so most pairs of candidates are never read
-    (:func:`_push_segments` keys them). A segment read is keyed again by the bound
-    of the state it reached (``h_state``) before that state is settled. After
-    ``budget`` readings the search gives up (an empty chain: keep the route).
-    """
-    n, nt = lat.shape[0], want.shape[0]
-    rlat, rlon = np.radians(lat), np.radians(lon)
-    g = np.full(n * nt, np.inf)
-    pred = np.full(n * nt, -1, np.int64)
-    done = np.zeros(n * nt, np.bool_)
-    seq = np.empty(_CAP, np.int64)
-    cuts = np.empty(4096)
-    near = np.zeros(box.shape[0], np.bool_)
-    g[0] = 0.0
-    done[0] = True
-    heap = [(0.0, np.int64(0), np.int64(0))]
-    heap.pop()
-    s = np.int64(0)
-    while True:
-        if s % nt == nt - 1:
-            break
-        _push_segments(heap, s, g[s], rlat, rlon, px, py, letter, want, done, bound, h_stay,
-                       h_pass, d_pass)  # fmt: skip
-        s = np.int64(-1)
-        while len(heap) > 0:
-            key, a, jj = heapq.heappop(heap)
-            if key >= bound:
-                heap.clear()
-                break
-            ia, ta = a // nt, a % nt
-            if jj < 0:  # a segment already read, keyed by the state it reaches
-                s2 = -jj - 1
-                if not done[s2]:
-                    j = s2 // nt
-                    done[s2] = True
-                    g[s2] = g[a] + distance_m(rlat[ia], rlon[ia], rlat[j], rlon[j])
-                    pred[s2] = a
-                    s = s2
-                    break
-                continue
-            j = int(jj)
-            if _all_done(done, want, letter[j], j * nt, ta, nt):
-                continue  # every state this segment could reach is settled: no need to read it
-            budget -= 1
-            if budget < 0:
-                return np.zeros(0, np.int64)
-            m = read_segment(lon[ia], lat[ia], lon[j], lat[j], letter[ia], letter[j], box, bit,
-                             kind, ring_ptr, ring_start, x, y, cx, cy, rad, seq, cuts,
-                             near)  # fmt: skip
-            if m <= 0 or ta + m > nt:
-                continue
-            same = True
-            for k in range(m):
-                if seq[k] != want[ta + k]:
-                    same = False
-                    break
-            s2 = j * nt + ta + m - 1
-            if same and not done[s2]:
-                g2 = g[a] + distance_m(rlat[ia], rlon[ia], rlat[j], rlon[j])
-                if g2 + h_state[j, ta + m - 1] > key + 1e-9:
-                    if g2 + h_state[j, ta + m - 1] < bound:
-                        heapq.heappush(heap, (g2 + h_state[j, ta + m - 1], a, -s2 - 1))
-                    continue
-                done[s2] = True
-                g[s2] = g2
-                pred[s2] = a
-                s = s2
-                break
-        if s < 0:
-            return np.zeros(0, np.int64)
-    out = []
-    while s > 0:
-        out.append(s // nt)
-        s = pred[s]
-    return np.asarray(out[::-1], np.int64)
 
 
 def _vertex_landmarks(level: Level, reg: Region) -> NDArray[np.int64]:
@@ -265,7 +148,7 @@ def visibility_route(
     cand, c_lat, c_lon, c_letter = cand[keep[1:]], c_lat[keep], c_lon[keep], c_letter[keep]
     st = _staged(regions, c_lat, c_lon, c_letter, w, h[keep])
     budget = _BUDGET * _BUDGET_VERTICES // max(_BUDGET_VERTICES, int(packed.x.size))
-    chain = _search(c_lat, c_lon, st.px, st.py, c_letter, w, bound, st.h_stay, st.h_pass,
+    chain = visibility_search(c_lat, c_lon, st.px, st.py, c_letter, w, bound, st.h_stay, st.h_pass,
                     st.d_pass, st.h_state, budget, *packed.arrays())  # fmt: skip
     if chain.size == 0:
         return route
@@ -278,30 +161,11 @@ def _smallest(d: NDArray[np.float64], k: int) -> NDArray[np.int64]:
     return part[np.lexsort((part, d[part]))][:k]
 
 
-@numba.njit(cache=True)
-def _nearest_of(rlat, rlon, goal):
-    out = np.zeros(rlat.shape[0])
-    if goal.shape[0] == 0:
-        return out
-    # the nearest by chord through the sphere is the nearest by great circle: three
-    # products a pair, then one arcsine a point (the haversine's, 2R asin(chord / 2))
-    cl = np.cos(rlat)
-    ux, uy, uz = cl * np.cos(rlon), cl * np.sin(rlon), np.sin(rlat)
-    for k in range(rlat.shape[0]):
-        best = np.inf
-        for j in goal:
-            c2 = (ux[k] - ux[j]) ** 2 + (uy[k] - uy[j]) ** 2 + (uz[k] - uz[j]) ** 2
-            if c2 < best:
-                best = c2
-        out[k] = 2 * EARTH_RADIUS_M * np.arcsin(min(np.sqrt(best) / 2, 1.0))
-    return out
-
-
 def _to_nearest(
     lat: NDArray[np.float64], lon: NDArray[np.float64], goal: NDArray[np.int64]
 ) -> NDArray[np.float64]:
     """Metres from every point to the nearest of ``goal`` (a hair less: a lower bound)."""
-    d = _nearest_of(np.radians(lat), np.radians(lon), np.asarray(goal, np.int64))
+    d = nearest_of(np.radians(lat), np.radians(lon), np.asarray(goal, np.int64))
     return np.asarray(d * (1 - 1e-9) - 1e-6, np.float64)
 
 
@@ -335,7 +199,8 @@ def _staged(
     before: ``h_stay`` is the smallest bound over those before the next place
     entered, ``h_pass`` over those from it on. In the plane a straight segment
     through a place is at least as long as its ends' distances to the place
-    (``d_pass``, shrunk too, with a metre to spare; :func:`_search` compares
+    (``d_pass``, shrunk too, with a metre to spare; the search
+    (:func:`~navchat.planner.kernels.visibility.visibility_search`) compares
     them with the plane coordinates ``px, py``), so most segments keep the
     bound of staying before the place.
     """
