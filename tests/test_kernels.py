@@ -15,7 +15,10 @@ from navchat.maps.hmap import EARTH_RADIUS_M, HierarchicalMap
 from navchat.planner.kernels import compiled, greatcircle
 
 KERNELS = Path(compiled.__file__).parent
-_WHICH = "from navchat.planner.kernels.compiled import backend; b = backend(); print(b.reason); print(b.name)"
+_WHICH = (
+    "from navchat.planner.kernels.compiled import backend; "
+    "b = backend(); print(b.reason); print(b.name)"
+)
 
 
 def _run(code: str, **env: str) -> str:
