@@ -22,6 +22,8 @@ import sys
 import time
 from typing import Any
 
+from navchat.planner.kernels.compiled import backend
+
 __all__ = ["run_startup_bench"]
 
 _UTTERANCE = "go to Boston and go through the state forest on the way"
@@ -114,11 +116,13 @@ def run_startup_bench(*, map_spec: str, repeat: int = 3, as_json: bool = False) 
     from rich.table import Table
 
     rows = measure(map_spec, repeat)
+    kernels = backend()  # the children choose as this process does: same files, same environment
     base = rows[0]["median_s"]
     for r in rows:
         r["vs_numpy"] = r["median_s"] / base if base else None
     if as_json:
-        print(json.dumps({"map": map_spec, "repeat": repeat, "rows": rows}))
+        out = {"map": map_spec, "repeat": repeat, "kernels": kernels.name, "rows": rows}
+        print(json.dumps(out))
         return 0
     table = Table(title=f"fresh-process wall times on {map_spec} ({repeat} runs each)")
     for col in ("command", "median s", "fastest s", "CPU s", "× import numpy"):
@@ -132,6 +136,7 @@ def run_startup_bench(*, map_spec: str, repeat: int = 3, as_json: bool = False) 
         "open() and the two plans after it are timed inside one process; "
         f"baseline: python -c 'import numpy', {base:.3f} s median in this run"
     )
+    console.print(f"planner kernels: {kernels.name}, {kernels.reason}")
     if "PYTHONDONTWRITEBYTECODE" in os.environ:
         console.print(
             "PYTHONDONTWRITEBYTECODE is set here; the timed processes ran without it, so they "

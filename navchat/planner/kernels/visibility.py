@@ -54,8 +54,7 @@ def _push_segments(heap, s, g_s, rlat, rlon, px, py, letter, want, done, bound, 
     f"f8[:, ::1], f8[:, ::1], i8, {PACKED})"
 )
 def visibility_search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_pass, h_state,
-                      budget, box, bit, kind, ring_ptr, ring_start, x, y, cx, cy,
-                      rad):  # fmt: skip
+                      budget, box, bit, kind, ring_ptr, ring_start, x, y, cx, cy, rad):  # fmt: skip
     """Lazy A* over (candidate, trace position); candidate 0 is the start. Returns the chain.
 
     The heap holds segments, not states: a segment is read only when it is the
