@@ -19,9 +19,10 @@ def _kernels() -> list[Extension]:
     sys.path.insert(0, str(Path(__file__).parent))
     try:
         from navchat.planner.kernels.aot import extension
-    except ImportError:  # no numba where this builds: the kernels will run under the JIT
+
+        return [extension()]
+    except ImportError:  # no numba (or no numba.pycc) where this builds: the kernels will JIT
         return []
-    return [extension()]
 
 
 setup(
