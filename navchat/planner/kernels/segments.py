@@ -74,9 +74,19 @@ def _cuts(ax, ay, bx, by, r, kind, ring_ptr, ring_start, x, y, cx, cy, rad, out,
         return n
     if dx == 0.0 and dy == 0.0:
         return n  # a point: its one stretch is labelled at the point
+    # a ring edge whose ends lie clearly on one side of the segment's line meets it nowhere:
+    # one cross product a vertex rules out most edges before the two divisions (the margin,
+    # far above rounding, keeps every edge the exact test below could accept)
+    tol = 1e-11 * (abs(dx) + abs(dy))
     for k in range(ring_ptr[r], ring_ptr[r + 1]):
         s, e = ring_start[k], ring_start[k + 1]
+        side = (x[s] - ax) * dy - (y[s] - ay) * dx
         for i in range(s, e - 1):
+            side2 = (x[i + 1] - ax) * dy - (y[i + 1] - ay) * dx
+            clear = (side > tol and side2 > tol) or (side < -tol and side2 < -tol)
+            side = side2
+            if clear:
+                continue
             ex, ey = x[i + 1] - x[i], y[i + 1] - y[i]
             den = dx * ey - dy * ex
             wx, wy = x[i] - ax, y[i] - ay
