@@ -17,7 +17,7 @@ import numpy as np
 from navchat.planner.kernels.compiled import kernel
 from navchat.planner.kernels.greatcircle import distance_m
 
-__all__ = ["CAP", "PACKED", "letters_many", "letters_one", "shortest_shortcuts"]
+__all__ = ["CAP", "PACKED", "enters", "letters_many", "letters_one", "shortest_shortcuts"]
 
 CAP = 48  # letters kept per segment; longer sequences are marked (never in practice)
 _EPS = 1e-12  # degrees: closer than this to a ring's edge is on it
@@ -165,6 +165,39 @@ def letters_one(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_star
         seq[m] = last
         m += 1
     return m
+
+
+@kernel()
+def enters(ax, ay, bx, by, bits, box, bit, kind, ring_ptr, ring_start, x, y, cx, cy, rad,
+           cuts):  # fmt: skip
+    """Whether the segment's inside (its ends aside) enters a region of one of ``bits``.
+
+    The regions a letter of the trace never holds: a segment into one of them
+    reads a letter the trace cannot match, and reading those regions alone
+    costs a fraction of :func:`letters_one` over all of them (the stretches
+    between one region's cuts are inside it or not throughout).
+    """
+    lo_x, hi_x = min(ax, bx), max(ax, bx)
+    lo_y, hi_y = min(ay, by), max(ay, by)
+    for r in range(box.shape[0]):
+        if (bits >> bit[r]) & 1 == 0:
+            continue
+        if not (box[r, 0] <= hi_x and box[r, 2] >= lo_x and box[r, 1] <= hi_y
+                and box[r, 3] >= lo_y):  # fmt: skip
+            continue
+        n = _cuts(ax, ay, bx, by, r, kind, ring_ptr, ring_start, x, y, cx, cy, rad, cuts, 0)
+        if n > 1:
+            cuts[:n].sort()
+        prev = 0.0
+        for k in range(n + 1):
+            t = cuts[k] if k < n else 1.0
+            if t - prev > 1e-12:
+                mid = 0.5 * (prev + t)
+                px, py = ax + mid * (bx - ax), ay + mid * (by - ay)
+                if _inside(px, py, r, kind, ring_ptr, ring_start, x, y, cx, cy, rad):
+                    return True
+            prev = t
+    return False
 
 
 @kernel(

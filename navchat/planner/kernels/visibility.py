@@ -11,8 +11,8 @@ import heapq
 import numpy as np
 
 from navchat.planner.kernels.compiled import kernel
-from navchat.planner.kernels.greatcircle import EARTH_RADIUS_M, distance_m
-from navchat.planner.kernels.segments import CAP, PACKED, letters_one
+from navchat.planner.kernels.greatcircle import EARTH_RADIUS_M
+from navchat.planner.kernels.segments import CAP, PACKED, enters, letters_one
 
 __all__ = ["nearest_of", "visibility_search"]
 
@@ -25,8 +25,25 @@ def _all_done(done, want, letter_j, base, t, nt):
     return True
 
 
+@kernel(inline=True)
+def _arc_of_chord(c2):
+    """Great-circle metres of a squared chord between unit vectors: 2R asin(chord / 2)."""
+    return 2 * EARTH_RADIUS_M * np.arcsin(min(np.sqrt(c2) / 2, 1.0))
+
+
+@kernel(inline=True)
+def _arc(u, i, j):
+    """Metres between unit vectors ``u[i]`` and ``u[j]``.
+
+    One square root and one arcsine a pair, where the haversine takes four more
+    sines and cosines (the search measures every segment it keys).
+    """
+    dx, dy, dz = u[i, 0] - u[j, 0], u[i, 1] - u[j, 1], u[i, 2] - u[j, 2]
+    return _arc_of_chord(dx * dx + dy * dy + dz * dz)
+
+
 @kernel()
-def _push_segments(heap, s, g_s, rlat, rlon, px, py, letter, want, done, bound, h_stay, h_pass,
+def _push_segments(heap, s, g_s, u, px, py, letter, want, done, bound, h_stay, h_pass,
                    d_pass):  # fmt: skip
     """Push the segments from state ``s`` whose key is below the bound.
 
@@ -35,7 +52,7 @@ def _push_segments(heap, s, g_s, rlat, rlon, px, py, letter, want, done, bound, 
     can pass through that place (its ends' distances to it, ``d_pass``, fit in
     its length), from there on (``h_pass``).
     """
-    n, nt = rlat.shape[0], want.shape[0]
+    n, nt = u.shape[0], want.shape[0]
     i, t = s // nt, s % nt
     for j in range(1, n):  # the start is never entered again
         if j != i and not _all_done(done, want, letter[j], j * nt, t, nt):
@@ -44,7 +61,7 @@ def _push_segments(heap, s, g_s, rlat, rlon, px, py, letter, want, done, bound, 
                 px[j] - px[i], py[j] - py[i]
             ):
                 hl = h_pass[j, t]
-            d = g_s + distance_m(rlat[i], rlon[i], rlat[j], rlon[j])
+            d = g_s + _arc(u, i, j)
             if d + hl < bound:
                 heapq.heappush(heap, (d + hl, s, np.int64(j)))
 
@@ -66,6 +83,10 @@ def visibility_search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_p
     """
     n, nt = lat.shape[0], want.shape[0]
     rlat, rlon = np.radians(lat), np.radians(lon)
+    u = np.empty((n, 3))
+    u[:, 0] = np.cos(rlat) * np.cos(rlon)
+    u[:, 1] = np.cos(rlat) * np.sin(rlon)
+    u[:, 2] = np.sin(rlat)
     g = np.full(n * nt, np.inf)
     pred = np.full(n * nt, -1, np.int64)
     done = np.zeros(n * nt, np.bool_)
@@ -74,14 +95,23 @@ def visibility_search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_p
     near = np.zeros(box.shape[0], np.bool_)
     g[0] = 0.0
     done[0] = True
+    # the bits no letter of the trace holds (a place the task forbids): a segment into one
+    # of those places is refused after reading them alone
+    held = 0
+    for t in range(nt):
+        held |= want[t]
+    avoid = 0
+    for r in range(bit.shape[0]):
+        if (held >> bit[r]) & 1 == 0:
+            avoid |= 1 << bit[r]
     heap = [(0.0, np.int64(0), np.int64(0))]
     heap.pop()
     s = np.int64(0)
     while True:
         if s % nt == nt - 1:
             break
-        _push_segments(heap, s, g[s], rlat, rlon, px, py, letter, want, done, bound, h_stay,
-                       h_pass, d_pass)  # fmt: skip
+        _push_segments(heap, s, g[s], u, px, py, letter, want, done, bound, h_stay, h_pass,
+                       d_pass)  # fmt: skip
         s = np.int64(-1)
         while len(heap) > 0:
             key, a, jj = heapq.heappop(heap)
@@ -94,7 +124,7 @@ def visibility_search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_p
                 if not done[s2]:
                     j = s2 // nt
                     done[s2] = True
-                    g[s2] = g[a] + distance_m(rlat[ia], rlon[ia], rlat[j], rlon[j])
+                    g[s2] = g[a] + _arc(u, ia, j)
                     pred[s2] = a
                     s = s2
                     break
@@ -105,6 +135,9 @@ def visibility_search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_p
             budget -= 1
             if budget < 0:
                 return np.zeros(0, np.int64)
+            if avoid != 0 and enters(lon[ia], lat[ia], lon[j], lat[j], avoid, box, bit, kind,
+                                     ring_ptr, ring_start, x, y, cx, cy, rad, cuts):  # fmt: skip
+                continue
             m = letters_one(lon[ia], lat[ia], lon[j], lat[j], letter[ia], letter[j], box, bit,
                              kind, ring_ptr, ring_start, x, y, cx, cy, rad, seq, cuts,
                              near)  # fmt: skip
@@ -117,7 +150,7 @@ def visibility_search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_p
                     break
             s2 = j * nt + ta + m - 1
             if same and not done[s2]:
-                g2 = g[a] + distance_m(rlat[ia], rlon[ia], rlat[j], rlon[j])
+                g2 = g[a] + _arc(u, ia, j)
                 if g2 + h_state[j, ta + m - 1] > key + 1e-9:
                     if g2 + h_state[j, ta + m - 1] < bound:
                         heapq.heappush(heap, (g2 + h_state[j, ta + m - 1], a, -s2 - 1))
@@ -151,5 +184,5 @@ def nearest_of(rlat, rlon, goal):
             c2 = (ux[k] - ux[j]) ** 2 + (uy[k] - uy[j]) ** 2 + (uz[k] - uz[j]) ** 2
             if c2 < best:
                 best = c2
-        out[k] = 2 * EARTH_RADIUS_M * np.arcsin(min(np.sqrt(best) / 2, 1.0))
+        out[k] = _arc_of_chord(best)
     return out
