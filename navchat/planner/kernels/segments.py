@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from navchat.planner.kernels.compiled import kernel
-from navchat.planner.kernels.greatcircle import distance_m
+from navchat.planner.kernels.greatcircle import arc_of_chord_m
 
 __all__ = ["CAP", "PACKED", "enters", "letters_many", "letters_one", "shortest_shortcuts"]
 
@@ -240,8 +240,14 @@ def shortest_shortcuts(lon, lat, node, route, a, b, box, bit, kind, ring_ptr, ri
                        cx, cy, rad):  # fmt: skip
     """Shortest chain ``0 → n`` over the segments that read the same letters as the path.
 
-    Dynamic programming over the points in order; a segment is labelled only
-    when it would improve the best length found so far for its end.
+    Dynamic programming over the points in order. For each end ``j`` the
+    chains through the earlier points are taken shortest first (the earliest
+    among equals) and their last segments read in that order: the first that
+    reads the path's letters gives the shortest chain, and only those that tie
+    with it are read after it (the fewest waypoints win). A segment is read
+    only when its chain would be shorter than the one kept, as before, but
+    the shortest come first, so a path winding round a place no longer reads
+    every refused shortcut to its far corners.
     """
     n = lon.shape[0]
     rlat, rlon = np.radians(lat), np.radians(lon)
@@ -252,10 +258,20 @@ def shortest_shortcuts(lon, lat, node, route, a, b, box, bit, kind, ring_ptr, ri
     seq = np.empty(CAP, np.int64)
     cuts = np.empty(4096)
     near = np.zeros(box.shape[0], np.bool_)
+    via = np.empty(n)
+    cl = np.cos(rlat)
+    ux, uy, uz = cl * np.cos(rlon), cl * np.sin(rlon), np.sin(rlat)
     for j in range(1, n):
         for i in range(j):
-            d = best[i] + distance_m(rlat[i], rlon[i], rlat[j], rlon[j])
-            better = d < best[j] - 1e-9 or (abs(d - best[j]) <= 1e-9 and hops[i] + 1 < hops[j])
+            c2 = (ux[i] - ux[j]) ** 2 + (uy[i] - uy[j]) ** 2 + (uz[i] - uz[j]) ** 2
+            via[i] = best[i] + arc_of_chord_m(c2)
+        while True:
+            i = int(np.argmin(via[:j]))  # the shortest left, the earliest among equals
+            d = via[i]
+            if d > best[j] + 1e-9 or d == np.inf:
+                break
+            via[i] = np.inf
+            better = d < best[j] - 1e-9 or hops[i] + 1 < hops[j]
             if not better:
                 continue
             if i == j - 1 or _valid(i, j, lon, lat, node, route, a, b, box, bit, kind, ring_ptr,

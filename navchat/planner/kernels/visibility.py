@@ -11,7 +11,7 @@ import heapq
 import numpy as np
 
 from navchat.planner.kernels.compiled import kernel
-from navchat.planner.kernels.greatcircle import EARTH_RADIUS_M
+from navchat.planner.kernels.greatcircle import arc_of_chord_m
 from navchat.planner.kernels.segments import CAP, PACKED, enters, letters_one
 
 __all__ = ["nearest_of", "visibility_search"]
@@ -26,20 +26,10 @@ def _all_done(done, want, letter_j, base, t, nt):
 
 
 @kernel(inline=True)
-def _arc_of_chord(c2):
-    """Great-circle metres of a squared chord between unit vectors: 2R asin(chord / 2)."""
-    return 2 * EARTH_RADIUS_M * np.arcsin(min(np.sqrt(c2) / 2, 1.0))
-
-
-@kernel(inline=True)
 def _arc(u, i, j):
-    """Metres between unit vectors ``u[i]`` and ``u[j]``.
-
-    One square root and one arcsine a pair, where the haversine takes four more
-    sines and cosines (the search measures every segment it keys).
-    """
+    """Metres between unit vectors ``u[i]`` and ``u[j]`` (every segment the search keys)."""
     dx, dy, dz = u[i, 0] - u[j, 0], u[i, 1] - u[j, 1], u[i, 2] - u[j, 2]
-    return _arc_of_chord(dx * dx + dy * dy + dz * dz)
+    return arc_of_chord_m(dx * dx + dy * dy + dz * dz)
 
 
 @kernel()
@@ -184,5 +174,5 @@ def nearest_of(rlat, rlon, goal):
             c2 = (ux[k] - ux[j]) ** 2 + (uy[k] - uy[j]) ** 2 + (uz[k] - uz[j]) ** 2
             if c2 < best:
                 best = c2
-        out[k] = _arc_of_chord(best)
+        out[k] = arc_of_chord_m(best)
     return out
