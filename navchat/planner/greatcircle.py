@@ -44,8 +44,12 @@ def cluster_points(
     """Grid clusters (fewer than 96) of points in radians: centres and radii (m) holding them."""
     cell = np.radians(0.02)
     while True:
-        key = np.stack([np.floor(lat / cell), np.floor(lon / cell)], axis=1)
-        _, inv = np.unique(key, axis=0, return_inverse=True)
+        # cells numbered row by row (latitude, then longitude): the order of the cells'
+        # (row, column) pairs, as a sort of the pairs would give, at a 1-D sort's cost
+        row, col = np.floor(lat / cell), np.floor(lon / cell)
+        col -= col.min()
+        key = (row - row.min()) * (col.max() + 1) + col
+        _, inv = np.unique(key, return_inverse=True)
         inv = inv.ravel()
         if inv.max() < 96:
             break

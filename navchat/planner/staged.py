@@ -71,14 +71,14 @@ def _bounds(
     k[done] = 0.0
     gap = np.sqrt(((xyz[:, None, :] - xyz[None, :, :]) ** 2).sum(-1))
     gap = np.maximum(gap - rad[:, None] - rad[None, :], 0.0)
+    # gap[c, c2] only where c2 is a cluster of the state c moves to (and c goes on)
+    owner = np.repeat(np.arange(ptr.shape[0] - 1), np.diff(ptr))
+    gap = np.where((owner[None, :] == nxt[:, None]) & ~done[:, None], gap, np.inf)
     for _ in range(dfa.n_states + 1):
-        old = k.copy()
-        for c in np.flatnonzero(~done):
-            lo, hi = ptr[nxt[c]], ptr[nxt[c] + 1]
-            if hi > lo:
-                k[c] = min(k[c], float((gap[c, lo:hi] + k[lo:hi]).min()))
-        if np.array_equal(old, k):
+        new = np.minimum(k, (gap + k[None, :]).min(axis=1))
+        if np.array_equal(new, k):
             break
+        k = new
     # a cluster with no way on gets 0: never overestimate
     k[~np.isfinite(k)] = 0.0
     return k
