@@ -10,6 +10,7 @@ milliseconds to fill on every task.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,26 +55,30 @@ def crossing_entries(g: Graph, el: EdgeLetters) -> Crossings:
     hit: tuple[Graph, Crossings] | None = getattr(el, "_crossings", None)
     if hit is not None and hit[0] is g:
         return hit[1]
-    entry: list[int] = []
-    ptr: list[int] = []
-    length: list[int] = []
-    flat: list[int] = []
-    for e, seq in el.edges.items():
-        for k, letters in ((g.entry_fwd[e], seq), (g.entry_bwd[e], seq[::-1])):
-            entry.append(int(k))
-            ptr.append(len(flat))
-            length.append(len(letters) - 1)
-            flat.extend(letters[1:])
-    order = np.argsort(np.asarray(entry, np.int64), kind="stable")
+    # per edge with a sequence, its entry each way and the letters after the first: the
+    # forward ones, then the backward ones (the sequence reversed), edge after edge
+    edge = np.fromiter(el.edges.keys(), np.int64, count=len(el.edges))
+    seqs = list(el.edges.values())
+    size = np.fromiter(map(len, seqs), np.int64, count=len(seqs))
+    letters = np.fromiter(itertools.chain.from_iterable(seqs), np.int64, count=int(size.sum()))
+    first = np.cumsum(size) - size  # where each sequence starts in ``letters``
+    inner = size - 1  # letters read after the tail's
+    ptr_fwd = np.cumsum(2 * inner) - 2 * inner
+    entry = np.stack([g.entry_fwd[edge], g.entry_bwd[edge]], axis=1).ravel()
+    ptr_all = np.stack([ptr_fwd, ptr_fwd + inner], axis=1).ravel()
+    length = np.repeat(inner, 2)
+    which = np.repeat(np.arange(edge.size), inner)  # the edge of every letter kept
+    step = np.arange(which.size) - np.repeat(np.cumsum(inner) - inner, inner)
+    fwd = letters[first[which] + 1 + step]
+    bwd = letters[first[which] + inner[which] - 1 - step]
+    flat = np.empty(2 * which.size, np.int64)
+    out_fwd = ptr_fwd[which] + step
+    flat[out_fwd] = fwd
+    flat[out_fwd + inner[which]] = bwd
+    order = np.argsort(entry, kind="stable")
     hot = np.zeros(g.indptr.shape[0] - 1, np.bool_)
     ent = np.asarray(entry, np.int64)[order]
     hot[g.src[ent]] = True
-    out = Crossings(
-        entry=ent,
-        ptr=np.asarray(ptr, np.int64)[order],
-        length=np.asarray(length, np.int64)[order],
-        flat=np.asarray(flat, np.int64),
-        hot=hot,
-    )
+    out = Crossings(entry=ent, ptr=ptr_all[order], length=length[order], flat=flat, hot=hot)
     object.__setattr__(el, "_crossings", (g, out))
     return out
