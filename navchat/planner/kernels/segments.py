@@ -167,7 +167,7 @@ def letters_one(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_star
     return m
 
 
-@kernel()
+@kernel(f"b1(f8, f8, f8, f8, i8, {PACKED}, f8[::1])")
 def enters(ax, ay, bx, by, bits, box, bit, kind, ring_ptr, ring_start, x, y, cx, cy, rad,
            cuts):  # fmt: skip
     """Whether the segment's inside (its ends aside) enters a region of one of ``bits``.
