@@ -15,9 +15,9 @@ from __future__ import annotations
 import numpy as np
 
 from navchat.planner.kernels.compiled import kernel
-from navchat.planner.kernels.greatcircle import distance_m
+from navchat.planner.kernels.greatcircle import arc_of_chord_m
 
-__all__ = ["CAP", "PACKED", "letters_many", "letters_one", "shortest_shortcuts"]
+__all__ = ["CAP", "PACKED", "enters", "letters_many", "letters_one", "shortest_shortcuts"]
 
 CAP = 48  # letters kept per segment; longer sequences are marked (never in practice)
 _EPS = 1e-12  # degrees: closer than this to a ring's edge is on it
@@ -74,9 +74,19 @@ def _cuts(ax, ay, bx, by, r, kind, ring_ptr, ring_start, x, y, cx, cy, rad, out,
         return n
     if dx == 0.0 and dy == 0.0:
         return n  # a point: its one stretch is labelled at the point
+    # a ring edge whose ends lie clearly on one side of the segment's line meets it nowhere:
+    # one cross product a vertex rules out most edges before the two divisions (the margin,
+    # far above rounding, keeps every edge the exact test below could accept)
+    tol = 1e-11 * (abs(dx) + abs(dy))
     for k in range(ring_ptr[r], ring_ptr[r + 1]):
         s, e = ring_start[k], ring_start[k + 1]
+        side = (x[s] - ax) * dy - (y[s] - ay) * dx
         for i in range(s, e - 1):
+            side2 = (x[i + 1] - ax) * dy - (y[i + 1] - ay) * dx
+            clear = (side > tol and side2 > tol) or (side < -tol and side2 < -tol)
+            side = side2
+            if clear:
+                continue
             ex, ey = x[i + 1] - x[i], y[i + 1] - y[i]
             den = dx * ey - dy * ex
             wx, wy = x[i] - ax, y[i] - ay
@@ -157,6 +167,39 @@ def letters_one(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_star
     return m
 
 
+@kernel(f"b1(f8, f8, f8, f8, i8, {PACKED}, f8[::1])")
+def enters(ax, ay, bx, by, bits, box, bit, kind, ring_ptr, ring_start, x, y, cx, cy, rad,
+           cuts):  # fmt: skip
+    """Whether the segment's inside (its ends aside) enters a region of one of ``bits``.
+
+    The regions a letter of the trace never holds: a segment into one of them
+    reads a letter the trace cannot match, and reading those regions alone
+    costs a fraction of :func:`letters_one` over all of them (the stretches
+    between one region's cuts are inside it or not throughout).
+    """
+    lo_x, hi_x = min(ax, bx), max(ax, bx)
+    lo_y, hi_y = min(ay, by), max(ay, by)
+    for r in range(box.shape[0]):
+        if (bits >> bit[r]) & 1 == 0:
+            continue
+        if not (box[r, 0] <= hi_x and box[r, 2] >= lo_x and box[r, 1] <= hi_y
+                and box[r, 3] >= lo_y):  # fmt: skip
+            continue
+        n = _cuts(ax, ay, bx, by, r, kind, ring_ptr, ring_start, x, y, cx, cy, rad, cuts, 0)
+        if n > 1:
+            cuts[:n].sort()
+        prev = 0.0
+        for k in range(n + 1):
+            t = cuts[k] if k < n else 1.0
+            if t - prev > 1e-12:
+                mid = 0.5 * (prev + t)
+                px, py = ax + mid * (bx - ax), ay + mid * (by - ay)
+                if _inside(px, py, r, kind, ring_ptr, ring_start, x, y, cx, cy, rad):
+                    return True
+            prev = t
+    return False
+
+
 @kernel(
     f"Tuple((i8[:, ::1], i8[::1]))(f8[::1], f8[::1], f8[::1], f8[::1], i8[::1], i8[::1], {PACKED})"
 )
@@ -197,8 +240,14 @@ def shortest_shortcuts(lon, lat, node, route, a, b, box, bit, kind, ring_ptr, ri
                        cx, cy, rad):  # fmt: skip
     """Shortest chain ``0 → n`` over the segments that read the same letters as the path.
 
-    Dynamic programming over the points in order; a segment is labelled only
-    when it would improve the best length found so far for its end.
+    Dynamic programming over the points in order. For each end ``j`` the
+    chains through the earlier points are taken shortest first (the earliest
+    among equals) and their last segments read in that order: the first that
+    reads the path's letters gives the shortest chain, and only those that tie
+    with it are read after it (the fewest waypoints win). A segment is read
+    only when its chain would be shorter than the one kept, as before, but
+    the shortest come first, so a path winding round a place no longer reads
+    every refused shortcut to its far corners.
     """
     n = lon.shape[0]
     rlat, rlon = np.radians(lat), np.radians(lon)
@@ -209,10 +258,20 @@ def shortest_shortcuts(lon, lat, node, route, a, b, box, bit, kind, ring_ptr, ri
     seq = np.empty(CAP, np.int64)
     cuts = np.empty(4096)
     near = np.zeros(box.shape[0], np.bool_)
+    via = np.empty(n)
+    cl = np.cos(rlat)
+    ux, uy, uz = cl * np.cos(rlon), cl * np.sin(rlon), np.sin(rlat)
     for j in range(1, n):
         for i in range(j):
-            d = best[i] + distance_m(rlat[i], rlon[i], rlat[j], rlon[j])
-            better = d < best[j] - 1e-9 or (abs(d - best[j]) <= 1e-9 and hops[i] + 1 < hops[j])
+            c2 = (ux[i] - ux[j]) ** 2 + (uy[i] - uy[j]) ** 2 + (uz[i] - uz[j]) ** 2
+            via[i] = best[i] + arc_of_chord_m(c2)
+        while True:
+            i = int(np.argmin(via[:j]))  # the shortest left, the earliest among equals
+            d = via[i]
+            if d > best[j] + 1e-9 or d == np.inf:
+                break
+            via[i] = np.inf
+            better = d < best[j] - 1e-9 or hops[i] + 1 < hops[j]
             if not better:
                 continue
             if i == j - 1 or _valid(i, j, lon, lat, node, route, a, b, box, bit, kind, ring_ptr,
