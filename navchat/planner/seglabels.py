@@ -113,5 +113,3 @@ def segment_letters(
         msg = "a segment changes letters more often than the kernel keeps"
         raise ValueError(msg)
     return [out[k, : count[k]].tolist() for k in range(len(count))]
-
-
