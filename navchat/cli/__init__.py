@@ -13,7 +13,6 @@ import os
 import sys
 from typing import Any
 
-import click
 import typer
 
 from navchat.cli import bench, evaluate, export, faces, ground, map, nl, plan, render
@@ -33,18 +32,22 @@ for module in (plan, faces, render, export, ground, nl, evaluate, map, bench):
 
 
 def _click_families() -> tuple[tuple[type[BaseException], ...], ...]:
-    """(usage errors, interruptions, exits) of click and of typer's own copy of click.
+    """(usage errors, interruptions, exits) of the click that typer runs on.
 
     typer 0.15+ vendors click (``typer._click``) with exceptions that are not
-    click's; both are caught so that a usage error is always exit 2, never "a bug".
+    click's, and raises only those; an older typer raises click's own. Only
+    the one in use is imported (click itself costs a fresh process 30 ms), so
+    that a usage error is always exit 2, never "a bug".
     """
-    modules: list[Any] = [click.exceptions, typer]
+    modules: list[Any] = [typer]
     try:
         import typer._click.exceptions as vendored  # type: ignore[import-not-found,unused-ignore]
 
         modules.append(vendored)
     except ImportError:
-        pass
+        import click.exceptions
+
+        modules.append(click.exceptions)
 
     def family(name: str) -> list[type[BaseException]]:
         return [getattr(m, name) for m in modules if isinstance(getattr(m, name, None), type)]

@@ -8,8 +8,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
 import typer
-from rich.console import Console
-from rich.table import Table
 
 from navchat.cli.options import (
     K_DEFAULT,
@@ -45,6 +43,9 @@ def ground(
     ] = None,
 ) -> None:
     """Ground a referring expression to map features across the three levels."""
+    from rich.console import Console
+    from rich.table import Table
+
     from navchat.api import Navigator
 
     if file is None and not expression.strip():

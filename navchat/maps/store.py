@@ -185,7 +185,16 @@ def _save_quietly(hmap: HierarchicalMap, d: Path) -> None:
 
 
 def _twin(name: str, progress: bool) -> HierarchicalMap:
+    from navchat.maps.twin import TWIN_VERSION
+
     radius = TWIN_MAPS[name]
+    d = cache_dir() / "twins" / f"{name}-v{TWIN_VERSION}"
+    pbf = d / f"{name}.osm.pbf"
+    bundle = d / f"bundle-b{BUILD_VERSION}"
+    cached = _load_cached(bundle)
+    if cached is not None and Path(cached.source.get("path", "")) == pbf.resolve():
+        return cached
+    # The generator (30 ms of imports) loads only when the twin is to be generated or built.
     try:
         twin: Any = importlib.import_module("navchat.maps.twin.generate")
     except ImportError:
@@ -193,13 +202,6 @@ def _twin(name: str, progress: bool) -> HierarchicalMap:
             f"the {name} twin map cannot be generated: navchat.maps.twin.generate is not installed"
         )
         raise MapError(msg) from None
-    version = getattr(twin, "TWIN_VERSION", 1)
-    d = cache_dir() / "twins" / f"{name}-v{version}"
-    pbf = d / f"{name}.osm.pbf"
-    bundle = d / f"bundle-b{BUILD_VERSION}"
-    cached = _load_cached(bundle)
-    if cached is not None and Path(cached.source.get("path", "")) == pbf.resolve():
-        return cached
     d.mkdir(parents=True, exist_ok=True)
     _ensure_twin_pbf(twin, pbf, radius, progress)
     try:

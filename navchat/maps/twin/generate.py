@@ -42,6 +42,7 @@ import numpy as np
 import shapely
 
 from navchat.errors import BadInputError, MapError
+from navchat.maps.twin import TWIN_VERSION
 from navchat.maps.twin.builder import ElementBuilder, TwinPlan
 from navchat.maps.twin.categories import CATEGORIES, Category
 from navchat.maps.twin.facilities import write_facilities
@@ -51,10 +52,6 @@ from navchat.maps.twin.shapes import points_in, random_blob, random_line, random
 
 __all__ = ["TWIN_CENTER", "TWIN_RADII", "TWIN_VERSION", "TwinPlan", "plan_twin", "write_twin_pbf"]
 
-#: Bumped whenever the generated file changes, so cached twins are rebuilt.
-# 5: the real towns (namesakes with their state) and real facilities; 6: populations on
-# boundaries; 7: namesakes' municipal populations
-TWIN_VERSION = 7
 #: The built-in twins and their radii in km.
 TWIN_RADII: dict[str, float] = {"providence-30km": 30.0, "providence-80km": 80.0}
 
