@@ -51,6 +51,7 @@ from navchat.maps.bundlefiles import MMAP_BYTES, BundleReader, LazyExtra, sha256
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap, Level
 from navchat.maps.indexes import EXTRA as INDEX_EXTRA
 from navchat.maps.indexes import attach, index_fields
+from navchat.maps.stamps import unchanged, write_stamp
 from navchat.maps.tagstore import LazyTags, encode_tags
 from navchat.maps.water import WATER_FILE, water_from_wkb, water_to_wkb
 from navchat.maps.wkbgeoms import DeferredGeometries
@@ -315,7 +316,10 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
     path : str or PathLike
         The bundle directory.
     verify : bool
-        Check every file's size and sha256 against the manifest first.
+        Check every file's size and sha256 against the manifest; a file
+        that passed in an earlier load and is unchanged since (same size,
+        inode, mtime and ctime) is not hashed again, see
+        :mod:`navchat.maps.stamps`.
 
     Raises
     ------
@@ -325,7 +329,9 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
     """
     d = Path(path)
     manifest = _read_manifest(d)
-    reader = BundleReader(d, manifest["files"], verify)
+    digest = str(manifest["manifest_sha256"])
+    trusted = unchanged(d, digest) if verify else {}
+    reader = BundleReader(d, manifest["files"], verify, frozenset(trusted))
     reader.check_all()
     try:
         levels = _load_levels(reader, manifest)
@@ -351,4 +357,6 @@ def load_bundle(path: str | os.PathLike[str], *, verify: bool = True) -> Hierarc
         extras={k: v for k, v in extras.items() if k != INDEX_EXTRA},
     )
     attach(hmap, extras.get(INDEX_EXTRA, {}))
+    if reader.hashed:  # the next load hashes only what changes from now on
+        write_stamp(d, digest, {**trusted, **reader.hashed})
     return hmap

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from navchat.errors import MapError
+from navchat.maps.stamps import file_stat
 
 __all__ = ["MMAP_BYTES", "BundleReader", "LazyExtra", "sha256_file"]
 
@@ -30,10 +31,19 @@ def sha256_file(path: str | os.PathLike[str], chunk: int = 1 << 20) -> str:
 
 
 class BundleReader:
-    """Reads each bundle file once, checking its size and sha256 on the way."""
+    """Reads each bundle file once, checking its size and sha256 on the way.
 
-    def __init__(self, d: Path, files: dict[str, Any], verify: bool) -> None:
-        self.d, self.files, self.verify = d, files, verify
+    Files in ``trusted`` (see :mod:`navchat.maps.stamps`) passed their check
+    in an earlier load and are unchanged since; their size is checked, their
+    sha256 is not computed again. :attr:`hashed` collects the stat of every
+    file whose sha256 this reader checked.
+    """
+
+    def __init__(
+        self, d: Path, files: dict[str, Any], verify: bool, trusted: frozenset[str] = frozenset()
+    ) -> None:
+        self.d, self.files, self.verify, self.trusted = d, files, verify, trusted
+        self.hashed: dict[str, list[int]] = {}
 
     def _path(self, name: str) -> Path:
         meta = self.files.get(name)
@@ -43,20 +53,31 @@ class BundleReader:
             raise MapError(msg)
         return p
 
+    def _hashes(self, name: str, p: Path) -> bool:
+        """Whether ``name`` is to be hashed; if so, its stat before it is read is kept."""
+        if not self.verify or name in self.trusted:
+            return False
+        self.hashed[name] = file_stat(p)
+        return True
+
     def _check(self, name: str, digest: str) -> None:
-        if self.verify and digest != self.files[name]["sha256"]:
+        if digest != self.files[name]["sha256"]:
             msg = f"map bundle {self.d} is damaged: checksum mismatch in {name}; rebuild it"
             raise MapError(msg)
 
     def read(self, name: str) -> bytes:
-        data = self._path(name).read_bytes()
-        self._check(name, hashlib.sha256(data).hexdigest() if self.verify else "")
+        p = self._path(name)
+        hashes = self._hashes(name, p)
+        data = p.read_bytes()
+        if hashes:
+            self._check(name, hashlib.sha256(data).hexdigest())
         return data
 
     def array(self, name: str) -> np.ndarray[Any, Any]:
         p = self._path(name)
         if p.stat().st_size > MMAP_BYTES:
-            self._check(name, sha256_file(p) if self.verify else "")
+            if self._hashes(name, p):
+                self._check(name, sha256_file(p))
             return np.load(p, allow_pickle=False, mmap_mode="r")
         return np.load(io.BytesIO(self.read(name)), allow_pickle=False)
 
