@@ -10,6 +10,7 @@ normalised names are looked up directly.
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections import defaultdict
 from collections.abc import Mapping, Sequence
@@ -20,7 +21,7 @@ from typing import Any, overload
 import numpy as np
 from numpy.typing import NDArray
 
-from navchat.grounding.forms import without_direction
+from navchat.grounding.forms import DIRECTIONS, without_direction
 from navchat.grounding.spelling import SpellingIndex
 from navchat.maps.describe import feature_kind, normalize_name
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap
@@ -180,10 +181,26 @@ class GroundingIndex:
     @cached_property
     def by_kind(self) -> dict[str, NDArray[np.int64]]:
         """Kind → keys of that kind."""
+        if (stored := self._stored_kinds()) is not None:
+            return stored
         kinds: dict[str, list[int]] = defaultdict(list)
         for k, (_, kind) in enumerate(self.keys):
             kinds[kind].append(k)
         return {kd: np.asarray(v, np.int64) for kd, v in kinds.items()}
+
+    def _stored_kinds(self) -> dict[str, NDArray[np.int64]] | None:
+        """:attr:`by_kind` from the stored kind of each key: one sort, not a loop over 70k keys."""
+        kinds = self.stored.get("kinds") if self.stored else None
+        if not isinstance(kinds, list) or len(set(kinds)) != len(kinds):
+            return None
+        key_kind = np.asarray(self.stored["key_kind"], np.int64)
+        if key_kind.shape != (len(self.keys),):
+            return None
+        order = np.argsort(key_kind, kind="stable")  # a kind's keys stay ascending
+        used, first, counts = np.unique(key_kind, return_index=True, return_counts=True)
+        groups = np.split(order, np.cumsum(counts)[:-1])
+        # In the order of each kind's first key, as the loop over the keys makes it.
+        return {kinds[int(used[g])]: groups[g] for g in np.argsort(first, kind="stable").tolist()}
 
     @cached_property
     def by_short(self) -> dict[str, list[int]]:
@@ -191,8 +208,11 @@ class GroundingIndex:
         short: dict[str, list[int]] = defaultdict(list)
         exact = self.by_exact_name
         if isinstance(exact, KeyIndex):  # few names start with a compass word: read their rows
-            for k, norm in enumerate(exact.texts):
-                if stem := without_direction(norm):
+            texts = exact.texts  # sorted: the names after "north " are one run of them
+            runs = [range(bisect.bisect_left(texts, f"{d} "), bisect.bisect_left(texts, f"{d}!"))
+                    for d in DIRECTIONS]  # fmt: skip
+            for k in sorted(k for run in runs for k in run):
+                if stem := without_direction(texts[k]):
                     short[stem].extend(exact.row_range(k).tolist())
             return dict(short)
         for norm, keys in exact.items():
