@@ -14,7 +14,6 @@ State Forest), or another name (approximate).
 from __future__ import annotations
 
 import numpy as np
-from rapidfuzz import fuzz
 
 from navchat.grounding.forms import name_forms
 from navchat.grounding.index import GroundingIndex, tokenize
@@ -88,7 +87,11 @@ def word_matches(idx: GroundingIndex, text: str) -> dict[int, float]:
 
 
 def _word_in(word: str, words: set[str]) -> bool:
-    return word in words or any(fuzz.ratio(word, w) >= _TYPO_RATIO for w in words if len(w) >= 4)
+    if word in words:
+        return True
+    from rapidfuzz import fuzz  # loaded with the first typo, as in spelling.py
+
+    return any(fuzz.ratio(word, w) >= _TYPO_RATIO for w in words if len(w) >= 4)
 
 
 def is_name_like(expression: str, name: str, kind: str) -> bool:

@@ -15,9 +15,6 @@ from collections import defaultdict
 from collections.abc import Sequence
 from typing import Any
 
-from rapidfuzz import process
-from rapidfuzz.distance import OSA
-
 from navchat.grounding.forms import compact
 from navchat.maps.indexes import KeyIndex
 
@@ -96,6 +93,10 @@ class SpellingIndex:
         Slips are counted as optimal-string-alignment edits (rapidfuzz), a
         swap of two neighbouring letters being one.
         """
+        # rapidfuzz (10 ms to import) loads with the first typo: most names are typed right.
+        from rapidfuzz import process
+        from rapidfuzz.distance import OSA
+
         c = compact(text)
         # One letter short of a five-letter name ("unio") is still a slip.
         edits = allowed_edits(len(c) + 1)
