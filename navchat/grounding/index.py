@@ -28,7 +28,7 @@ from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap
 from navchat.maps.indexes import KeyIndex
 from navchat.maps.normalize import name_words
 
-__all__ = ["GroundingIndex", "KeyEntries", "tokenize"]
+__all__ = ["GroundingIndex", "KeyEntries", "StoredKeys", "tokenize"]
 
 
 def tokenize(text: str) -> list[str]:
@@ -89,13 +89,52 @@ class KeyEntries(Sequence[list[tuple[str, int]]]):
         ]
 
 
+class StoredKeys(Sequence[tuple[str, str]]):
+    """The ``(name, kind)`` of each key, from the map's stored names and kind of each key.
+
+    Making the 70k pairs of the 80 km map at start costs 25 ms; a query reads
+    a few hundred.
+
+    Parameters
+    ----------
+    names : list of str
+        The name of each key.
+    kinds : list of str
+        The distinct kinds.
+    key_kind : ndarray of int
+        The kind of each key, as an index into ``kinds``.
+    """
+
+    def __init__(self, names: list[str], kinds: list[str], key_kind: NDArray[np.integer]) -> None:
+        self._names, self._kinds = names, kinds
+        self._kind_of: list[int] = np.asarray(key_kind).tolist()
+        self._n = min(len(names), len(self._kind_of))
+
+    def __len__(self) -> int:
+        return self._n
+
+    @overload
+    def __getitem__(self, k: int) -> tuple[str, str]: ...
+
+    @overload
+    def __getitem__(self, k: slice) -> list[tuple[str, str]]: ...
+
+    def __getitem__(self, k: int | slice) -> Any:
+        if isinstance(k, slice):
+            return [self[i] for i in range(*k.indices(self._n))]
+        if not -self._n <= k < self._n:
+            raise IndexError(k)
+        k %= self._n
+        return self._names[k], self._kinds[self._kind_of[k]]
+
+
 @dataclass(eq=False)
 class GroundingIndex:
     """Names, kinds and an inverted word index over all three levels of a map.
 
     Attributes
     ----------
-    keys : list of (name, kind)
+    keys : sequence of (name, kind)
         The distinct named kinds of place on the map.
     entries : list of list of (level, index)
         For each key, the locations carrying it.
@@ -110,7 +149,7 @@ class GroundingIndex:
         North Smithfield) → keys, for names typed without it.
     """
 
-    keys: list[tuple[str, str]]
+    keys: Sequence[tuple[str, str]]
     entries: Sequence[list[tuple[str, int]]]
     #: What the map stored at build (``hmap.extras["grounding"]``), lexical indexes included.
     stored: Mapping[str, Any] = field(default_factory=dict)
@@ -138,11 +177,7 @@ class GroundingIndex:
     @classmethod
     def _from_stored(cls, hmap: HierarchicalMap, stored: dict[str, Any]) -> GroundingIndex:
         """The index from the keys and locations described at map build."""
-        kinds = stored["kinds"]
-        keys = [
-            (n, kinds[j])
-            for n, j in zip(stored["names"], stored["key_kind"].tolist(), strict=False)
-        ]
+        keys = StoredKeys(stored["names"], stored["kinds"], stored["key_kind"])
         sizes = [len(hmap.level(level)) for level in LEVEL_NAMES]
         entries = KeyEntries(np.asarray(stored["key_of"]), sizes, len(keys))
         return cls(keys=keys, entries=entries, stored=stored)
