@@ -183,18 +183,19 @@ def read_features(path: str | os.PathLike[str], *, progress: bool = True) -> lis
     return read_osm(path, progress=progress).features
 
 
-def _node_feature(obj: Any, level: str) -> MapFeature:
-    lon, lat = obj.location.lon, obj.location.lat
-    return MapFeature(
-        level=level,
-        osm_type="node",
-        osm_id=obj.id,
-        name=obj.tags.get("name", ""),
-        tags=_keep_tags(obj.tags),
-        geometry=shapely.Point(lon, lat),
-        lat=lat,
-        lon=lon,
-    )
+def _node_row(obj: Any, level: str) -> tuple[str, int, str, dict[str, str], float, float]:
+    loc = obj.location
+    return level, obj.id, obj.tags.get("name", ""), _keep_tags(obj.tags), loc.lon, loc.lat
+
+
+def _node_features(rows: list[tuple[str, int, str, dict[str, str], float, float]]) -> list[Any]:
+    # One call makes all the points: shapely.Point per node was a fifth of the reading time.
+    points = shapely.points(np.asarray([(r[4], r[5]) for r in rows], dtype=float).reshape(-1, 2))
+    return [
+        MapFeature(level=level, osm_type="node", osm_id=osm_id, name=name, tags=tags,
+                   geometry=point, lat=lat, lon=lon)
+        for (level, osm_id, name, tags, lon, lat), point in zip(rows, points, strict=True)
+    ]  # fmt: skip
 
 
 def _way_geometry(obj: Any, coords: list[tuple[float, float]], tags: dict[str, str]) -> Any:
@@ -210,7 +211,7 @@ def _way_geometry(obj: Any, coords: list[tuple[float, float]], tags: dict[str, s
 def _read(p: Path, progress: bool) -> OsmData:
     member_ways, centre_ids = _scan_relations(p)
     wkb = osmium.geom.WKBFactory()
-    features: list[MapFeature] = []
+    nodes: list[tuple[str, int, str, dict[str, str], float, float]] = []
     pending: list[_Pending] = []
     relations: dict[int, _Pending] = {}
     areas: dict[int, str] = {}
@@ -229,7 +230,7 @@ def _read(p: Path, progress: bool) -> OsmData:
                 level = _level_of(obj.tags, "node")
                 if level is None or not obj.location.valid():
                     continue
-                features.append(_node_feature(obj, level))
+                nodes.append(_node_row(obj, level))
             elif obj.is_way():
                 level = _level_of(obj.tags, "way")
                 wet = is_water(obj.tags)
@@ -269,6 +270,7 @@ def _read(p: Path, progress: bool) -> OsmData:
         msg = f"OSM file {p.name} contains no OSM objects (empty or not an OSM file)"
         raise MapError(msg)
     header_box = fp.header.box() if fp is not None else None
+    features: list[MapFeature] = _node_features(nodes)
     data = _finish(
         p, features, pending, relations, areas, way_means, centre_ids, fp, header_box, stats
     )
