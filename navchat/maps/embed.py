@@ -22,6 +22,7 @@ Layout of ``extras["grounding"]``::
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -44,17 +45,41 @@ def embed_texts(
 ) -> NDArray[np.float16]:
     """Unit sentence vectors of ``texts`` as float16, in chunks (``advance(n)`` after each)."""
     # Straight from the model: the shared encoder's cache would keep them all as float32.
+    import torch
+
     from navchat.minilm.encoder import sentence_embedding
 
     out = np.zeros((len(texts), 384), np.float16)
     # Similar lengths together over all texts, not only within a chunk: less padding.
     order = sorted(range(len(texts)), key=lambda i: (len(texts[i]), i))
-    for start in range(0, len(order), _CHUNK):
-        idx = order[start : start + _CHUNK]
-        out[idx] = sentence_embedding([texts[i] for i in idx], batch_size=128)
-        if advance is not None:
-            advance(len(idx))
+    before = torch.get_num_threads()
+    torch.set_num_threads(_free_threads(before))
+    try:
+        for start in range(0, len(order), _CHUNK):
+            idx = order[start : start + _CHUNK]
+            out[idx] = sentence_embedding([texts[i] for i in idx], batch_size=128)
+            if advance is not None:
+                advance(len(idx))
+    finally:
+        torch.set_num_threads(before)
     return out
+
+
+def _free_threads(most: int) -> int:
+    """Torch threads for embedding: the cores other processes leave free, at least one.
+
+    Two threads on a 2-core machine that other processes keep busy spin on each
+    other: 2,048 names took 17-18 s of CPU and 26-36 s wall on two threads
+    against 5.4-5.7 s of CPU and 6-16 s wall on one (same run, load average
+    6.6), and the 80 km twin's 69,514 texts 16 min wall. The vectors are the
+    same on one thread or two (float16, checked on 602 names).
+    """
+    try:
+        others = os.getloadavg()[0] - 1.0  # this process is one of the runnable ones
+    except (AttributeError, OSError):  # no load average on this platform
+        return most
+    free = (os.cpu_count() or 1) - max(others, 0.0)
+    return max(1, min(most, int(free)))
 
 
 def _keys(hmap: HierarchicalMap) -> tuple[list[str], list[str], list[int], NDArray[np.int32]]:
