@@ -12,11 +12,12 @@ from __future__ import annotations
 
 import bisect
 import math
+from abc import abstractmethod
 from collections import defaultdict
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, overload
+from typing import Any, TypeVar, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -42,7 +43,36 @@ def tokenize(text: str) -> list[str]:
     return name_words(text)
 
 
-class KeyEntries(Sequence[list[tuple[str, int]]]):
+_Row = TypeVar("_Row")
+
+
+class _RowsOnUse(Sequence[_Row]):
+    """A sequence of ``n`` rows, each made when it is asked for (by :meth:`_row`)."""
+
+    _n: int
+
+    @abstractmethod
+    def _row(self, k: int) -> _Row:
+        """Row ``k``, ``0 <= k < n``."""
+
+    def __len__(self) -> int:
+        return self._n
+
+    @overload
+    def __getitem__(self, k: int) -> _Row: ...
+
+    @overload
+    def __getitem__(self, k: slice) -> list[_Row]: ...
+
+    def __getitem__(self, k: int | slice) -> Any:
+        if isinstance(k, slice):
+            return [self[i] for i in range(*k.indices(self._n))]
+        if not -self._n <= k < self._n:
+            raise IndexError(k)
+        return self._row(k % self._n)
+
+
+class KeyEntries(_RowsOnUse[list[tuple[str, int]]]):
     """For each key, its ``(level, index)`` locations, read from the map's key of each location.
 
     The 80 km map has 250k named locations under 70k keys: making every list
@@ -66,21 +96,7 @@ class KeyEntries(Sequence[list[tuple[str, int]]]):
         self._starts = np.cumsum([0, *sizes])
         self._n = n_keys
 
-    def __len__(self) -> int:
-        return self._n
-
-    @overload
-    def __getitem__(self, k: int) -> list[tuple[str, int]]: ...
-
-    @overload
-    def __getitem__(self, k: slice) -> list[list[tuple[str, int]]]: ...
-
-    def __getitem__(self, k: int | slice) -> Any:
-        if isinstance(k, slice):
-            return [self[i] for i in range(*k.indices(self._n))]
-        if not -self._n <= k < self._n:
-            raise IndexError(k)
-        k %= self._n
+    def _row(self, k: int) -> list[tuple[str, int]]:
         rows = self._order[self._indptr[k] : self._indptr[k + 1]]
         level = np.searchsorted(self._starts, rows, side="right") - 1
         return [
@@ -89,7 +105,7 @@ class KeyEntries(Sequence[list[tuple[str, int]]]):
         ]
 
 
-class StoredKeys(Sequence[tuple[str, str]]):
+class StoredKeys(_RowsOnUse[tuple[str, str]]):
     """The ``(name, kind)`` of each key, from the map's stored names and kind of each key.
 
     Making the 70k pairs of the 80 km map at start costs 25 ms; a query reads
@@ -110,21 +126,7 @@ class StoredKeys(Sequence[tuple[str, str]]):
         self._kind_of: list[int] = np.asarray(key_kind).tolist()
         self._n = min(len(names), len(self._kind_of))
 
-    def __len__(self) -> int:
-        return self._n
-
-    @overload
-    def __getitem__(self, k: int) -> tuple[str, str]: ...
-
-    @overload
-    def __getitem__(self, k: slice) -> list[tuple[str, str]]: ...
-
-    def __getitem__(self, k: int | slice) -> Any:
-        if isinstance(k, slice):
-            return [self[i] for i in range(*k.indices(self._n))]
-        if not -self._n <= k < self._n:
-            raise IndexError(k)
-        k %= self._n
+    def _row(self, k: int) -> tuple[str, str]:
         return self._names[k], self._kinds[self._kind_of[k]]
 
 
