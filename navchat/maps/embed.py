@@ -66,19 +66,22 @@ def embed_texts(
 
 
 def _free_threads(most: int) -> int:
-    """Torch threads for embedding: the cores other processes leave free, at least one.
+    """Torch threads for embedding: half the cores, less those other processes use, at least one.
 
-    Two threads on a 2-core machine that other processes keep busy spin on each
-    other: 2,048 names took 17-18 s of CPU and 26-36 s wall on two threads
-    against 5.4-5.7 s of CPU and 6-16 s wall on one (same run, load average
-    6.6), and the 80 km twin's 69,514 texts 16 min wall. The vectors are the
-    same on one thread or two (float16, checked on 602 names).
+    On this project's 2-core machines two threads spin on each other: 2,048
+    names took 11.6-18.9 s wall on two threads against 4.8 s on one with the
+    machine near idle (load average 0.5-1.9), 12.7-19.2 s against 5.2-5.9 s
+    with other processes running (load 6), when the 80 km twin's 69,514 texts
+    took 16 min wall. Half the cores leaves one thread per physical core where
+    cores are hyperthreads. The vectors are the same on one thread or two
+    (float16, checked on 602 names).
     """
+    cores = os.cpu_count() or 1
     try:
         others = os.getloadavg()[0] - 1.0  # this process is one of the runnable ones
     except (AttributeError, OSError):  # no load average on this platform
-        return most
-    free = (os.cpu_count() or 1) - max(others, 0.0)
+        others = 0.0
+    free = min(cores // 2, cores - max(others, 0.0))
     return max(1, min(most, int(free)))
 
 
