@@ -10,24 +10,26 @@ normalised names are looked up directly.
 
 from __future__ import annotations
 
+import bisect
 import math
+from abc import abstractmethod
 from collections import defaultdict
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, overload
+from typing import Any, TypeVar, overload
 
 import numpy as np
 from numpy.typing import NDArray
 
-from navchat.grounding.forms import without_direction
+from navchat.grounding.forms import DIRECTIONS, without_direction
 from navchat.grounding.spelling import SpellingIndex
 from navchat.maps.describe import feature_kind, normalize_name
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap
 from navchat.maps.indexes import KeyIndex
 from navchat.maps.normalize import name_words
 
-__all__ = ["GroundingIndex", "KeyEntries", "tokenize"]
+__all__ = ["GroundingIndex", "KeyEntries", "StoredKeys", "tokenize"]
 
 
 def tokenize(text: str) -> list[str]:
@@ -41,7 +43,36 @@ def tokenize(text: str) -> list[str]:
     return name_words(text)
 
 
-class KeyEntries(Sequence[list[tuple[str, int]]]):
+_Row = TypeVar("_Row")
+
+
+class _RowsOnUse(Sequence[_Row]):
+    """A sequence of ``n`` rows, each made when it is asked for (by :meth:`_row`)."""
+
+    _n: int
+
+    @abstractmethod
+    def _row(self, k: int) -> _Row:
+        """Row ``k``, ``0 <= k < n``."""
+
+    def __len__(self) -> int:
+        return self._n
+
+    @overload
+    def __getitem__(self, k: int) -> _Row: ...
+
+    @overload
+    def __getitem__(self, k: slice) -> list[_Row]: ...
+
+    def __getitem__(self, k: int | slice) -> Any:
+        if isinstance(k, slice):
+            return [self[i] for i in range(*k.indices(self._n))]
+        if not -self._n <= k < self._n:
+            raise IndexError(k)
+        return self._row(k % self._n)
+
+
+class KeyEntries(_RowsOnUse[list[tuple[str, int]]]):
     """For each key, its ``(level, index)`` locations, read from the map's key of each location.
 
     The 80 km map has 250k named locations under 70k keys: making every list
@@ -65,21 +96,7 @@ class KeyEntries(Sequence[list[tuple[str, int]]]):
         self._starts = np.cumsum([0, *sizes])
         self._n = n_keys
 
-    def __len__(self) -> int:
-        return self._n
-
-    @overload
-    def __getitem__(self, k: int) -> list[tuple[str, int]]: ...
-
-    @overload
-    def __getitem__(self, k: slice) -> list[list[tuple[str, int]]]: ...
-
-    def __getitem__(self, k: int | slice) -> Any:
-        if isinstance(k, slice):
-            return [self[i] for i in range(*k.indices(self._n))]
-        if not -self._n <= k < self._n:
-            raise IndexError(k)
-        k %= self._n
+    def _row(self, k: int) -> list[tuple[str, int]]:
         rows = self._order[self._indptr[k] : self._indptr[k + 1]]
         level = np.searchsorted(self._starts, rows, side="right") - 1
         return [
@@ -88,13 +105,38 @@ class KeyEntries(Sequence[list[tuple[str, int]]]):
         ]
 
 
+class StoredKeys(_RowsOnUse[tuple[str, str]]):
+    """The ``(name, kind)`` of each key, from the map's stored names and kind of each key.
+
+    Making the 70k pairs of the 80 km map at start costs 25 ms; a query reads
+    a few hundred.
+
+    Parameters
+    ----------
+    names : list of str
+        The name of each key.
+    kinds : list of str
+        The distinct kinds.
+    key_kind : ndarray of int
+        The kind of each key, as an index into ``kinds``.
+    """
+
+    def __init__(self, names: list[str], kinds: list[str], key_kind: NDArray[np.integer]) -> None:
+        self._names, self._kinds = names, kinds
+        self._kind_of: list[int] = np.asarray(key_kind).tolist()
+        self._n = min(len(names), len(self._kind_of))
+
+    def _row(self, k: int) -> tuple[str, str]:
+        return self._names[k], self._kinds[self._kind_of[k]]
+
+
 @dataclass(eq=False)
 class GroundingIndex:
     """Names, kinds and an inverted word index over all three levels of a map.
 
     Attributes
     ----------
-    keys : list of (name, kind)
+    keys : sequence of (name, kind)
         The distinct named kinds of place on the map.
     entries : list of list of (level, index)
         For each key, the locations carrying it.
@@ -109,7 +151,7 @@ class GroundingIndex:
         North Smithfield) → keys, for names typed without it.
     """
 
-    keys: list[tuple[str, str]]
+    keys: Sequence[tuple[str, str]]
     entries: Sequence[list[tuple[str, int]]]
     #: What the map stored at build (``hmap.extras["grounding"]``), lexical indexes included.
     stored: Mapping[str, Any] = field(default_factory=dict)
@@ -137,11 +179,7 @@ class GroundingIndex:
     @classmethod
     def _from_stored(cls, hmap: HierarchicalMap, stored: dict[str, Any]) -> GroundingIndex:
         """The index from the keys and locations described at map build."""
-        kinds = stored["kinds"]
-        keys = [
-            (n, kinds[j])
-            for n, j in zip(stored["names"], stored["key_kind"].tolist(), strict=False)
-        ]
+        keys = StoredKeys(stored["names"], stored["kinds"], stored["key_kind"])
         sizes = [len(hmap.level(level)) for level in LEVEL_NAMES]
         entries = KeyEntries(np.asarray(stored["key_of"]), sizes, len(keys))
         return cls(keys=keys, entries=entries, stored=stored)
@@ -180,10 +218,26 @@ class GroundingIndex:
     @cached_property
     def by_kind(self) -> dict[str, NDArray[np.int64]]:
         """Kind → keys of that kind."""
+        if (stored := self._stored_kinds()) is not None:
+            return stored
         kinds: dict[str, list[int]] = defaultdict(list)
         for k, (_, kind) in enumerate(self.keys):
             kinds[kind].append(k)
         return {kd: np.asarray(v, np.int64) for kd, v in kinds.items()}
+
+    def _stored_kinds(self) -> dict[str, NDArray[np.int64]] | None:
+        """:attr:`by_kind` from the stored kind of each key: one sort, not a loop over 70k keys."""
+        kinds = self.stored.get("kinds") if self.stored else None
+        if not isinstance(kinds, list) or len(set(kinds)) != len(kinds):
+            return None
+        key_kind = np.asarray(self.stored["key_kind"], np.int64)
+        if key_kind.shape != (len(self.keys),):
+            return None
+        order = np.argsort(key_kind, kind="stable")  # a kind's keys stay ascending
+        used, first, counts = np.unique(key_kind, return_index=True, return_counts=True)
+        groups = np.split(order, np.cumsum(counts)[:-1])
+        # In the order of each kind's first key, as the loop over the keys makes it.
+        return {kinds[int(used[g])]: groups[g] for g in np.argsort(first, kind="stable").tolist()}
 
     @cached_property
     def by_short(self) -> dict[str, list[int]]:
@@ -191,8 +245,11 @@ class GroundingIndex:
         short: dict[str, list[int]] = defaultdict(list)
         exact = self.by_exact_name
         if isinstance(exact, KeyIndex):  # few names start with a compass word: read their rows
-            for k, norm in enumerate(exact.texts):
-                if stem := without_direction(norm):
+            texts = exact.texts  # sorted: the names after "north " are one run of them
+            runs = [range(bisect.bisect_left(texts, f"{d} "), bisect.bisect_left(texts, f"{d}!"))
+                    for d in DIRECTIONS]  # fmt: skip
+            for k in sorted(k for run in runs for k in run):
+                if stem := without_direction(texts[k]):
                     short[stem].extend(exact.row_range(k).tolist())
             return dict(short)
         for norm, keys in exact.items():
