@@ -66,23 +66,17 @@ def embed_texts(
 
 
 def _free_threads(most: int) -> int:
-    """Torch threads for embedding: half the cores, less those other processes use, at least one.
+    """Torch threads for embedding: half the cores (at least one, at most ``most``).
 
     On this project's 2-core machines two threads spin on each other: 2,048
     names took 11.6-18.9 s wall on two threads against 4.8 s on one with the
     machine near idle (load average 0.5-1.9), 12.7-19.2 s against 5.2-5.9 s
-    with other processes running (load 6), when the 80 km twin's 69,514 texts
-    took 16 min wall. Half the cores leaves one thread per physical core where
-    cores are hyperthreads. The vectors are the same on one thread or two
-    (float16, checked on 602 names).
+    with other processes running (load 6). Half the cores leaves one thread
+    per physical core where cores are hyperthreads, and depends on the
+    machine only, not on what else runs. The vectors are the same on one
+    thread or two (float16, checked on 602 names).
     """
-    cores = os.cpu_count() or 1
-    try:
-        others = os.getloadavg()[0] - 1.0  # this process is one of the runnable ones
-    except (AttributeError, OSError):  # no load average on this platform
-        others = 0.0
-    free = min(cores // 2, cores - max(others, 0.0))
-    return max(1, min(most, int(free)))
+    return max(1, min(most, (os.cpu_count() or 1) // 2))
 
 
 def _keys(hmap: HierarchicalMap) -> tuple[list[str], list[str], list[int], NDArray[np.int32]]:
