@@ -22,7 +22,6 @@ Layout of ``extras["grounding"]``::
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -45,38 +44,20 @@ def embed_texts(
 ) -> NDArray[np.float16]:
     """Unit sentence vectors of ``texts`` as float16, in chunks (``advance(n)`` after each)."""
     # Straight from the model: the shared encoder's cache would keep them all as float32.
-    import torch
-
     from navchat.minilm.encoder import sentence_embedding
 
     out = np.zeros((len(texts), 384), np.float16)
     # Similar lengths together over all texts, not only within a chunk: less padding.
     order = sorted(range(len(texts)), key=lambda i: (len(texts[i]), i))
-    before = torch.get_num_threads()
-    torch.set_num_threads(_free_threads(before))
-    try:
-        for start in range(0, len(order), _CHUNK):
-            idx = order[start : start + _CHUNK]
-            out[idx] = sentence_embedding([texts[i] for i in idx], batch_size=128)
-            if advance is not None:
-                advance(len(idx))
-    finally:
-        torch.set_num_threads(before)
+    # torch's own threads (all cores): on a quiet 2-core machine two threads embed 2,048 names
+    # in 5.0-5.3 s against 7.2-8.8 s on one (they spin on each other only when other jobs
+    # hold the cores)
+    for start in range(0, len(order), _CHUNK):
+        idx = order[start : start + _CHUNK]
+        out[idx] = sentence_embedding([texts[i] for i in idx], batch_size=128)
+        if advance is not None:
+            advance(len(idx))
     return out
-
-
-def _free_threads(most: int) -> int:
-    """Torch threads for embedding: half the cores (at least one, at most ``most``).
-
-    On this project's 2-core machines two threads spin on each other: 2,048
-    names took 11.6-18.9 s wall on two threads against 4.8 s on one with the
-    machine near idle (load average 0.5-1.9), 12.7-19.2 s against 5.2-5.9 s
-    with other processes running (load 6). Half the cores leaves one thread
-    per physical core where cores are hyperthreads, and depends on the
-    machine only, not on what else runs. The vectors are the same on one
-    thread or two (float16, checked on 602 names).
-    """
-    return max(1, min(most, (os.cpu_count() or 1) // 2))
 
 
 def _keys(hmap: HierarchicalMap) -> tuple[list[str], list[str], list[int], NDArray[np.int32]]:
