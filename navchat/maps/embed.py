@@ -22,9 +22,8 @@ Layout of ``extras["grounding"]``::
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Sequence
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -34,113 +33,31 @@ from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap
 from navchat.maps.indexes import KeyIndex
 from navchat.maps.normalize import compact_name, name_words, normalize_name
 
-if TYPE_CHECKING:
-    from concurrent.futures import Future
-
 __all__ = ["EXTRA", "describe_map", "embed_texts", "lexical_fields"]
 
 EXTRA = "grounding"
 _CHUNK = 1024
-# fewer texts: a second process costs more to start (torch and the model, 3-4 s) than it saves
-_PARALLEL_MIN = 8 * _CHUNK
 
 
 def embed_texts(
-    texts: Sequence[str],
-    advance: Callable[[int], None] | None = None,
-    *,
-    processes: int | None = None,
+    texts: Sequence[str], advance: Callable[[int], None] | None = None
 ) -> NDArray[np.float16]:
-    """Unit sentence vectors of ``texts`` as float16, in chunks (``advance(n)`` after each).
-
-    Parameters
-    ----------
-    texts : sequence of str
-    advance : callable, optional
-        Called with the number of texts of each chunk done (a progress bar).
-    processes : int, optional
-        Processes that embed, each on one torch thread (this one among them).
-        By default one per core for 8,192 texts or more, else this process
-        alone on torch's own threads. The vectors are the same either way.
-    """
-    out = np.zeros((len(texts), 384), np.float16)
-    # Similar lengths together over all texts, not only within a chunk: less padding.
-    order = sorted(range(len(texts)), key=lambda i: (len(texts[i]), i))
-    chunks = [order[s : s + _CHUNK] for s in range(0, len(order), _CHUNK)]
-    if processes is None:
-        processes = (os.cpu_count() or 1) if len(texts) >= _PARALLEL_MIN else 1
-    if processes <= 1:
-        for idx in chunks:
-            out[idx] = _embed_chunk([texts[i] for i in idx])
-            if advance is not None:
-                advance(len(idx))
-        return out
-    _embed_in_processes(texts, chunks, processes, out, advance)
-    return out
-
-
-def _embed_chunk(texts: list[str]) -> NDArray[np.float16]:
+    """Unit sentence vectors of ``texts`` as float16, in chunks (``advance(n)`` after each)."""
     # Straight from the model: the shared encoder's cache would keep them all as float32.
     from navchat.minilm.encoder import sentence_embedding
 
-    return np.asarray(sentence_embedding(texts, batch_size=128), np.float16)
-
-
-def _one_thread() -> None:
-    import torch
-
-    torch.set_num_threads(1)
-
-
-def _embed_in_processes(
-    texts: Sequence[str],
-    chunks: list[list[int]],
-    processes: int,
-    out: NDArray[np.float16],
-    advance: Callable[[int], None] | None,
-) -> None:
-    """Embed every ``processes``-th chunk here and the others in worker processes.
-
-    Processes, not threads: on a quiet 2-core machine two processes on one
-    thread each embed 470 names/s, two torch threads in one process 400/s and
-    one thread 250-300/s. The 80 km twin's 69,514 texts are 80 % of its build.
-    """
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
-    import torch
-
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    spawn = multiprocessing.get_context("spawn")  # fork would copy torch's thread pool
-    try:
-        with ProcessPoolExecutor(processes - 1, mp_context=spawn, initializer=_one_thread) as pool:
-            theirs: dict[Future[NDArray[np.float16]], list[int]] = {
-                pool.submit(_embed_chunk, [texts[i] for i in idx]): idx
-                for k, idx in enumerate(chunks)
-                if k % processes
-            }
-            for idx in chunks[::processes]:
-                out[idx] = _embed_chunk([texts[i] for i in idx])
-                if advance is not None:
-                    advance(len(idx))
-                for done in [f for f in theirs if f.done()]:
-                    _collect(done, theirs.pop(done), out, advance)
-            for done, idx in theirs.items():
-                _collect(done, idx, out, advance)
-    finally:
-        torch.set_num_threads(before)
-
-
-def _collect(
-    done: Future[NDArray[np.float16]],
-    idx: list[int],
-    out: NDArray[np.float16],
-    advance: Callable[[int], None] | None,
-) -> None:
-    out[idx] = done.result()
-    if advance is not None:
-        advance(len(idx))
+    out = np.zeros((len(texts), 384), np.float16)
+    # Similar lengths together over all texts, not only within a chunk: less padding.
+    order = sorted(range(len(texts)), key=lambda i: (len(texts[i]), i))
+    # torch's own threads (all cores): on a quiet 2-core machine two threads embed 2,048 names
+    # in 5.0-5.3 s against 7.2-8.8 s on one (they spin on each other only when other jobs
+    # hold the cores)
+    for start in range(0, len(order), _CHUNK):
+        idx = order[start : start + _CHUNK]
+        out[idx] = sentence_embedding([texts[i] for i in idx], batch_size=128)
+        if advance is not None:
+            advance(len(idx))
+    return out
 
 
 def _keys(hmap: HierarchicalMap) -> tuple[list[str], list[str], list[int], NDArray[np.int32]]:
