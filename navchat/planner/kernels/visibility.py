@@ -56,6 +56,47 @@ def _push_segments(heap, s, g_s, u, px, py, letter, want, done, bound, h_stay, h
                 heapq.heappush(heap, (d + hl, s, np.int64(j)))
 
 
+@kernel(inline=True)
+def _unit(rlat, rlon):
+    u = np.empty((rlat.shape[0], 3))
+    u[:, 0] = np.cos(rlat) * np.cos(rlon)
+    u[:, 1] = np.cos(rlat) * np.sin(rlon)
+    u[:, 2] = np.sin(rlat)
+    return u
+
+
+@kernel(inline=True)
+def _never_held(want, bit):
+    """The letter of every region bit that no letter of the trace ``want`` holds."""
+    held = 0
+    for t in range(want.shape[0]):
+        held |= want[t]
+    avoid = 0
+    for r in range(bit.shape[0]):
+        if (held >> bit[r]) & 1 == 0:
+            avoid |= 1 << bit[r]
+    return avoid
+
+
+@kernel(inline=True)
+def _reads(seq, m, want, t):
+    """Whether ``seq[:m]`` are the trace's letters from position ``t`` on."""
+    for k in range(m):  # noqa: SIM110 (numba compiles loops, not generators)
+        if seq[k] != want[t + k]:
+            return False
+    return True
+
+
+@kernel(inline=True)
+def _chain(pred, s, nt):
+    """The candidates from the start to state ``s``, the start left out."""
+    out = []
+    while s > 0:
+        out.append(s // nt)
+        s = pred[s]
+    return np.asarray(out[::-1], np.int64)
+
+
 @kernel(
     "i8[::1](f8[::1], f8[::1], f8[::1], f8[::1], i8[::1], i8[::1], f8, f8[:, ::1], f8[:, ::1], "
     f"f8[:, ::1], f8[:, ::1], i8, {PACKED})"
@@ -72,10 +113,7 @@ def visibility_search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_p
     """
     n, nt = lat.shape[0], want.shape[0]
     rlat, rlon = np.radians(lat), np.radians(lon)
-    u = np.empty((n, 3))
-    u[:, 0] = np.cos(rlat) * np.cos(rlon)
-    u[:, 1] = np.cos(rlat) * np.sin(rlon)
-    u[:, 2] = np.sin(rlat)
+    u = _unit(rlat, rlon)
     g = np.full(n * nt, np.inf)
     pred = np.full(n * nt, -1, np.int64)
     done = np.zeros(n * nt, np.bool_)
@@ -84,15 +122,9 @@ def visibility_search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_p
     near = np.zeros(box.shape[0], np.bool_)
     g[0] = 0.0
     done[0] = True
-    # the bits no letter of the trace holds (a place the task forbids): a segment into one
-    # of those places is refused after reading them alone
-    held = 0
-    for t in range(nt):
-        held |= want[t]
-    avoid = 0
-    for r in range(bit.shape[0]):
-        if (held >> bit[r]) & 1 == 0:
-            avoid |= 1 << bit[r]
+    # a segment into a place the trace never enters (one the task forbids) is refused after
+    # reading those places alone
+    avoid = _never_held(want, bit)
     heap = [(0.0, np.int64(0), np.int64(0))]
     heap.pop()
     s = np.int64(0)
@@ -132,13 +164,8 @@ def visibility_search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_p
                              near)  # fmt: skip
             if m <= 0 or ta + m > nt:
                 continue
-            same = True
-            for k in range(m):
-                if seq[k] != want[ta + k]:
-                    same = False
-                    break
             s2 = j * nt + ta + m - 1
-            if same and not done[s2]:
+            if _reads(seq, m, want, ta) and not done[s2]:
                 g2 = g[a] + _arc(u, ia, j)
                 if g2 + h_state[j, ta + m - 1] > key + 1e-9:
                     if g2 + h_state[j, ta + m - 1] < bound:
@@ -151,11 +178,7 @@ def visibility_search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_p
                 break
         if s < 0:
             return np.zeros(0, np.int64)
-    out = []
-    while s > 0:
-        out.append(s // nt)
-        s = pred[s]
-    return np.asarray(out[::-1], np.int64)
+    return _chain(pred, s, nt)
 
 
 @kernel("f8[::1](f8[::1], f8[::1], i8[::1])")
