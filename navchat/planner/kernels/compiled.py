@@ -29,7 +29,7 @@ __all__ = ["Backend", "Kernel", "backend", "jit_all", "kernel", "source_stamp"]
 
 PACKAGE = "navchat.planner.kernels"
 # The modules whose sources the compiled extension must match (and this one, which names
-# the exports). Inner kernels come before the kernels that call them.
+# the exports).
 MODULES = ("greatcircle", "segments", "search", "staged", "semantic", "corners", "visibility")
 ENV = "NAVCHAT_KERNELS"  # "jit": run numba's JIT even when the extension is current
 
@@ -49,7 +49,7 @@ class Kernel:
         Inline the kernel into its callers (numba's ``inline="always"``).
     """
 
-    # every kernel in the order defined: a kernel's callees are defined before it
+    # every kernel, in the order defined
     registry: ClassVar[list[Kernel]] = []
 
     def __init__(self, py_func: Callable[..., Any], signature: str | None, inline: bool) -> None:
@@ -138,7 +138,7 @@ def _resolve(k: Kernel) -> Callable[..., Any]:
 
 
 def jit_all(*, eager: bool) -> None:
-    """Give every kernel its numba dispatcher, callees first, and let kernels call dispatchers.
+    """Give every kernel its numba dispatcher, and let kernels call their callees' dispatchers.
 
     Parameters
     ----------
@@ -151,21 +151,24 @@ def jit_all(*, eager: bool) -> None:
 
     for mod in MODULES:
         importlib.import_module(f"{PACKAGE}.{mod}")
-    for k in Kernel.registry:
-        if k.jitted is not None:
-            continue
+    fresh = [k for k in Kernel.registry if k.jitted is None]
+    for k in fresh:
         options: dict[str, Any] = {"cache": True}
         if k.inline:
             options["inline"] = "always"
-        if eager and k.signature is not None:
-            k.jitted = numba.njit(k.signature, **options)(k.py_func)
-        else:
-            k.jitted = numba.njit(**options)(k.py_func)
+        k.jitted = numba.njit(**options)(k.py_func)
         # numba reads a kernel's callees from its module's globals when it compiles it
         for module in _kernel_modules():
             for attr, value in list(vars(module).items()):
                 if value is k:
                     setattr(module, attr, k.jitted)
+    if eager:
+        # only now, with every callee a dispatcher, whatever the order they were defined in;
+        # then no other types, as the compiled extension takes none
+        for k in fresh:
+            if k.signature is not None:
+                k.jitted.compile(k.signature)
+                k.jitted.disable_compile()
 
 
 def _kernel_modules() -> list[ModuleType]:
