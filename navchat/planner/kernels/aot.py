@@ -39,9 +39,9 @@ def compiler() -> Any:
     from numba.pycc import CC
 
     jit_all(eager=False)  # kernels call their callees' dispatchers, which pycc compiles in
+    # target_cpu left at numba's default, the platform's baseline, not this machine's CPU:
+    # a wheel may be installed on another machine of the same platform
     cc = CC(NAME, source_module=f"{PACKAGE}.compiled")  # names the package
-    # generic x86-64 (or the platform's baseline), not this machine's CPU: the extension
-    # may be installed on another machine of the same platform
     cc.output_dir = str(Path(__file__).parent)
     for k in Kernel.registry:
         if k.signature is not None:

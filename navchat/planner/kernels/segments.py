@@ -110,6 +110,14 @@ def _cuts(ax, ay, bx, by, r, kind, ring_ptr, ring_start, x, y, cx, cy, rad, out,
     return n
 
 
+@kernel(inline=True)
+def _stretch(ax, ay, bx, by, cuts, n, k, prev):
+    """The end ``t`` of stretch ``k`` (from ``prev``) among ``n`` sorted cuts, and its midpoint."""
+    t = cuts[k] if k < n else 1.0
+    mid = 0.5 * (prev + t)
+    return t, ax + mid * (bx - ax), ay + mid * (by - ay)
+
+
 @kernel()
 def letters_one(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_start, x, y,
                  cx, cy, rad, seq, cuts, near):  # fmt: skip
@@ -141,10 +149,8 @@ def letters_one(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_star
         cuts[:n].sort()
     prev = 0.0
     for k in range(n + 1):
-        t = cuts[k] if k < n else 1.0
+        t, px, py = _stretch(ax, ay, bx, by, cuts, n, k, prev)
         if t - prev > 1e-12:
-            mid = 0.5 * (prev + t)
-            px, py = ax + mid * (bx - ax), ay + mid * (by - ay)
             letter = 0
             for r in range(box.shape[0]):
                 if (
@@ -190,12 +196,10 @@ def enters(ax, ay, bx, by, bits, box, bit, kind, ring_ptr, ring_start, x, y, cx,
             cuts[:n].sort()
         prev = 0.0
         for k in range(n + 1):
-            t = cuts[k] if k < n else 1.0
-            if t - prev > 1e-12:
-                mid = 0.5 * (prev + t)
-                px, py = ax + mid * (bx - ax), ay + mid * (by - ay)
-                if _inside(px, py, r, kind, ring_ptr, ring_start, x, y, cx, cy, rad):
-                    return True
+            t, px, py = _stretch(ax, ay, bx, by, cuts, n, k, prev)
+            if t - prev > 1e-12 and _inside(px, py, r, kind, ring_ptr, ring_start, x, y, cx, cy,
+                                            rad):  # fmt: skip
+                return True
             prev = t
     return False
 
