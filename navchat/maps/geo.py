@@ -117,20 +117,34 @@ def voronoi_cells(
 
 
 def contained_in(
-    lon: NDArray[np.float64], lat: NDArray[np.float64], geoms: NDArray[np.object_]
+    lon: NDArray[np.float64],
+    lat: NDArray[np.float64],
+    geoms: NDArray[np.object_],
+    tree: shapely.STRtree | None = None,
+    area: NDArray[np.float64] | None = None,
 ) -> NDArray[np.int32]:
-    """For each point, the index of the smallest geometry containing it, or -1."""
+    """For each point, the index of the smallest geometry containing it, or -1.
+
+    ``tree`` (an R-tree over ``geoms``) and ``area`` (their areas) may be given
+    by a caller that asks often (they are built here otherwise); the test is
+    faster still when the geometries are prepared (``shapely.prepare``).
+    """
     out = np.full(np.asarray(lon).shape[0], -1, np.int32)
     if out.size == 0 or len(geoms) == 0:
         return out
     polys = np.asarray(geoms, dtype=object)
-    tree = shapely.STRtree(polys)
-    pi, gi = tree.query(shapely.points(lon, lat), predicate="intersects")
+    lon, lat = np.asarray(lon, float), np.asarray(lat, float)
+    tree = shapely.STRtree(polys) if tree is None else tree
+    # boxes first, then the exact test with the polygon first: the predicate query would
+    # test each point (prepared) against an unprepared polygon
+    pi, gi = tree.query(shapely.points(lon, lat))
+    hit = np.asarray(shapely.intersects_xy(polys[gi], lon[pi], lat[pi]), dtype=bool)
+    pi, gi = pi[hit], gi[hit]
     if pi.size == 0:
         return out
-    area = shapely.area(polys)[gi]
+    size = (shapely.area(polys) if area is None else area)[gi]
     # Smallest containing area first; ties broken by index for determinism.
-    order = np.lexsort((gi, area, pi))
+    order = np.lexsort((gi, size, pi))
     pi, gi = pi[order], gi[order]
     keep = np.r_[True, pi[1:] != pi[:-1]]
     out[pi[keep]] = gi[keep]

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 import numpy as np
+import shapely
 
 from navchat.ltl.formula import (
     Always,
@@ -19,7 +20,8 @@ from navchat.ltl.formula import (
     Until,
     to_str,
 )
-from navchat.maps.hmap import Feature, HierarchicalMap, haversine_m
+from navchat.maps.geo import contained_in
+from navchat.maps.hmap import Feature, HierarchicalMap, Level, haversine_m
 from navchat.planner.labels import Region
 
 __all__ = ["describe_bindings", "describe_formula", "describe_route", "describe_used"]
@@ -142,9 +144,7 @@ def describe_route(
         lv = hmap.levels[level]
         if len(lv) == 0:
             continue
-        from navchat.maps.geo import contained_in
-
-        where = contained_in(plon, plat, lv.geometry)
+        where = contained_in(plon, plat, lv.geometry, lv.geometry_tree, _prepared_areas(lv))
         steps: list[str] = []
         last = -2
         for p in where:
@@ -162,6 +162,16 @@ def describe_route(
             return f"From the start, within {steps[0]}"
         return "From the start, through " + ", ".join(steps[:-1]) + " to " + steps[-1]
     return f"From the start over {len(nodes)} landmarks"
+
+
+def _prepared_areas(level: Level) -> np.ndarray:
+    """The areas of the level's geometries, which are prepared once (kept on the level)."""
+
+    def build() -> np.ndarray:
+        shapely.prepare(level.geometry)  # every route's samples are tested against them
+        return np.asarray(shapely.area(level.geometry), dtype=float)
+
+    return level.derived.get("planner.prepared_areas", build)
 
 
 def describe_used(
