@@ -261,7 +261,7 @@ def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLette
     Edges that meet a region's boundary (found once per region, cached) are
     read by the compiled reader of :mod:`navchat.planner.seglabels`.
     """
-    from navchat.planner.seglabels import pack, segment_letters
+    from navchat.planner.seglabels import letter_arrays, pack
 
     node = level_mask(level, regions)
     cache = _crossings_cache(level)
@@ -273,12 +273,23 @@ def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLette
     e = level.edges[crossing]
     a, b = e[:, 0], e[:, 1]
     # the ends agree with the node labels, whatever a boundary point says
-    seqs = segment_letters(pack(regions), level.lat[a], level.lon[a], level.lat[b], level.lon[b],
-                           node[a], node[b])  # fmt: skip
-    edges: dict[int, list[int]] = {}
-    letters = set(np.flatnonzero(np.bincount(node)).tolist())
-    for k, seq in enumerate(seqs):
-        letters.update(seq)
-        if len(seq) > 2 or (len(seq) == 2 and seq[0] != seq[1]):
-            edges[int(crossing[k])] = seq
-    return EdgeLetters(node=node, edges=edges, letters=frozenset(int(x) for x in letters))
+    out, count = letter_arrays(pack(regions), level.lat[a], level.lon[a], level.lat[b],
+                               level.lon[b], node[a], node[b])  # fmt: skip
+    changes = (count > 2) | ((count == 2) & (out[:, 0] != out[:, 1]))
+    rows = out[:, : int(count.max(initial=0))].tolist()  # a few columns: one conversion
+    edges = {c: row[:m] for c, row, m, x in zip(crossing.tolist(), rows, count.tolist(),
+                                                 changes.tolist(), strict=True) if x}  # fmt: skip
+    read = {v for row, m in zip(rows, count.tolist(), strict=True) for v in row[:m]}
+    return EdgeLetters(node=node, edges=edges,
+                       letters=frozenset(_node_letters(level, regions, node) | read))  # fmt: skip
+
+
+def _node_letters(
+    level: Level, regions: Sequence[Sequence[Region]], node: NDArray[np.int32]
+) -> set[int]:
+    """The letters of the locations: those inside some region's, and 0 if any is in none."""
+    inside = [_inside_nodes(level, reg) for group in regions for reg in group]
+    if not inside:
+        return {0} if len(level) else set()
+    found = set(np.flatnonzero(np.bincount(node[np.concatenate(inside)])).tolist())
+    return found | {0} if np.count_nonzero(node) < len(level) else found

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from navchat.planner.kernels.segments import letters_many
 from navchat.planner.regions import Region
 
-__all__ = ["Packed", "pack", "segment_letters"]
+__all__ = ["Packed", "letter_arrays", "pack", "segment_letters"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -87,6 +87,34 @@ def pack(regions: Sequence[Sequence[Region]]) -> Packed:
     )
 
 
+def letter_arrays(
+    packed: Packed,
+    a_lat: NDArray[np.float64],
+    a_lon: NDArray[np.float64],
+    b_lat: NDArray[np.float64],
+    b_lon: NDArray[np.float64],
+    first: NDArray[np.integer],
+    last: NDArray[np.integer],
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """:func:`segment_letters` as arrays: row ``k`` holds segment ``k``'s ``count[k]`` letters.
+
+    Raises
+    ------
+    ValueError
+        When a segment changes letters more than the kernel keeps (48 times).
+    """
+    out, count = letters_many(
+        np.ascontiguousarray(a_lon, np.float64), np.ascontiguousarray(a_lat, np.float64),
+        np.ascontiguousarray(b_lon, np.float64), np.ascontiguousarray(b_lat, np.float64),
+        np.ascontiguousarray(first, np.int64), np.ascontiguousarray(last, np.int64),
+        *packed.arrays(),
+    )  # fmt: skip
+    if (count < 0).any():
+        msg = "a segment changes letters more often than the kernel keeps"
+        raise ValueError(msg)
+    return out, count
+
+
 def segment_letters(
     packed: Packed,
     a_lat: NDArray[np.float64],
@@ -103,13 +131,5 @@ def segment_letters(
     ValueError
         When a segment changes letters more than the kernel keeps (48 times).
     """
-    out, count = letters_many(
-        np.ascontiguousarray(a_lon, np.float64), np.ascontiguousarray(a_lat, np.float64),
-        np.ascontiguousarray(b_lon, np.float64), np.ascontiguousarray(b_lat, np.float64),
-        np.ascontiguousarray(first, np.int64), np.ascontiguousarray(last, np.int64),
-        *packed.arrays(),
-    )  # fmt: skip
-    if (count < 0).any():
-        msg = "a segment changes letters more often than the kernel keeps"
-        raise ValueError(msg)
+    out, count = letter_arrays(packed, a_lat, a_lon, b_lat, b_lon, first, last)
     return [out[k, : count[k]].tolist() for k in range(len(count))]
