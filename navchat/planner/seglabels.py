@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -115,21 +116,15 @@ def letter_arrays(
     return out, count
 
 
-def segment_letters(
-    packed: Packed,
-    a_lat: NDArray[np.float64],
-    a_lon: NDArray[np.float64],
-    b_lat: NDArray[np.float64],
-    b_lon: NDArray[np.float64],
-    first: NDArray[np.integer],
-    last: NDArray[np.integer],
-) -> list[list[int]]:
+def segment_letters(packed: Packed, *ends: NDArray[Any]) -> list[list[int]]:
     """The collapsed letter sequence along each segment, ends given by ``first``/``last``.
+
+    ``ends`` are :func:`letter_arrays`'s ``a_lat, a_lon, b_lat, b_lon, first, last``.
 
     Raises
     ------
     ValueError
         When a segment changes letters more than the kernel keeps (48 times).
     """
-    out, count = letter_arrays(packed, a_lat, a_lon, b_lat, b_lon, first, last)
+    out, count = letter_arrays(packed, *ends)
     return [out[k, : count[k]].tolist() for k in range(len(count))]
