@@ -22,10 +22,9 @@ This module deliberately shares no code with the planners: it is the judge.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from functools import cached_property
-from typing import Any
 
 import numpy as np
 import shapely
@@ -33,21 +32,9 @@ from numpy.typing import NDArray
 
 from navchat.ltl.formula import Formula, evaluate
 from navchat.maps.hmap import haversine_m
+from navchat.planner.checkcuts import Area, View, merged, polygonal, segment_cuts
 
 __all__ = ["Area", "CheckResult", "check_route"]
-
-
-@dataclass(frozen=True)
-class Area:
-    """Where one feature makes its proposition true.
-
-    ``geometry`` is a shapely geometry in lon/lat; when it has no area, the
-    feature counts as the disk of the accept radius around ``(lat, lon)``.
-    """
-
-    geometry: Any
-    lat: float
-    lon: float
 
 
 @dataclass(frozen=True)
@@ -62,69 +49,9 @@ class CheckResult:
     closest: str | None = None  # the proposition of that closest avoided place
 
 
-def _polygonal(geom: Any) -> bool:
-    return geom is not None and int(shapely.get_dimensions(geom)) == 2
-
-
-class _View:
-    """What one check derives from an area, computed once per check: its outline, its plane."""
-
-    def __init__(self, area: Area) -> None:
-        self.area = area
-        self.polygonal = _polygonal(area.geometry)
-        self.plane = np.array([np.cos(np.radians(area.lat)), 1.0]) * 111_195.0
-
-    @cached_property
-    def boundary(self) -> Any:
-        """The outline in lon/lat."""
-        return shapely.boundary(self.area.geometry)
-
-    @cached_property
-    def scaled(self) -> Any:
-        """The geometry in the area's local metric plane (metres)."""
-        s = self.plane
-        out = shapely.transform(self.area.geometry, lambda c: c * s)
-        shapely.prepare(out)
-        return out
-
-
-def _cuts(
-    view: _View, a: NDArray[np.float64], b: NDArray[np.float64], radius_m: float
-) -> list[float]:
-    """Parameters along ``a→b`` where the segment enters or leaves the area."""
-    area = view.area
-    if view.polygonal:
-        seg = shapely.LineString([tuple(a), tuple(b)])
-        inter = shapely.intersection(seg, view.boundary)
-        pts = shapely.get_coordinates(inter)
-        d = b - a
-        nn = float(d @ d)
-        if nn == 0.0 or pts.shape[0] == 0:
-            return []
-        return [float(t) for t in ((pts - a) @ d) / nn if 0.0 <= t <= 1.0]
-    # disk: sample at the closest approach and where the distance equals the radius
-    lat0 = np.radians(area.lat)
-    scale = np.array([np.cos(lat0), 1.0])
-    pa, pb = (a - [area.lon, area.lat]) * scale, (b - [area.lon, area.lat]) * scale
-    d = pb - pa
-    nn = float(d @ d)
-    if nn == 0.0:
-        return []
-    t_close = float(np.clip(-(pa @ d) / nn, 0.0, 1.0))
-    r_deg = radius_m / 111_195.0
-    qb, qc = 2 * float(pa @ d), float(pa @ pa) - r_deg**2
-    disc = qb * qb - 4 * nn * qc
-    out = [t_close]
-    if disc > 0:
-        out += [
-            t for t in ((-qb - disc**0.5) / (2 * nn), (-qb + disc**0.5) / (2 * nn)) if 0 <= t <= 1
-        ]
-    return out
-
-
 def _box(area: Area, pad: float) -> NDArray[np.float64]:
     """The area's bounding box, widened by ``pad`` degrees of latitude."""
-    if _polygonal(area.geometry):
+    if polygonal(area.geometry):
         x0, y0, x1, y1 = shapely.bounds(area.geometry)
         return np.asarray([x0 - pad, y0 - pad, x1 + pad, y1 + pad])
     pad_x = pad / max(float(np.cos(np.radians(area.lat))), 1e-6)
@@ -134,7 +61,7 @@ def _box(area: Area, pad: float) -> NDArray[np.float64]:
 def _inside(
     area: Area, lon: NDArray[np.float64], lat: NDArray[np.float64], radius_m: float
 ) -> NDArray[np.bool_]:
-    if _polygonal(area.geometry):
+    if polygonal(area.geometry):
         return np.asarray(shapely.intersects_xy(area.geometry, lon, lat))
     return np.asarray(haversine_m(lat, lon, area.lat, area.lon) <= radius_m)
 
@@ -171,11 +98,12 @@ def check_route(
     pts = np.asarray([start, *waypoints], dtype=float).reshape(-1, 2)  # lat, lon
     lonlat = pts[:, ::-1]
     flat = [(p, area) for p, group in areas.items() for area in group]
-    views = [_View(area) for _, area in flat]
+    views = [View(area) for _, area in flat]
     # bounding boxes (lon/lat), widened by the accept radius, to skip far features quickly
     pad = accept_m / 111_195.0 * 1.5
     boxes = np.asarray([_box(area, pad) for _, area in flat]).reshape(-1, 4)
     pad_clear = max(4 * clearance_m, 1000.0) / 111_195.0
+    cuts = segment_cuts(views, boxes, lonlat, accept_m, pad_clear)
     samples: list[NDArray[np.float64]] = [lonlat[:1]]
     seg_of: list[NDArray[np.int64]] = [np.zeros(1, np.int64)]
     length = 0.0
@@ -184,21 +112,14 @@ def check_route(
         seg_m = float(haversine_m(pts[i, 0], pts[i, 1], pts[i + 1, 0], pts[i + 1, 1]))
         length += seg_m
         uniform = np.linspace(0.0, 1.0, max(2, int(np.ceil(seg_m / step_m)) + 1))
-        lo, hi = np.minimum(a, b), np.maximum(a, b)
-        near = np.flatnonzero(
-            (boxes[:, 0] <= hi[0])
-            & (boxes[:, 2] >= lo[0])
-            & (boxes[:, 1] <= hi[1])
-            & (boxes[:, 3] >= lo[1])
-        )
-        cuts = {t for k in near for t in _cuts(views[k], a, b, accept_m)}
-        cuts |= _closest(views, boxes, a, b, pad_clear)
         # Sample between boundary crossings, not on them: a point exactly on a shared
         # boundary belongs to both sides and is not a place the robot stays.
-        every = np.unique(np.concatenate([uniform, np.fromiter(cuts, float, len(cuts))]))
-        grid = np.unique(np.concatenate([uniform, 0.5 * (every[1:] + every[:-1])]))
+        every = merged(uniform, np.fromiter(cuts[i], float, len(cuts[i])))
+        grid = merged(uniform, 0.5 * (every[1:] + every[:-1]))
         grid = grid[grid > 0.0]
-        samples.append(a + grid[:, None] * (b - a))
+        # a + t (b - a), a column at a time (a broadcast over pairs is several times slower)
+        d = b - a
+        samples.append(np.column_stack([a[0] + grid * d[0], a[1] + grid * d[1]]))
         seg_of.append(np.full(grid.shape[0], i, np.int64))
     xy = np.concatenate(samples)
     trace, pos = _trace(xy, list(areas), flat, boxes, accept_m)
@@ -224,25 +145,30 @@ def _trace(
     accept_m: float,
 ) -> tuple[list[frozenset[str]], NDArray[np.int64]]:
     """The collapsed trace of label sets along the samples, and each sample's position in it."""
-    inside = {p: np.zeros(xy.shape[0], bool) for p in names}
+    x, y = np.ascontiguousarray(xy[:, 0]), np.ascontiguousarray(xy[:, 1])
+    code = np.zeros(xy.shape[0], np.int64)
     for k, (p, area) in enumerate(flat):
         x0, y0, x1, y1 = boxes[k]
-        sel = np.flatnonzero(
-            (xy[:, 0] >= x0) & (xy[:, 0] <= x1) & (xy[:, 1] >= y0) & (xy[:, 1] <= y1)
-        )
+        sel = np.flatnonzero((x >= x0) & (x <= x1) & (y >= y0) & (y <= y1))
         if sel.size:
-            inside[p][sel[_inside(area, xy[sel, 0], xy[sel, 1], accept_m)]] = True
-    code = np.zeros(xy.shape[0], np.int64)
-    for j, p in enumerate(names):
-        code |= inside[p].astype(np.int64) << j
-    change = np.r_[True, code[1:] != code[:-1]]
+            code[sel[_inside(area, x[sel], y[sel], accept_m)]] |= 1 << names.index(p)
+    change = np.empty(code.shape[0], bool)
+    change[:1] = True
+    np.not_equal(code[1:], code[:-1], out=change[1:])
     pos = np.cumsum(change) - 1  # the trace position of each sample
     trace = [frozenset(p for j, p in enumerate(names) if int(c) >> j & 1) for c in code[change]]
     return trace, pos
 
 
-def _must_avoid(formula: Formula, trace: list[frozenset[str]], props: Sequence[str]) -> Any:
-    """``must[i, j]``: being inside ``props[j]`` at step ``i`` would fail the formula."""
+@functools.lru_cache(maxsize=1024)
+def _must_avoid(
+    formula: Formula, trace: tuple[frozenset[str], ...], props: tuple[str, ...]
+) -> NDArray[np.bool_]:
+    """``must[i, j]``: being inside ``props[j]`` at step ``i`` would fail the formula.
+
+    Kept for the formula and trace: routes of one task, or of tasks alike, read the same
+    trace, and its probes are most of a short check's formula work.
+    """
     must = np.zeros((len(trace), len(props)), bool)
     for i, letter in enumerate(trace):
         for j, p in enumerate(props):
@@ -250,6 +176,7 @@ def _must_avoid(formula: Formula, trace: list[frozenset[str]], props: Sequence[s
                 # a moment inside p, inserted in the stay at step i
                 probe = [*trace[: i + 1], letter | {p}, *trace[i:]]
                 must[i, j] = not evaluate(formula, probe)
+    must.flags.writeable = False  # shared by every check of this formula and trace
     return must
 
 
@@ -285,12 +212,12 @@ def _clearance(
     pos: NDArray[np.int64],
     flight: _Flight,
     flat: list[tuple[str, Area]],
-    views: list[_View],
+    views: list[View],
     accept_m: float,
 ) -> tuple[float | None, str | None]:
     """The smallest distance to a place while it must be avoided, and its proposition."""
     props = sorted({p for p, _ in flat})
-    must = _must_avoid(formula, trace, props)
+    must = _must_avoid(formula, tuple(trace), tuple(props))
     best: float | None = None
     who: str | None = None
     for (p, _), view in zip(flat, views, strict=True):
@@ -303,7 +230,7 @@ def _clearance(
     return best, who
 
 
-def _distance_m(view: _View, line: NDArray[np.float64], accept_m: float) -> float:
+def _distance_m(view: View, line: NDArray[np.float64], accept_m: float) -> float:
     """Metres from a flown polyline (lon/lat) to the area (0 where it enters)."""
     area = view.area
     if view.polygonal:
@@ -322,32 +249,3 @@ def _distance_m(view: _View, line: NDArray[np.float64], accept_m: float) -> floa
     t = np.clip(((c - a) * d).sum(1) / nn, 0.0, 1.0)
     gap = np.hypot(*(a + t[:, None] * d - c).T)
     return max(float(gap.min()) - accept_m, 0.0)
-
-
-def _closest(
-    views: list[_View],
-    boxes: NDArray[np.float64],
-    a: NDArray[np.float64],
-    b: NDArray[np.float64],
-    pad: float,
-) -> set[float]:
-    """Parameters along ``a→b`` of its closest approach to each nearby polygon."""
-    lo, hi = np.minimum(a, b) - pad, np.maximum(a, b) + pad
-    out: set[float] = set()
-    d = b - a
-    hit = (boxes[:, 0] <= hi[0]) & (boxes[:, 2] >= lo[0])
-    hit &= (boxes[:, 1] <= hi[1]) & (boxes[:, 3] >= lo[1])
-    for k in np.flatnonzero(hit):
-        view = views[k]
-        if not view.polygonal:
-            continue  # the disk cuts already hold the closest approach
-        s = view.plane
-        seg = shapely.LineString([tuple(a * s), tuple(b * s)])
-        ends = shapely.get_coordinates(shapely.shortest_line(seg, view.scaled))
-        if ends.shape[0] == 0:
-            continue
-        p = ends[0] / s
-        nn = float(d @ d)
-        if nn > 0:
-            out.add(float(np.clip(((p - a) @ d) / nn, 0.0, 1.0)))
-    return out
