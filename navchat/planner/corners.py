@@ -20,8 +20,8 @@ from numpy.typing import NDArray
 
 from navchat.maps.hmap import Level, haversine_m
 from navchat.planner.kernels.corners import first_same
-from navchat.planner.labels import Region, level_mask, point_mask
-from navchat.planner.nearby import nearest
+from navchat.planner.labels import Region, letter_nodes, level_mask, point_mask
+from navchat.planner.nearby import nearest_to_location
 from navchat.planner.seglabels import Packed, pack
 from navchat.planner.thin import thin_route
 
@@ -55,14 +55,20 @@ def refine_corners(
         return route
     packed = pack(regions)
     mask = level_mask(level, regions)
-    near: dict[int, NDArray[np.int64]] = {}
+    # the start is not a landmark: its letter is read from the regions
+    start_letter = int(point_mask(regions, np.array([start[0]]), np.array([start[1]]))[0])
+    # a corner's best move depends only on it and its two neighbours (-1: the start, or none):
+    # a pass that finds them as a pass before left them reads that pass's answer
+    done: dict[tuple[int, int, int], int] = {}
     for _ in range(_PASSES):
         moved = False
         for k in range(len(route)):
-            c = route[k]
-            if c not in near:
-                near[c] = nearest(level, float(level.lat[c]), float(level.lon[c]), _NEAREST)[0]
-            best = _best_corner(level, regions, packed, mask, near[c], start, route, k)
+            key = (route[k - 1] if k else -1, route[k], route[k + 1] if k + 1 < len(route) else -1)
+            if key not in done:
+                near = nearest_to_location(level, route[k], _NEAREST)
+                done[key] = _best_corner(level, regions, packed, (mask, start_letter), near,
+                                         start, route, k)  # fmt: skip
+            best = done[key]
             if best != route[k]:
                 route[k] = best
                 moved = True
@@ -76,7 +82,7 @@ def _best_corner(
     level: Level,
     regions: Sequence[Sequence[Region]],
     packed: Packed,
-    mask: NDArray[np.int32],
+    masks: tuple[NDArray[np.int32], int],
     near: NDArray[np.int64],
     start: tuple[float, float],
     route: list[int],
@@ -90,6 +96,7 @@ def _best_corner(
     point can be far from the graph path's).
     """
     lat, lon = np.asarray(level.lat), np.asarray(level.lon)
+    mask, start_letter = masks
     p = (start[0], start[1]) if k == 0 else (float(lat[route[k - 1]]), float(lon[route[k - 1]]))
     c = route[k]
     last = k == len(route) - 1
@@ -99,13 +106,12 @@ def _best_corner(
     e_lon = np.asarray([e[1] for e in ends])
     pool = [np.asarray(near, np.int64)]
     if mask[c]:
-        same = np.flatnonzero(mask == mask[c])
+        same = letter_nodes(level, regions, mask, int(mask[c]))
         via = sum(_metres(e_lat[i], e_lon[i], lat[same], lon[same]) for i in range(len(ends)))
-        pool.append(same[np.argsort(via, kind="stable")[:_TOUCH]])
+        pool.append(same[_first_by(via, _TOUCH)])
     cand = np.unique(np.concatenate(pool))
     cand = np.concatenate([[c], cand[cand != c]])  # the current corner first: ties keep it
-    # the start is not a landmark: its letter is read from the regions
-    first = point_mask(regions, e_lat[:1], e_lon[:1])[0] if k == 0 else mask[route[k - 1]]
+    first = start_letter if k == 0 else mask[route[k - 1]]
     e_mask = np.asarray([first, -1 if last else mask[route[k + 1]]], np.int64)
     length = _metres(e_lat[0], e_lon[0], lat[cand], lon[cand])
     if not last:
@@ -122,6 +128,15 @@ def _best_corner(
     hit = first_same(lon[cand[pick]], lat[cand[pick]], mask[cand[pick]].astype(np.int64),
                       e_lon2, e_lat2, e_mask, last, *packed.arrays())  # fmt: skip
     return int(cand[pick[hit]]) if hit > 0 else c
+
+
+def _first_by(value: NDArray[np.float64], k: int) -> NDArray[np.int64]:
+    """``np.argsort(value, kind="stable")[:k]`` without sorting all of ``value``."""
+    if value.shape[0] <= k:
+        return np.argsort(value, kind="stable")
+    kth = np.partition(value, k - 1)[k - 1]
+    few = np.flatnonzero(value <= kth)  # increasing: ties stay in index order
+    return few[np.argsort(value[few], kind="stable")][:k]
 
 
 def _metres(

@@ -34,6 +34,7 @@ __all__ = [
     "Region",
     "boundary_landmarks",
     "edge_letters",
+    "letter_nodes",
     "point_mask",
     "region_of",
     "segment_sequences",
@@ -253,6 +254,20 @@ def level_mask(level: Level, regions: Sequence[Sequence[Region]]) -> NDArray[np.
         for reg in group:
             mask[_inside_nodes(level, reg)] |= 1 << bit
     return mask
+
+
+def letter_nodes(
+    level: Level, regions: Sequence[Sequence[Region]], mask: NDArray[np.int32], letter: int
+) -> NDArray[np.int64]:
+    """The locations whose ``mask`` (:func:`level_mask`) is ``letter`` (not 0), increasing.
+
+    Read among the locations inside the regions of one of its bits (cached per
+    region), not over the whole level.
+    """
+    bit = (letter & -letter).bit_length() - 1
+    sets = [_inside_nodes(level, reg) for reg in regions[bit]]
+    cand = sets[0] if len(sets) == 1 else np.unique(np.concatenate(sets))
+    return cand[mask[cand] == letter]
 
 
 def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLetters:

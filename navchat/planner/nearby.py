@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 from navchat.maps.hmap import EARTH_RADIUS_M, Level, haversine_m
 from navchat.planner.labels import lon_order
 
-__all__ = ["nearest"]
+__all__ = ["nearest", "nearest_to_location"]
 
 _DEG_M = np.pi / 180.0 * EARTH_RADIUS_M
 
@@ -48,3 +48,26 @@ def nearest(
             if d[part[-1]] <= half * _DEG_M * 0.999 or hi - lo >= n:
                 return sel[part].astype(np.int64), d[part]
         half *= 2
+
+
+_KEPT = 1 << 16  # locations whose neighbours are kept at most (96 of them: 50 MB)
+
+
+def nearest_to_location(level: Level, index: int, k: int) -> NDArray[np.int64]:
+    """:func:`nearest` of location ``index`` itself: its ``k`` nearest locations (itself first,
+    or a location at the same point), kept on the level.
+
+    A map's neighbourhoods never change, and routes bend at the same landmarks
+    again and again (every plan to a place turns round its outline).
+    """
+    kept: dict[tuple[int, int], NDArray[np.int64]] = level.derived.get("planner.nearest", dict)
+    key = (int(index), int(k))
+    hit = kept.get(key)
+    if hit is None:
+        if len(kept) >= _KEPT:
+            kept.clear()  # a long session's stale corners go; the next plans refill it
+        hit = nearest(level, float(level.lat[index]), float(level.lon[index]), k)[0]
+        hit.flags.writeable = False
+        kept[key] = hit
+    return hit
+
