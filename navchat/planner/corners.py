@@ -108,7 +108,7 @@ def _best_corner(
     if mask[c]:
         same = letter_nodes(level, regions, mask, int(mask[c]))
         via = sum(_metres(e_lat[i], e_lon[i], lat[same], lon[same]) for i in range(len(ends)))
-        pool.append(same[_first_by(via, _TOUCH)])
+        pool.append(same[_first_by(np.asarray(via, np.float64), _TOUCH)])
     cand = np.unique(np.concatenate(pool))
     cand = np.concatenate([[c], cand[cand != c]])  # the current corner first: ties keep it
     first = start_letter if k == 0 else mask[route[k - 1]]
