@@ -274,11 +274,31 @@ def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLette
     """Node letters and exact edge letter sequences for ``regions`` on ``level``.
 
     Edges that meet a region's boundary (found once per region, cached) are
-    read by the compiled reader of :mod:`navchat.planner.seglabels`.
+    read by the compiled reader of :mod:`navchat.planner.seglabels`. The edge
+    letters and the letters of a set of regions are kept on the level (the
+    ``edges`` dict is then shared: read only); the node letters are made anew.
     """
+    node = level_mask(level, regions)
+    kept: dict[tuple[tuple[RegionKey, ...], ...], tuple[dict[int, list[int]], frozenset[int]]]
+    kept = level.derived.get("planner.edge_letters", dict)
+    key = tuple(tuple(r.key for r in group) for group in regions)
+    if key not in kept:
+        if len(kept) >= _SETS_KEPT:
+            kept.clear()  # a long session's old tasks go; the next plans refill it
+        kept[key] = _edge_sequences(level, regions, node)
+    edges, letters = kept[key]
+    return EdgeLetters(node=node, edges=edges, letters=letters)
+
+
+_SETS_KEPT = 512  # sets of regions whose edge letters are kept at most (some 60 kB each)
+
+
+def _edge_sequences(
+    level: Level, regions: Sequence[Sequence[Region]], node: NDArray[np.int32]
+) -> tuple[dict[int, list[int]], frozenset[int]]:
+    """The letters along the edges that change letters, and every letter the map produces."""
     from navchat.planner.seglabels import letter_arrays, pack
 
-    node = level_mask(level, regions)
     cache = _crossings_cache(level)
     todo = [r for group in regions for r in group if r.key not in cache]
     if len(todo) > _BULK and level.edges.shape[0]:
@@ -295,8 +315,7 @@ def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLette
     edges = {c: row[:m] for c, row, m, x in zip(crossing.tolist(), rows, count.tolist(),
                                                  changes.tolist(), strict=True) if x}  # fmt: skip
     read = {v for row, m in zip(rows, count.tolist(), strict=True) for v in row[:m]}
-    return EdgeLetters(node=node, edges=edges,
-                       letters=frozenset(_node_letters(level, regions, node) | read))  # fmt: skip
+    return edges, frozenset(_node_letters(level, regions, node) | read)
 
 
 def _node_letters(
