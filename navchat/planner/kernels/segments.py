@@ -118,14 +118,25 @@ def _stretch(ax, ay, bx, by, cuts, n, k, prev):
     return t, ax + mid * (bx - ax), ay + mid * (by - ay)
 
 
-@kernel()
-def letters_one(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_start, x, y,
-                 cx, cy, rad, seq, cuts, near):  # fmt: skip
-    """Collapsed letters of one segment into ``seq``; returns the count (-1: too many).
+@kernel(inline=True)
+def _emit(letter, m, seq, want, lo, n_want):
+    """Letter ``m`` read: kept in ``seq``, or, with ``n_want >= 0``, matched against
+    ``want[lo + m]``. The next count, or -1 (``seq`` full, or not the letter wanted)."""
+    if n_want < 0:
+        if m >= seq.shape[0]:
+            return -1
+        seq[m] = letter
+    elif m >= n_want or want[lo + m] != letter:
+        return -1
+    return m + 1
 
-    ``seq``, ``cuts`` and ``near`` (one flag per region) are scratch buffers:
-    the search kernels call this for every edge they relax.
-    """
+
+@kernel(inline=True)
+def _read(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_start, x, y, cx, cy, rad,
+          seq, cuts, near, want, lo, n_want):  # fmt: skip
+    """:func:`letters_one`, or (``n_want >= 0``) whether the letters are ``want[lo:lo + n_want]``:
+    then the reading stops at the first letter that is not the one wanted, and before any
+    stretch is labelled when the cuts are too few for that many letters."""
     lo_x, hi_x = min(ax, bx), max(ax, bx)
     lo_y, hi_y = min(ay, by), max(ay, by)
     n = 0
@@ -137,20 +148,17 @@ def letters_one(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_star
         if near[r]:
             any_near = True
             n = _cuts(ax, ay, bx, by, r, kind, ring_ptr, ring_start, x, y, cx, cy, rad, cuts, n)
-    seq[0] = first
-    m = 1
-    if not any_near:  # no region near: the one stretch reads the empty letter
-        for letter in (0, last):
-            if letter != seq[m - 1]:
-                seq[m] = letter
-                m += 1
-        return m
-    if n > 1:
+    if n_want > n + 3 or n_want > seq.shape[0]:
+        return -1  # n cuts make n + 1 stretches, between the two ends' letters
+    m = _emit(first, 0, seq, want, lo, n_want)
+    held = first
+    if any_near and n > 1:
         cuts[:n].sort()
     prev = 0.0
-    for k in range(n + 1):
+    # no region near: the one stretch reads the empty letter
+    for k in range(n + 1 if any_near else 1):
         t, px, py = _stretch(ax, ay, bx, by, cuts, n, k, prev)
-        if t - prev > 1e-12:
+        if t - prev > 1e-12 or not any_near:
             letter = 0
             for r in range(box.shape[0]):
                 if (
@@ -159,18 +167,24 @@ def letters_one(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_star
                     and _inside(px, py, r, kind, ring_ptr, ring_start, x, y, cx, cy, rad)
                 ):
                     letter |= 1 << bit[r]
-            if letter != seq[m - 1]:
-                if m >= seq.shape[0]:
+            if letter != held:
+                m, held = _emit(letter, m, seq, want, lo, n_want), letter
+                if m < 0:
                     return -1
-                seq[m] = letter
-                m += 1
         prev = t
-    if last != seq[m - 1]:
-        if m >= seq.shape[0]:
-            return -1
-        seq[m] = last
-        m += 1
-    return m
+    return _emit(last, m, seq, want, lo, n_want) if last != held else m
+
+
+@kernel()
+def letters_one(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_start, x, y,
+                 cx, cy, rad, seq, cuts, near):  # fmt: skip
+    """Collapsed letters of one segment into ``seq``; returns the count (-1: too many).
+
+    ``seq``, ``cuts`` and ``near`` (one flag per region) are scratch buffers:
+    the search kernels call this for every edge they relax.
+    """
+    return _read(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_start, x, y, cx, cy,
+                 rad, seq, cuts, near, seq, 0, -1)  # fmt: skip
 
 
 @kernel(f"b1(f8, f8, f8, f8, i8, {PACKED}, f8[::1])")
@@ -228,15 +242,10 @@ def letters_many(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_sta
 def _valid(i, j, lon, lat, node, route, a, b, box, bit, kind, ring_ptr, ring_start, x, y,
            cx, cy, rad, seq, cuts, near):  # fmt: skip
     """Whether the straight segment ``i → j`` reads ``route[a[i] : b[j - 1] + 1]``."""
-    m = letters_one(lon[i], lat[i], lon[j], lat[j], node[i], node[j], box, bit, kind, ring_ptr,
-                     ring_start, x, y, cx, cy, rad, seq, cuts, near)  # fmt: skip
     lo, hi = a[i], b[j - 1]
-    if m != hi - lo + 1:
-        return False
-    for k in range(m):  # noqa: SIM110 (numba compiles loops, not generators)
-        if seq[k] != route[lo + k]:
-            return False
-    return True
+    m = _read(lon[i], lat[i], lon[j], lat[j], node[i], node[j], box, bit, kind, ring_ptr,
+              ring_start, x, y, cx, cy, rad, seq, cuts, near, route, lo, hi - lo + 1)  # fmt: skip
+    return m == hi - lo + 1
 
 
 @kernel(f"i8[::1](f8[::1], f8[::1], i8[::1], i8[::1], i8[::1], i8[::1], {PACKED})")
