@@ -145,12 +145,10 @@ def describe_route(
         if len(lv) == 0:
             continue
         where = contained_in(plon, plat, lv.geometry, lv.geometry_tree, _prepared_areas(lv))
+        where = where[where >= 0]
         steps: list[str] = []
-        last = -2
-        for p in where:
-            if p == last or p < 0:
-                continue
-            last = int(p)
+        # the places in the order flown over, each once a stay
+        for last in where[np.r_[True, where[1:] != where[:-1]]].tolist() if where.size else []:
             props = tags.get((level, last), [])
             tag = f" ({level}; {', '.join(props)})" if props else f" ({level})"
             steps.append(lv.names[last] + tag)
