@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 
 from navchat.planner.kernels.segments import shortest_shortcuts
 from navchat.planner.labels import Region, point_mask, segment_sequences
-from navchat.planner.seglabels import pack, segment_letters
+from navchat.planner.seglabels import letter_arrays, pack
 
 __all__ = ["collapse", "route_sequence", "thin_route"]
 
@@ -76,8 +76,9 @@ def thin_route(
     plon = np.concatenate([[start[1]], np.asarray(lon, float)])
     node = point_mask(regions, plat, plon).astype(np.int64)
     packed = pack(regions)
-    seg = segment_letters(packed, plat[:-1], plon[:-1], plat[1:], plon[1:], node[:-1], node[1:])
-    route, first, last = _positions(seg)
+    out, count = letter_arrays(packed, plat[:-1], plon[:-1], plat[1:], plon[1:], node[:-1],
+                               node[1:])  # fmt: skip
+    route, first, last = _positions(out, count)
     pred = shortest_shortcuts(plon, plat, node, route, first, last, *packed.arrays())
     keep = []
     k = n
@@ -88,17 +89,16 @@ def thin_route(
 
 
 def _positions(
-    seg: list[list[int]],
+    out: NDArray[np.int64], count: NDArray[np.int64]
 ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
-    """The route's collapsed letters, and where each segment's first and last letter fall in it."""
-    route = [seg[0][0]]
-    first = np.zeros(len(seg), np.int64)
-    last = np.zeros(len(seg), np.int64)
-    for k, letters in enumerate(seg):
-        for i, m in enumerate(letters):
-            if m != route[-1]:
-                route.append(m)
-            if i == 0:
-                first[k] = len(route) - 1
-        last[k] = len(route) - 1
-    return np.asarray(route, np.int64), first, last
+    """The route's collapsed letters, and where each segment's first and last letter fall in it.
+
+    ``out[k, :count[k]]`` are segment ``k``'s letters (:func:`letter_arrays`).
+    """
+    flat = out[np.arange(out.shape[1]) < count[:, None]]  # segment after segment
+    change = np.empty(flat.shape[0], bool)
+    change[:1] = True
+    np.not_equal(flat[1:], flat[:-1], out=change[1:])
+    at = np.cumsum(change) - 1  # each letter's place in the collapsed route
+    ends = np.cumsum(count)
+    return flat[change].astype(np.int64), at[ends - count], at[ends - 1]
