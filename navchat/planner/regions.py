@@ -70,6 +70,11 @@ class Region:
         return out
 
     @cached_property
+    def packs(self) -> dict[Any, Any]:
+        """Packed sets of regions led by this one (filled by ``seglabels.pack``)."""
+        return {}
+
+    @cached_property
     def dilations(self) -> dict[float, Region]:
         """This region grown by each clearance asked so far (filled by ``clearance.dilate``)."""
         return {}

@@ -51,7 +51,25 @@ class Packed:
 
 
 def pack(regions: Sequence[Sequence[Region]]) -> Packed:
-    """Pack ``regions[i]`` (bit ``i``) into flat arrays."""
+    """Pack ``regions[i]`` (bit ``i``) into flat arrays (kept on the first region: a task's
+    labelling, thinning, corner moves and searches each ask for them)."""
+    lead = next((r for group in regions for r in group), None)
+    if lead is None:
+        return _pack(regions)
+    key = tuple(tuple(r.key for r in group) for group in regions)
+    kept = lead.packs
+    if key not in kept:
+        if len(kept) >= _PACKS_KEPT:
+            kept.clear()
+        kept[key] = _pack(regions)
+    packed: Packed = kept[key]
+    return packed
+
+
+_PACKS_KEPT = 64  # sets of regions led by one region whose packing is kept at most
+
+
+def _pack(regions: Sequence[Sequence[Region]]) -> Packed:
     box, bit, kind, ring_ptr, ring_start = [], [], [], [0], [0]
     xs: list[NDArray[np.float64]] = []
     ys: list[NDArray[np.float64]] = []
