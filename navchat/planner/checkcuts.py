@@ -99,7 +99,9 @@ def segment_cuts(
 
 def _lines(a: NDArray[np.float64], b: NDArray[np.float64]) -> Any:
     """Straight segments ``a[i] → b[i]`` as shapely lines."""
-    return shapely.linestrings(np.stack([a, b], axis=1))
+    coords = np.empty((a.shape[0], 2, 2))
+    coords[:, 0], coords[:, 1] = a, b
+    return shapely.linestrings(coords)
 
 
 def _crossings(
