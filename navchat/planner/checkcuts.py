@@ -82,6 +82,8 @@ def segment_cuts(
     a_all, b_all = lonlat[:-1], lonlat[1:]
     lo, hi = np.minimum(a_all, b_all), np.maximum(a_all, b_all)
     lo_p, hi_p = lo - pad, hi + pad
+    near_to: list[tuple[NDArray[np.int64], int]] = []  # (segments, polygon) to cross
+    close_to: list[tuple[NDArray[np.int64], int]] = []  # (segments, polygon) to approach
     for k, view in enumerate(views):
         x0, y0, x1, y1 = boxes[k]
         near = np.flatnonzero((x0 <= hi[:, 0]) & (x1 >= lo[:, 0]) & (y0 <= hi[:, 1])
@@ -89,11 +91,29 @@ def segment_cuts(
         if not view.polygonal:  # the disk cuts hold the closest approach too
             for i in near:
                 out[i].update(_disk_cuts(view.area, a_all[i], b_all[i], radius_m))
-        else:
-            _crossings(view, a_all, b_all, near, out)
-            close = np.flatnonzero((x0 <= hi_p[:, 0]) & (x1 >= lo_p[:, 0]) & (y0 <= hi_p[:, 1])
-                                   & (y1 >= lo_p[:, 1]))  # fmt: skip
-            _closest(view, a_all, b_all, close, out)
+            continue
+        near_to.append((near, k))
+        close_to.append((np.flatnonzero((x0 <= hi_p[:, 0]) & (x1 >= lo_p[:, 0])
+                                        & (y0 <= hi_p[:, 1]) & (y1 >= lo_p[:, 1])), k))  # fmt: skip
+    # every (segment, polygon) pair in one shapely call each
+    _crossings(views, a_all, b_all, *_pairs(near_to), out)
+    _closest(views, a_all, b_all, *_pairs(close_to), out)
+    return out
+
+
+def _pairs(
+    groups: list[tuple[NDArray[np.int64], int]],
+) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """The segments and the polygon of each pair, flat."""
+    if not groups:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    seg = np.concatenate([g for g, _ in groups])
+    return seg, np.concatenate([np.full(g.shape[0], k, np.int64) for g, k in groups])
+
+
+def _objects(values: list[Any]) -> NDArray[np.object_]:
+    out = np.empty(len(values), dtype=object)
+    out[:] = values
     return out
 
 
@@ -105,18 +125,20 @@ def _lines(a: NDArray[np.float64], b: NDArray[np.float64]) -> Any:
 
 
 def _crossings(
-    view: View,
+    views: list[View],
     a_all: NDArray[np.float64],
     b_all: NDArray[np.float64],
-    near: NDArray[np.int64],
+    seg: NDArray[np.int64],
+    poly: NDArray[np.int64],
     out: list[set[float]],
 ) -> None:
-    """Parameters along the ``near`` segments where they meet the polygon's boundary."""
-    if near.size == 0:
+    """Parameters along segment ``seg[j]`` where it meets polygon ``poly[j]``'s boundary."""
+    if seg.size == 0:
         return
-    inter = shapely.intersection(_lines(a_all[near], b_all[near]), view.boundary)
+    outline = _objects([views[k].boundary for k in poly.tolist()])
+    inter = shapely.intersection(_lines(a_all[seg], b_all[seg]), outline)
     pts, which = shapely.get_coordinates(inter, return_index=True)
-    for j, i in enumerate(near):
+    for j, i in enumerate(seg):
         a, b = a_all[i], b_all[i]
         d = b - a
         nn = float(d @ d)
@@ -150,25 +172,27 @@ def _disk_cuts(
 
 
 def _closest(
-    view: View,
+    views: list[View],
     a_all: NDArray[np.float64],
     b_all: NDArray[np.float64],
-    close: NDArray[np.int64],
+    seg: NDArray[np.int64],
+    poly: NDArray[np.int64],
     out: list[set[float]],
 ) -> None:
-    """Parameters along the ``close`` segments of their closest approach to the polygon."""
-    if close.size == 0:
+    """Parameters along segment ``seg[j]`` of its closest approach to polygon ``poly[j]``."""
+    if seg.size == 0:
         return
-    s = view.plane
-    lines = _lines(a_all[close] * s, b_all[close] * s)
-    ends, which = shapely.get_coordinates(shapely.shortest_line(lines, view.scaled),
+    s = np.asarray([views[k].plane for k in poly.tolist()])  # each polygon's metric plane
+    lines = _lines(a_all[seg] * s, b_all[seg] * s)
+    shapes = _objects([views[k].scaled for k in poly.tolist()])
+    ends, which = shapely.get_coordinates(shapely.shortest_line(lines, shapes),
                                           return_index=True)  # fmt: skip
-    for j, i in enumerate(close):
+    for j, i in enumerate(seg):
         mine = ends[which == j]
         if mine.shape[0] == 0:
             continue
         a, d = a_all[i], b_all[i] - a_all[i]
-        p = mine[0] / s
+        p = mine[0] / s[j]
         nn = float(d @ d)
         if nn > 0:
             out[i].add(float(np.clip(((p - a) @ d) / nn, 0.0, 1.0)))
