@@ -92,7 +92,7 @@ def test_sentence_embedding_matches_sentence_transformers() -> None:
     want = SentenceTransformer(minilm_path(), device="cpu").encode(
         texts, normalize_embeddings=True, show_progress_bar=False
     )
-    got = sentence_embedding(texts, batch_size=32)
+    got = sentence_embedding(texts, tokens_per_batch=32)
     assert got.shape == (len(texts), 384) and got.dtype == np.float32
     assert float(np.abs(got - want).max()) < 1e-5
     np.testing.assert_allclose(np.linalg.norm(got, axis=1), 1.0, atol=1e-6)
@@ -200,3 +200,13 @@ def test_run_time_imports_no_torch_nor_transformers_and_shares_one_minilm() -> N
     )
     # Nothing heavy imported, and one numpy MiniLM shared by the translator and grounding.
     assert out.stdout.split() == ["[]", "1"], out.stdout + out.stderr
+
+
+def test_sentence_embedding_reports_every_text_once_and_keeps_order() -> None:
+    texts = ["Boston", "go to Boston and go through the state forest on the way", "Salem", "Boston"]
+    seen: list[int] = []
+    got = sentence_embedding(texts, tokens_per_batch=8, advance=seen.append)
+    assert sum(seen) == len(texts) and len(seen) >= 2  # the long text runs on its own
+    assert float(np.abs(got[0] - got[3]).max()) < 1e-6  # the same text in another batch
+    alone = sentence_embedding(texts[1:2])
+    assert float(np.abs(alone[0] - got[1]).max()) < 1e-6

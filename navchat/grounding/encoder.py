@@ -44,11 +44,11 @@ class SentenceEncoder:
                 cls._instance = cls()
             return cls._instance
 
-    def encode(self, texts: Sequence[str], batch_size: int = 256) -> NDArray[np.float32]:
+    def encode(self, texts: Sequence[str]) -> NDArray[np.float32]:
         """Embed ``texts`` as unit vectors, shape ``(len(texts), 384)``."""
         missing = sorted({t for t in texts if t not in self._cache})
         if missing:
-            vecs = sentence_embedding(missing, batch_size=batch_size, folder=self._folder)
+            vecs = sentence_embedding(missing, folder=self._folder)
             for text, vec in zip(missing, vecs, strict=True):
                 self._cache[text] = vec.astype(np.float32)
         if not texts:

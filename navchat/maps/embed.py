@@ -36,28 +36,19 @@ from navchat.maps.normalize import compact_name, name_words, normalize_name
 __all__ = ["EXTRA", "describe_map", "embed_texts", "lexical_fields"]
 
 EXTRA = "grounding"
-_CHUNK = 1024
 
 
 def embed_texts(
     texts: Sequence[str], advance: Callable[[int], None] | None = None
 ) -> NDArray[np.float16]:
-    """Unit sentence vectors of ``texts`` as float16, in chunks (``advance(n)`` after each)."""
+    """Unit sentence vectors of ``texts`` as float16 (``advance(n)`` after each batch)."""
     # Straight from the model: the shared encoder's cache would keep them all as float32.
-    from navchat.minilm.encoder import sentence_embedding
-
-    out = np.zeros((len(texts), 384), np.float16)
-    # Similar lengths together over all texts, not only within a chunk: less padding.
-    order = sorted(range(len(texts)), key=lambda i: (len(texts[i]), i))
     # torch's own threads (all cores): on a quiet 2-core machine two threads embed 2,048 names
     # in 5.0-5.3 s against 7.2-8.8 s on one (they spin on each other only when other jobs
-    # hold the cores)
-    for start in range(0, len(order), _CHUNK):
-        idx = order[start : start + _CHUNK]
-        out[idx] = sentence_embedding([texts[i] for i in idx], batch_size=128)
-        if advance is not None:
-            advance(len(idx))
-    return out
+    # hold the cores).
+    from navchat.minilm.encoder import sentence_embedding
+
+    return sentence_embedding(texts, advance=advance).astype(np.float16)
 
 
 def _keys(hmap: HierarchicalMap) -> tuple[list[str], list[str], list[int], NDArray[np.int32]]:

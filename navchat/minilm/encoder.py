@@ -16,7 +16,7 @@ torch.Size([1, 5, 384])
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from functools import cache
 from pathlib import Path
 
@@ -27,7 +27,13 @@ from torch import Tensor, nn
 from torch.nn import functional as F  # noqa: N812
 
 from navchat.errors import InternalError
-from navchat.minilm.config import MiniLMConfig, minilm_path, resolve_folder, sentence_recipe
+from navchat.minilm.config import (
+    TOKENS_PER_BATCH,
+    MiniLMConfig,
+    minilm_path,
+    resolve_folder,
+    sentence_recipe,
+)
 from navchat.minilm.wordpiece import Encoded, MiniLMTokenizer
 
 __all__ = [
@@ -276,13 +282,19 @@ def _load(folder: str) -> tuple[MiniLMTokenizer, MiniLM]:
 
 
 def sentence_embedding(
-    texts: Sequence[str], batch_size: int = 64, folder: str | Path | None = None
+    texts: Sequence[str],
+    tokens_per_batch: int = TOKENS_PER_BATCH,
+    folder: str | Path | None = None,
+    advance: Callable[[int], None] | None = None,
 ) -> NDArray[np.float32]:
     """Unit-length sentence vectors ``(len(texts), 384)`` (all-MiniLM-L6-v2's recipe).
 
     Mean of the last hidden states over the word pieces (special tokens
     included), then L2-normalised, as ``SentenceTransformer(folder).encode(...,
-    normalize_embeddings=True)``. ``folder`` is as in :func:`load_minilm`.
+    normalize_embeddings=True)``. The texts run in batches of one length
+    (:meth:`MiniLMTokenizer.length_batches`), so no padding goes through the
+    network; ``advance(n)`` is called after each batch of ``n`` texts.
+    ``folder`` is as in :func:`load_minilm`.
 
     Raises
     ------
@@ -292,14 +304,11 @@ def sentence_embedding(
     max_len = sentence_recipe(resolve_folder(folder))
     tok, enc = load_minilm(folder)
     out = np.zeros((len(texts), enc.cfg.hidden_size), np.float32)
-    # Similar lengths in one batch: less padding to run through the network.
-    order = sorted(range(len(texts)), key=lambda i: -len(texts[i]))
     with torch.inference_mode():
-        for start in range(0, len(order), batch_size):
-            idx = order[start : start + batch_size]
-            batch = tok.encode([texts[i] for i in idx], max_length=max_len)
-            h = enc(batch.input_ids, batch.attention_mask)
-            m = batch.attention_mask.unsqueeze(-1).to(h.dtype)
-            mean = (h * m).sum(1) / m.sum(1).clamp(min=1e-9)
-            out[idx] = F.normalize(mean, p=2, dim=1).numpy()
+        for rows, ids in tok.length_batches(texts, max_len, tokens_per_batch):
+            x = torch.from_numpy(ids)
+            h = enc(x, torch.ones_like(x))
+            out[rows] = F.normalize(h.mean(1), p=2, dim=1).numpy()
+            if advance is not None:
+                advance(len(rows))
     return out

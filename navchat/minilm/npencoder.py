@@ -25,7 +25,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from navchat.errors import InternalError
-from navchat.minilm.config import MiniLMConfig, resolve_folder, sentence_recipe
+from navchat.minilm.config import (
+    TOKENS_PER_BATCH,
+    MiniLMConfig,
+    resolve_folder,
+    sentence_recipe,
+)
 from navchat.minilm.mapped import map_safetensors
 from navchat.minilm.npops import F32, attention, blas_threads, gelu, layer_norm, linear
 from navchat.minilm.wordpiece import MiniLMTokenizer
@@ -135,9 +140,13 @@ def _load(folder: str) -> tuple[MiniLMTokenizer, NumpyMiniLM]:
 
 
 def sentence_embedding(
-    texts: Sequence[str], batch_size: int = 64, folder: str | Path | None = None
+    texts: Sequence[str],
+    tokens_per_batch: int = TOKENS_PER_BATCH,
+    folder: str | Path | None = None,
 ) -> NDArray[np.float32]:
     """Unit sentence vectors ``(len(texts), 384)``, as the torch encoder's ``sentence_embedding``.
+
+    The texts run in batches of one length, as there.
 
     Raises
     ------
@@ -148,20 +157,15 @@ def sentence_embedding(
     tok, enc = load_numpy_minilm(folder)
     # A query or two: one BLAS thread (see blas_threads).
     with blas_threads(1 if len(texts) <= _FEW else None):
-        return _embed(tok, enc, texts, batch_size, max_len)
+        return _embed(tok, enc, texts, tokens_per_batch, max_len)
 
 
 def _embed(
-    tok: MiniLMTokenizer, enc: NumpyMiniLM, texts: Sequence[str], batch_size: int, max_len: int
+    tok: MiniLMTokenizer, enc: NumpyMiniLM, texts: Sequence[str], tokens: int, max_len: int
 ) -> NDArray[np.float32]:
     out = np.zeros((len(texts), enc.cfg.hidden_size), np.float32)
-    order = sorted(range(len(texts)), key=lambda i: -len(texts[i]))
-    for start in range(0, len(order), batch_size):
-        idx = order[start : start + batch_size]
-        ids, mask, _ = tok.encode_arrays([texts[i] for i in idx], max_length=max_len)
-        h = enc(ids, mask)
-        m = mask[..., None].astype(F32)
-        mean = (h * m).sum(1) / np.maximum(m.sum(1), F32(1e-9))
+    for rows, ids in tok.length_batches(texts, max_len, tokens):
+        mean = enc(ids, np.ones_like(ids)).mean(1)
         norm = np.maximum(np.linalg.norm(mean, axis=1, keepdims=True), F32(1e-12))
-        out[idx] = mean / norm
+        out[rows] = mean / norm
     return out

@@ -7,10 +7,10 @@ character offsets) without importing transformers.
 from __future__ import annotations
 
 import threading
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -86,14 +86,47 @@ class MiniLMTokenizer:
         self, texts: Sequence[str], max_length: int
     ) -> tuple[NDArray[np.int64], NDArray[np.int64], list[list[tuple[int, int]]]]:
         """As :meth:`encode`, with numpy arrays ``(B, L)`` for the ids and the mask."""
-        with self._lock:
-            if max_length != self._max_length:
-                self._tok.enable_truncation(max_length)
-                self._max_length = max_length
-            batch = self._tok.encode_batch(list(texts))
+        batch = self._encode(texts, max_length)
         if not batch:
             return np.zeros((0, 0), np.int64), np.zeros((0, 0), np.int64), []
         ids = np.asarray([e.ids for e in batch], dtype=np.int64)
         mask = np.asarray([e.attention_mask for e in batch], dtype=np.int64)
         offsets = [[(int(a), int(b)) for a, b in e.offsets] for e in batch]
         return ids, mask, offsets
+
+    def length_batches(
+        self, texts: Sequence[str], max_length: int, tokens_per_batch: int
+    ) -> Iterator[tuple[NDArray[np.intp], NDArray[np.int64]]]:
+        """``texts`` in batches of one word-piece count each: ``(rows, ids (B, L))``, no padding.
+
+        Every batch holds at most ``tokens_per_batch`` word pieces (at least one
+        text); the texts are cut to ``max_length`` word pieces as by
+        :meth:`encode`. Batches come shortest first, rows ascending within a
+        length, so the same texts always make the same batches.
+
+        >>> from navchat.minilm.config import minilm_path
+        >>> tok = MiniLMTokenizer(Path(minilm_path()) / "tokenizer.json")
+        >>> texts = ["go to Boston", "Boston", "Salem"]
+        >>> [(rows.tolist(), ids.shape) for rows, ids in tok.length_batches(texts, 96, 6)]
+        [([1, 2], (2, 3)), ([0], (1, 5))]
+        """
+        batch = self._encode(texts, max_length)
+        if not batch:
+            return
+        ids = np.asarray([e.ids for e in batch], dtype=np.int64)
+        lengths = np.asarray([sum(e.attention_mask) for e in batch], dtype=np.intp)
+        order = np.argsort(lengths, kind="stable")
+        bounds = np.flatnonzero(np.diff(lengths[order])) + 1
+        for rows in np.split(order, bounds):
+            n = int(lengths[rows[0]])
+            per = max(1, tokens_per_batch // n)
+            for start in range(0, len(rows), per):
+                part = rows[start : start + per]
+                yield part, np.ascontiguousarray(ids[part, :n])
+
+    def _encode(self, texts: Sequence[str], max_length: int) -> list[Any]:
+        with self._lock:
+            if max_length != self._max_length:
+                self._tok.enable_truncation(max_length)
+                self._max_length = max_length
+            return list(self._tok.encode_batch(list(texts)))
