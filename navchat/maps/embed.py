@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 from navchat.maps.describe import feature_kind
 from navchat.maps.hmap import LEVEL_NAMES, HierarchicalMap
 from navchat.maps.indexes import KeyIndex
-from navchat.maps.normalize import compact_name, name_words, normalize_name
+from navchat.maps.normalize import name_forms
 
 __all__ = ["EXTRA", "describe_map", "embed_texts", "lexical_fields"]
 
@@ -76,11 +76,12 @@ def lexical_fields(names: Sequence[str]) -> dict[str, Any]:
     words: dict[str, list[int]] = {}
     spell: dict[str, list[int]] = {}
     for k, name in enumerate(names):
-        exact.setdefault(normalize_name(name), []).append(k)
-        for w in set(name_words(name)):
+        norm, content, compact = name_forms(name)
+        exact.setdefault(norm, []).append(k)
+        for w in set(content):
             words.setdefault(w, []).append(k)
-        if c := compact_name(name):
-            spell.setdefault(c, []).append(k)
+        if compact:
+            spell.setdefault(compact, []).append(k)
     return {
         **KeyIndex.build(exact).fields("exact"),
         **KeyIndex.build(words).fields("word"),

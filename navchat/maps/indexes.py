@@ -70,10 +70,11 @@ class NameIndex:
     @classmethod
     def build(cls, names: Sequence[str]) -> NameIndex:
         """Index ``names`` (empty names are left out)."""
-        norm = [normalize_name(n) if n else "" for n in names]
+        # A map repeats its names (a town's name on its streets, stops and schools): once each.
+        norm = {n: normalize_name(n) for n in set(names) if n}
         by_key: dict[str, list[int]] = {}
-        for i, key in enumerate(norm):
-            if key:
+        for i, name in enumerate(names):
+            if name and (key := norm[name]):
                 by_key.setdefault(key, []).append(i)
         keys = sorted(by_key)
         sizes = np.fromiter((len(by_key[k]) for k in keys), np.int64, count=len(keys))

@@ -13,7 +13,7 @@ from __future__ import annotations
 import re
 import unicodedata
 
-__all__ = ["compact_name", "name_words", "normalize_name"]
+__all__ = ["compact_name", "name_forms", "name_words", "normalize_name"]
 
 _NON_WORD = re.compile(r"[\W_]+", re.UNICODE)
 _WORD = re.compile(r"[^\W_]+", re.UNICODE)
@@ -41,4 +41,18 @@ def compact_name(text: str) -> str:
 
 def name_words(text: str) -> list[str]:
     """Content words of a name or expression, normalised (no "the", "of", "near" ...)."""
-    return [w for w in _WORD.findall(normalize_name(text)) if w not in _STOPWORDS]
+    return _content_words(normalize_name(text))
+
+
+def name_forms(text: str) -> tuple[str, list[str], str]:
+    """``normalize_name``, ``name_words`` and ``compact_name`` of ``text``, normalising once.
+
+    >>> name_forms("The Douglas State-Forest")
+    ('douglas state-forest', ['douglas', 'state', 'forest'], 'douglasstateforest')
+    """
+    norm = normalize_name(text)
+    return norm, _content_words(norm), _NON_WORD.sub("", norm)
+
+
+def _content_words(norm: str) -> list[str]:
+    return [w for w in _WORD.findall(norm) if w not in _STOPWORDS]

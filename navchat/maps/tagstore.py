@@ -26,7 +26,9 @@ __all__ = ["LazyTags", "encode_tags"]
 
 def encode_tags(tags: Sequence[dict[str, str]]) -> tuple[bytes, NDArray[np.int64]]:
     """One JSON array of ``tags`` and the byte offset of each element (plus the end)."""
-    items = [json.dumps(t, ensure_ascii=False, separators=(",", ":")).encode() for t in tags]
+    # One encoder for all: json.dumps with options makes a new one per call (half the time).
+    encode = json.JSONEncoder(ensure_ascii=False, separators=(",", ":")).encode
+    items = [encode(t).encode() for t in tags]
     sizes = np.fromiter((len(b) + 1 for b in items), np.int64, count=len(items))
     offsets = np.concatenate([[1], 1 + np.cumsum(sizes)]).astype(np.int64)
     return b"[" + b",".join(items) + b"]", offsets
