@@ -26,6 +26,41 @@ def _all_done(done, want, letter_j, base, t, nt):
 
 
 @kernel(inline=True)
+def _entered_next(done, want, letter_j, base, t, nt):
+    """The places a segment from position ``t`` must enter to be of use (0: no such test).
+
+    A segment ending at a candidate of letter ``letter_j`` that stays at ``t``
+    reaches ``(j, t)``; when that is settled or of another letter, only reading
+    on to ``t + 1`` helps, and that needs a letter with the bits ``want[t + 1]``
+    adds. A segment whose inside enters none of those places, to an end of
+    none of them, never reads such a letter (it starts at ``want[t]``).
+    """
+    if t + 1 >= nt or (letter_j == want[t] and not done[base + t]):
+        return 0
+    new = want[t + 1] & ~want[t]
+    if letter_j & new != 0:
+        return 0
+    return new
+
+
+@kernel(inline=True)
+def _refused(ax, ay, bx, by, avoid, nxt, box, bit, kind, ring_ptr, ring_start, x, y, cx, cy,
+             rad, cuts):  # fmt: skip
+    """Whether a segment is of no use, known without reading all its letters.
+
+    It is when it enters a place of ``avoid`` (which the trace never enters:
+    one the task forbids), or when ``nxt`` (:func:`_entered_next`) names the
+    places it must enter to be of use and it enters none of them. Either
+    test reads those places alone, a fraction of :func:`letters_one`.
+    """
+    if avoid != 0 and enters(ax, ay, bx, by, avoid, box, bit, kind, ring_ptr, ring_start, x, y,
+                             cx, cy, rad, cuts):  # fmt: skip
+        return True
+    return nxt != 0 and not enters(ax, ay, bx, by, nxt, box, bit, kind, ring_ptr, ring_start, x,
+                                   y, cx, cy, rad, cuts)  # fmt: skip
+
+
+@kernel(inline=True)
 def _arc(u, i, j):
     """Metres between unit vectors ``u[i]`` and ``u[j]`` (every segment the search keys)."""
     dx, dy, dz = u[i, 0] - u[j, 0], u[i, 1] - u[j, 1], u[i, 2] - u[j, 2]
@@ -122,8 +157,8 @@ def visibility_search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_p
     near = np.zeros(box.shape[0], np.bool_)
     g[0] = 0.0
     done[0] = True
-    # a segment into a place the trace never enters (one the task forbids) is refused after
-    # reading those places alone
+    # a segment into a place the trace never enters (one the task forbids) is refused
+    # after reading those places alone (:func:`_refused`)
     avoid = _never_held(want, bit)
     heap = [(0.0, np.int64(0), np.int64(0))]
     heap.pop()
@@ -156,8 +191,9 @@ def visibility_search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_p
             budget -= 1
             if budget < 0:
                 return np.zeros(0, np.int64)
-            if avoid != 0 and enters(lon[ia], lat[ia], lon[j], lat[j], avoid, box, bit, kind,
-                                     ring_ptr, ring_start, x, y, cx, cy, rad, cuts):  # fmt: skip
+            nxt = _entered_next(done, want, letter[j], j * nt, ta, nt)
+            if _refused(lon[ia], lat[ia], lon[j], lat[j], avoid, nxt, box, bit, kind, ring_ptr,
+                        ring_start, x, y, cx, cy, rad, cuts):  # fmt: skip
                 continue
             m = letters_one(lon[ia], lat[ia], lon[j], lat[j], letter[ia], letter[j], box, bit,
                              kind, ring_ptr, ring_start, x, y, cx, cy, rad, seq, cuts,
