@@ -18,46 +18,35 @@ __all__ = ["nearest_of", "visibility_search"]
 
 
 @kernel(inline=True)
-def _all_done(done, want, letter_j, base, t, nt):
-    for t2 in range(t, nt):  # noqa: SIM110 (numba compiles loops, not generators)
+def _first_open(done, want, letter_j, base, t, nt):
+    """The first position from ``t`` on where candidate ``j`` is still to settle (``nt``: none)."""
+    for t2 in range(t, nt):
         if want[t2] == letter_j and not done[base + t2]:
-            return False
-    return True
+            return t2
+    return nt
 
 
 @kernel(inline=True)
-def _entered_next(done, want, letter_j, base, t, nt):
-    """The places a segment from position ``t`` must enter to be of use (0: no such test).
-
-    A segment ending at a candidate of letter ``letter_j`` that stays at ``t``
-    reaches ``(j, t)``; when that is settled or of another letter, only reading
-    on to ``t + 1`` helps, and that needs a letter with the bits ``want[t + 1]``
-    adds. A segment whose inside enters none of those places, to an end of
-    none of them, never reads such a letter (it starts at ``want[t]``).
-    """
-    if t + 1 >= nt or (letter_j == want[t] and not done[base + t]):
-        return 0
-    new = want[t + 1] & ~want[t]
-    if letter_j & new != 0:
-        return 0
-    return new
-
-
-@kernel(inline=True)
-def _refused(ax, ay, bx, by, avoid, nxt, box, bit, kind, ring_ptr, ring_start, x, y, cx, cy,
-             rad, cuts):  # fmt: skip
-    """Whether a segment is of no use, known without reading all its letters.
+def _refused(ax, ay, bx, by, avoid, want, t, t_end, box, bit, kind, ring_ptr, ring_start, x, y,
+             cx, cy, rad, cuts):  # fmt: skip
+    """Whether a segment from position ``t`` is of no use, known without reading all its letters.
 
     It is when it enters a place of ``avoid`` (which the trace never enters:
-    one the task forbids), or when ``nxt`` (:func:`_entered_next`) names the
-    places it must enter to be of use and it enters none of them. Either
-    test reads those places alone, a fraction of :func:`letters_one`.
+    one the task forbids). And a segment of use ends at a position from
+    ``t_end`` (:func:`_first_open`) on, so the letters ``want[t + 1:t_end]``
+    lie inside it: it must enter a place of each bit one of them adds to the
+    letter before; one it enters none of is refused. Each test reads those
+    places alone, a fraction of :func:`letters_one`.
     """
     if avoid != 0 and enters(ax, ay, bx, by, avoid, box, bit, kind, ring_ptr, ring_start, x, y,
                              cx, cy, rad, cuts):  # fmt: skip
         return True
-    return nxt != 0 and not enters(ax, ay, bx, by, nxt, box, bit, kind, ring_ptr, ring_start, x,
-                                   y, cx, cy, rad, cuts)  # fmt: skip
+    for k in range(t, t_end - 1):
+        new = want[k + 1] & ~want[k]
+        if new != 0 and not enters(ax, ay, bx, by, new, box, bit, kind, ring_ptr, ring_start, x,
+                                   y, cx, cy, rad, cuts):  # fmt: skip
+            return True
+    return False
 
 
 @kernel(inline=True)
@@ -80,7 +69,7 @@ def _push_segments(heap, s, g_s, u, px, py, letter, want, done, bound, h_stay, h
     n, nt = u.shape[0], want.shape[0]
     i, t = s // nt, s % nt
     for j in range(1, n):  # the start is never entered again
-        if j != i and not _all_done(done, want, letter[j], j * nt, t, nt):
+        if j != i and _first_open(done, want, letter[j], j * nt, t, nt) < nt:
             hl = h_stay[j, t]
             if h_pass[j, t] < hl and d_pass[i, t] + d_pass[j, t] <= np.hypot(
                 px[j] - px[i], py[j] - py[i]
@@ -186,14 +175,14 @@ def visibility_search(lat, lon, px, py, letter, want, bound, h_stay, h_pass, d_p
                     break
                 continue
             j = int(jj)
-            if _all_done(done, want, letter[j], j * nt, ta, nt):
+            t_end = _first_open(done, want, letter[j], j * nt, ta, nt)
+            if t_end == nt:
                 continue  # every state this segment could reach is settled: no need to read it
             budget -= 1
             if budget < 0:
                 return np.zeros(0, np.int64)
-            nxt = _entered_next(done, want, letter[j], j * nt, ta, nt)
-            if _refused(lon[ia], lat[ia], lon[j], lat[j], avoid, nxt, box, bit, kind, ring_ptr,
-                        ring_start, x, y, cx, cy, rad, cuts):  # fmt: skip
+            if _refused(lon[ia], lat[ia], lon[j], lat[j], avoid, want, ta, t_end, box, bit, kind,
+                        ring_ptr, ring_start, x, y, cx, cy, rad, cuts):  # fmt: skip
                 continue
             m = letters_one(lon[ia], lat[ia], lon[j], lat[j], letter[ia], letter[j], box, bit,
                              kind, ring_ptr, ring_start, x, y, cx, cy, rad, seq, cuts,
