@@ -104,3 +104,21 @@ def test_exact_never_flies_longer_than_a_paper_configuration_on_the_80km_twin() 
         if exact > min(paper.values()) + 1e-6:
             longer.append((k, t.bindings, exact, paper))
     assert longer == []
+
+
+@pytest.mark.parametrize("k", [1, 16, 200])
+def test_the_landmarks_around_the_end_are_the_nearest_of_its_letter(k: int) -> None:
+    # read from a growing window, they must be those a ranking of every landmark gives
+    from navchat.planner.labels import level_mask
+    from navchat.planner.visibility import _near_end, _smallest
+
+    m = toy_map(80, seed=0, cities=CITIES)
+    task = prepare(m, FORMULAS[1], BINDS, START, 50.0, 0.0)
+    lm = m.landmarks
+    mask = level_mask(lm, task.regions)
+    lat, lon = np.asarray(lm.lat, float), np.asarray(lm.lon, float)
+    for end in np.random.default_rng(0).integers(len(lm), size=40):
+        same = np.flatnonzero(mask == mask[end])
+        dx = (lon[same] - lon[end]) * np.cos(np.radians(lat[end]))
+        d = (lat[same] - lat[end]) ** 2 + dx**2
+        assert _near_end(lm, mask, int(end), k).tolist() == same[_smallest(d, k)].tolist()

@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 from navchat.maps.hmap import Level
 from navchat.planner.kernels.greatcircle import distance_m
 from navchat.planner.kernels.visibility import nearest_of, visibility_search
-from navchat.planner.labels import Region, boundary_landmarks, level_mask, point_mask
+from navchat.planner.labels import Region, boundary_landmarks, level_mask, lon_order, point_mask
 from navchat.planner.nearby import nearest
 from navchat.planner.regions import DEG_M
 from navchat.planner.seglabels import pack, segment_letters
@@ -46,6 +46,7 @@ _PER_VERTEX = 16  # landmarks nearest to each corner of a region
 # (the corner moves after the search try 96 more around each corner it found)
 _PER_CORNER = 24
 _AT_END = 16
+_END_WINDOW = 0.03  # degrees of latitude: a wider window reads a strip as slow as every landmark
 _VERTICES = 96  # corners per region at most
 # segments read at most, fewer where the regions have more vertices
 # (a reading costs in proportion); then the route stays as it was
@@ -110,12 +111,12 @@ def visibility_route(
     if not route:
         return route
     packed = pack(regions)
-    mask = level_mask(level, regions).astype(np.int64)
+    mask = level_mask(level, regions)
     s_letter = int(point_mask(regions, np.array([start[0]]), np.array([start[1]]))[0])
     lat, lon = np.asarray(level.lat, np.float64), np.asarray(level.lon, np.float64)
     pts_lat = np.concatenate([[start[0]], lat[route]])
     pts_lon = np.concatenate([[start[1]], lon[route]])
-    pts_letter = np.concatenate([[s_letter], mask[route]])
+    pts_letter = np.concatenate([[s_letter], mask[route]]).astype(np.int64)
     seqs = segment_letters(packed, pts_lat[:-1], pts_lon[:-1], pts_lat[1:], pts_lon[1:],
                            pts_letter[:-1], pts_letter[1:])  # fmt: skip
     want = [seqs[0][0]]
@@ -128,17 +129,12 @@ def visibility_route(
     pool += _touch_landmarks(level, regions, want)
     pool += [_vertex_landmarks(level, r) for group in regions for r in group]
     pool += [nearest(level, float(lat[c]), float(lon[c]), _PER_CORNER)[0] for c in route]
-    end = route[-1]
-    same = np.flatnonzero(mask == mask[end])
-    d_end = (lat[same] - lat[end]) ** 2 + (
-        (lon[same] - lon[end]) * np.cos(np.radians(lat[end]))
-    ) ** 2
-    pool.append(same[_smallest(d_end, _AT_END)])
+    pool.append(_near_end(level, mask, route[-1], _AT_END))
     cand = np.unique(np.concatenate(pool))
     cand = cand[np.isin(mask[cand], want)]
     c_lat = np.concatenate([[start[0]], lat[cand]])
     c_lon = np.concatenate([[start[1]], lon[cand]])
-    c_letter = np.concatenate([[s_letter], mask[cand]])
+    c_letter = np.concatenate([[s_letter], mask[cand]]).astype(np.int64)
     w = np.asarray(want, np.int64)
     h = _to_nearest(c_lat, c_lon, np.flatnonzero(c_letter == w[-1]))
     bound = float(_length(pts_lat, pts_lon)) + 1e-6
@@ -153,6 +149,36 @@ def visibility_route(
     if chain.size == 0:
         return route
     return [int(cand[k - 1]) for k in chain]
+
+
+def _near_end(level: Level, mask: NDArray[np.int32], end: int, k: int) -> NDArray[np.int64]:
+    """The ``k`` landmarks of ``end``'s letter nearest to it (in a local plane), nearest first.
+
+    Read from a window that grows around ``end`` (in longitude order) until
+    it holds ``k`` of them closer than any landmark outside it can be: the
+    same landmarks, in the same order, as ranking every landmark of that
+    letter, whose count is the map's when the route ends outside every place.
+    """
+    lat, lon = np.asarray(level.lat, np.float64), np.asarray(level.lon, np.float64)
+    order, lon_sorted = lon_order(level)
+    c = np.cos(np.radians(lat[end]))
+    half = 0.005  # degrees of latitude
+    while True:
+        lo = np.searchsorted(lon_sorted, lon[end] - half / c)
+        hi = np.searchsorted(lon_sorted, lon[end] + half / c, "right")
+        wide = hi - lo >= len(level) or half > _END_WINDOW
+        if wide:  # few of them near: rank them all
+            box = np.flatnonzero(mask == mask[end])
+        else:
+            box = order[lo:hi]
+            # in index order: ties rank as among all the letter's landmarks
+            box = np.sort(box[(np.abs(lat[box] - lat[end]) <= half) & (mask[box] == mask[end])])
+        d = (lat[box] - lat[end]) ** 2 + ((lon[box] - lon[end]) * c) ** 2
+        best = _smallest(d, k)
+        # a landmark outside the window is farther than ``half`` (a hair spared for rounding)
+        if wide or (best.size == k and d[best[-1]] < 0.999 * half * half):
+            return box[best]
+        half *= 2
 
 
 def _smallest(d: NDArray[np.float64], k: int) -> NDArray[np.int64]:
