@@ -96,8 +96,8 @@ def segment_cuts(
         close_to.append((np.flatnonzero((x0 <= hi_p[:, 0]) & (x1 >= lo_p[:, 0])
                                         & (y0 <= hi_p[:, 1]) & (y1 >= lo_p[:, 1])), k))  # fmt: skip
     # every (segment, polygon) pair in one shapely call each
-    _crossings(views, a_all, b_all, *_pairs(near_to), out)
-    _closest(views, a_all, b_all, *_pairs(close_to), out)
+    _crossings(views, (a_all, b_all), _pairs(near_to), out)
+    _closest(views, (a_all, b_all), _pairs(close_to), out)
     return out
 
 
@@ -126,13 +126,13 @@ def _lines(a: NDArray[np.float64], b: NDArray[np.float64]) -> Any:
 
 def _crossings(
     views: list[View],
-    a_all: NDArray[np.float64],
-    b_all: NDArray[np.float64],
-    seg: NDArray[np.int64],
-    poly: NDArray[np.int64],
+    ends: tuple[NDArray[np.float64], NDArray[np.float64]],
+    pairs: tuple[NDArray[np.int64], NDArray[np.int64]],
     out: list[set[float]],
 ) -> None:
-    """Parameters along segment ``seg[j]`` where it meets polygon ``poly[j]``'s boundary."""
+    """Parameters along segment ``seg[j]`` where it meets polygon ``poly[j]``'s boundary
+    (``ends``: the segments' starts and ends, ``pairs``: ``seg, poly``)."""
+    (a_all, b_all), (seg, poly) = ends, pairs
     if seg.size == 0:
         return
     outline = _objects([views[k].boundary for k in poly.tolist()])
@@ -173,13 +173,12 @@ def _disk_cuts(
 
 def _closest(
     views: list[View],
-    a_all: NDArray[np.float64],
-    b_all: NDArray[np.float64],
-    seg: NDArray[np.int64],
-    poly: NDArray[np.int64],
+    ends: tuple[NDArray[np.float64], NDArray[np.float64]],
+    pairs: tuple[NDArray[np.int64], NDArray[np.int64]],
     out: list[set[float]],
 ) -> None:
     """Parameters along segment ``seg[j]`` of its closest approach to polygon ``poly[j]``."""
+    (a_all, b_all), (seg, poly) = ends, pairs
     if seg.size == 0:
         return
     s = np.asarray([views[k].plane for k in poly.tolist()])  # each polygon's metric plane
