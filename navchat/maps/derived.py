@@ -10,17 +10,24 @@ never share it.
 42
 >>> state.get("answer", lambda: 0)   # built once
 42
+>>> kept = KeptValues(2)
+>>> [kept.get(k, lambda: k * k) for k in (3, 3, 4)], len(kept)
+([9, 9, 16], 2)
+>>> kept.get(5, lambda: 25), len(kept)   # full: the old values go
+(25, 1)
 """
 
 from __future__ import annotations
 
 import threading
 from collections.abc import Callable
-from typing import Any, TypeVar
+from typing import Any, Generic, TypeVar
 
-__all__ = ["DerivedState"]
+__all__ = ["DerivedState", "KeptValues"]
 
 T = TypeVar("T")
+K = TypeVar("K")
+V = TypeVar("V")
 
 
 class DerivedState:
@@ -57,3 +64,34 @@ class DerivedState:
 
     def __repr__(self) -> str:
         return f"DerivedState({sorted(self._values)})"
+
+
+class KeptValues(Generic[K, V]):
+    """Values built once per key and kept, at most ``limit`` of them.
+
+    When full, all are let go and the next asks refill it: what a long session
+    asked for long ago goes, without the bookkeeping of an LRU order.
+
+    Parameters
+    ----------
+    limit : int
+        The most values kept.
+    """
+
+    def __init__(self, limit: int) -> None:
+        self.limit = limit
+        self._values: dict[K, V] = {}
+
+    def get(self, key: K, make: Callable[[], V]) -> V:
+        """The value under ``key``, built by ``make()`` unless it is kept."""
+        try:
+            return self._values[key]
+        except KeyError:
+            pass
+        if len(self._values) >= self.limit:
+            self._values.clear()
+        value = self._values[key] = make()
+        return value
+
+    def __len__(self) -> int:
+        return len(self._values)

@@ -24,6 +24,7 @@ import numpy as np
 import shapely
 from numpy.typing import NDArray
 
+from navchat.maps.derived import KeptValues
 from navchat.maps.edgeboxes import edges_meeting_box
 from navchat.maps.hmap import Level
 from navchat.planner.boundgrid import near_boundary
@@ -279,14 +280,10 @@ def edge_letters(level: Level, regions: Sequence[Sequence[Region]]) -> EdgeLette
     ``edges`` dict is then shared: read only); the node letters are made anew.
     """
     node = level_mask(level, regions)
-    kept: dict[tuple[tuple[RegionKey, ...], ...], tuple[dict[int, list[int]], frozenset[int]]]
-    kept = level.derived.get("planner.edge_letters", dict)
+    kept: KeptValues[tuple[tuple[RegionKey, ...], ...], tuple[dict[int, list[int]], frozenset[int]]]
+    kept = level.derived.get("planner.edge_letters", lambda: KeptValues(_SETS_KEPT))
     key = tuple(tuple(r.key for r in group) for group in regions)
-    if key not in kept:
-        if len(kept) >= _SETS_KEPT:
-            kept.clear()  # a long session's old tasks go; the next plans refill it
-        kept[key] = _edge_sequences(level, regions, node)
-    edges, letters = kept[key]
+    edges, letters = kept.get(key, lambda: _edge_sequences(level, regions, node))
     return EdgeLetters(node=node, edges=edges, letters=letters)
 
 

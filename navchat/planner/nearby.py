@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from navchat.maps.derived import KeptValues
 from navchat.maps.hmap import EARTH_RADIUS_M, Level, haversine_m
 from navchat.planner.labels import lon_order
 
@@ -50,7 +51,7 @@ def nearest(
         half *= 2
 
 
-_KEPT = 1 << 16  # locations whose neighbours are kept at most (96 of them: 50 MB)
+_KEPT = 1 << 16  # (location, k) pairs whose neighbours are kept at most (96 of them: 50 MB)
 
 
 def nearest_to_location(level: Level, index: int, k: int) -> NDArray[np.int64]:
@@ -60,14 +61,12 @@ def nearest_to_location(level: Level, index: int, k: int) -> NDArray[np.int64]:
     A map's neighbourhoods never change, and routes bend at the same landmarks
     again and again (every plan to a place turns round its outline).
     """
-    kept: dict[tuple[int, int], NDArray[np.int64]] = level.derived.get("planner.nearest", dict)
-    key = (int(index), int(k))
-    hit = kept.get(key)
-    if hit is None:
-        if len(kept) >= _KEPT:
-            kept.clear()  # a long session's stale corners go; the next plans refill it
-        hit = nearest(level, float(level.lat[index]), float(level.lon[index]), k)[0]
-        hit.flags.writeable = False
-        kept[key] = hit
-    return hit
+    kept: KeptValues[tuple[int, int], NDArray[np.int64]]
+    kept = level.derived.get("planner.nearest", lambda: KeptValues(_KEPT))
 
+    def make() -> NDArray[np.int64]:
+        hit = nearest(level, float(level.lat[index]), float(level.lon[index]), k)[0]
+        hit.flags.writeable = False  # shared by every later ask
+        return hit
+
+    return kept.get((int(index), int(k)), make)

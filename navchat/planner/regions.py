@@ -15,6 +15,7 @@ import numpy as np
 import shapely
 from numpy.typing import NDArray
 
+from navchat.maps.derived import KeptValues
 from navchat.maps.hmap import EARTH_RADIUS_M, Level
 
 __all__ = ["DEG_M", "Region", "RegionKey", "region_of"]
@@ -70,9 +71,9 @@ class Region:
         return out
 
     @cached_property
-    def packs(self) -> dict[Any, Any]:
-        """Packed sets of regions led by this one (filled by ``seglabels.pack``)."""
-        return {}
+    def packs(self) -> KeptValues[Any, Any]:
+        """Packed sets of regions led by this one (filled by ``seglabels.pack``; 64 at most)."""
+        return KeptValues(64)
 
     @cached_property
     def dilations(self) -> dict[float, Region]:

@@ -57,16 +57,8 @@ def pack(regions: Sequence[Sequence[Region]]) -> Packed:
     if lead is None:
         return _pack(regions)
     key = tuple(tuple(r.key for r in group) for group in regions)
-    kept = lead.packs
-    if key not in kept:
-        if len(kept) >= _PACKS_KEPT:
-            kept.clear()
-        kept[key] = _pack(regions)
-    packed: Packed = kept[key]
+    packed: Packed = lead.packs.get(key, lambda: _pack(regions))
     return packed
-
-
-_PACKS_KEPT = 64  # sets of regions led by one region whose packing is kept at most
 
 
 def _pack(regions: Sequence[Sequence[Region]]) -> Packed:
