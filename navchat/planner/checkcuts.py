@@ -31,6 +31,7 @@ class Area:
 
 
 def polygonal(geom: Any) -> bool:
+    """Whether ``geom`` is an area (a polygon or multipolygon), not a point or line."""
     return geom is not None and int(shapely.get_dimensions(geom)) == 2
 
 
@@ -111,6 +112,12 @@ def _pairs(
     return seg, np.concatenate([np.full(g.shape[0], k, np.int64) for g, k in groups])
 
 
+def _runs(which: NDArray[np.intp], n: int) -> NDArray[np.intp]:
+    """Where each of ``n`` geometries' coordinates start in ``get_coordinates``'s output (which
+    lists them in order), and the end: no scan of all coordinates per geometry."""
+    return np.searchsorted(which, np.arange(n + 1))
+
+
 def _objects(values: list[Any]) -> NDArray[np.object_]:
     out = np.empty(len(values), dtype=object)
     out[:] = values
@@ -138,11 +145,12 @@ def _crossings(
     outline = _objects([views[k].boundary for k in poly.tolist()])
     inter = shapely.intersection(_lines(a_all[seg], b_all[seg]), outline)
     pts, which = shapely.get_coordinates(inter, return_index=True)
+    at = _runs(which, seg.size)
     for j, i in enumerate(seg):
         a, b = a_all[i], b_all[i]
         d = b - a
         nn = float(d @ d)
-        on = pts[which == j]
+        on = pts[at[j] : at[j + 1]]
         if nn == 0.0 or on.shape[0] == 0:
             continue
         out[i].update(float(t) for t in ((on - a) @ d) / nn if 0.0 <= t <= 1.0)
@@ -184,10 +192,11 @@ def _closest(
     s = np.asarray([views[k].plane for k in poly.tolist()])  # each polygon's metric plane
     lines = _lines(a_all[seg] * s, b_all[seg] * s)
     shapes = _objects([views[k].scaled for k in poly.tolist()])
-    ends, which = shapely.get_coordinates(shapely.shortest_line(lines, shapes),
+    tips, which = shapely.get_coordinates(shapely.shortest_line(lines, shapes),
                                           return_index=True)  # fmt: skip
+    at = _runs(which, seg.size)
     for j, i in enumerate(seg):
-        mine = ends[which == j]
+        mine = tips[at[j] : at[j + 1]]
         if mine.shape[0] == 0:
             continue
         a, d = a_all[i], b_all[i] - a_all[i]
