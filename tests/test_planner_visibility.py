@@ -110,7 +110,8 @@ def test_exact_never_flies_longer_than_a_paper_configuration_on_the_80km_twin() 
 def test_the_landmarks_around_the_end_are_the_nearest_of_its_letter(k: int) -> None:
     # read from a growing window, they must be those a ranking of every landmark gives
     from navchat.planner.labels import level_mask
-    from navchat.planner.visibility import _near_end, _smallest
+    from navchat.planner.nearby import smallest
+    from navchat.planner.visibility import _near_end
 
     m = toy_map(80, seed=0, cities=CITIES)
     task = prepare(m, FORMULAS[1], BINDS, START, 50.0, 0.0)
@@ -121,4 +122,4 @@ def test_the_landmarks_around_the_end_are_the_nearest_of_its_letter(k: int) -> N
         same = np.flatnonzero(mask == mask[end])
         dx = (lon[same] - lon[end]) * np.cos(np.radians(lat[end]))
         d = (lat[same] - lat[end]) ** 2 + dx**2
-        assert _near_end(lm, mask, int(end), k).tolist() == same[_smallest(d, k)].tolist()
+        assert _near_end(lm, mask, int(end), k).tolist() == same[smallest(d, k)].tolist()

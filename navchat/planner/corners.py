@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from navchat.maps.hmap import Level, haversine_m
 from navchat.planner.kernels.corners import first_same
 from navchat.planner.labels import Region, letter_nodes, level_mask, point_mask
-from navchat.planner.nearby import nearest_to_location
+from navchat.planner.nearby import nearest_to_location, smallest
 from navchat.planner.seglabels import Packed, pack
 from navchat.planner.thin import thin_route
 
@@ -108,7 +108,7 @@ def _best_corner(
     if mask[c]:
         same = letter_nodes(level, regions, mask, int(mask[c]))
         via = sum(_metres(e_lat[i], e_lon[i], lat[same], lon[same]) for i in range(len(ends)))
-        pool.append(same[_first_by(np.asarray(via, np.float64), _TOUCH)])
+        pool.append(same[smallest(np.asarray(via, np.float64), _TOUCH)])
     cand = np.unique(np.concatenate(pool))
     cand = np.concatenate([[c], cand[cand != c]])  # the current corner first: ties keep it
     first = start_letter if k == 0 else mask[route[k - 1]]
@@ -128,15 +128,6 @@ def _best_corner(
     hit = first_same(lon[cand[pick]], lat[cand[pick]], mask[cand[pick]].astype(np.int64),
                       e_lon2, e_lat2, e_mask, last, *packed.arrays())  # fmt: skip
     return int(cand[pick[hit]]) if hit > 0 else c
-
-
-def _first_by(value: NDArray[np.float64], k: int) -> NDArray[np.int64]:
-    """``np.argsort(value, kind="stable")[:k]`` without sorting all of ``value``."""
-    if value.shape[0] <= k:
-        return np.argsort(value, kind="stable")
-    kth = np.partition(value, k - 1)[k - 1]
-    few = np.flatnonzero(value <= kth)  # increasing: ties stay in index order
-    return few[np.argsort(value[few], kind="stable")][:k]
 
 
 def _metres(

@@ -17,7 +17,7 @@ from navchat.maps.derived import KeptValues
 from navchat.maps.hmap import EARTH_RADIUS_M, Level, haversine_m
 from navchat.planner.labels import lon_order
 
-__all__ = ["nearest", "nearest_to_location"]
+__all__ = ["nearest", "nearest_to_location", "smallest"]
 
 _DEG_M = np.pi / 180.0 * EARTH_RADIUS_M
 
@@ -70,3 +70,15 @@ def nearest_to_location(level: Level, index: int, k: int) -> NDArray[np.int64]:
         return hit
 
     return kept.get((int(index), int(k)), make)
+
+
+def smallest(d: NDArray[np.float64], k: int) -> NDArray[np.int64]:
+    """Indices of the ``k`` smallest of ``d``, smallest first, ties by index.
+
+    ``np.argsort(d, kind="stable")[:k]`` without sorting all of ``d``.
+
+    >>> smallest(np.array([3.0, 1.0, 2.0, 1.0]), 3).tolist()
+    [1, 3, 2]
+    """
+    part = np.flatnonzero(d <= np.partition(d, k - 1)[k - 1]) if d.size > k else np.arange(d.size)
+    return part[np.lexsort((part, d[part]))][:k]

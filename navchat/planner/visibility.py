@@ -35,7 +35,7 @@ from navchat.maps.hmap import Level
 from navchat.planner.kernels.greatcircle import distance_m
 from navchat.planner.kernels.visibility import nearest_of, visibility_search
 from navchat.planner.labels import Region, boundary_landmarks, level_mask, lon_order, point_mask
-from navchat.planner.nearby import nearest
+from navchat.planner.nearby import nearest, nearest_to_location, smallest
 from navchat.planner.regions import DEG_M
 from navchat.planner.seglabels import pack, segment_letters
 
@@ -128,7 +128,7 @@ def visibility_route(
     # where the flight enters a place or skirts it: the ends of the edges across its boundary
     pool += _touch_landmarks(level, regions, want)
     pool += [_vertex_landmarks(level, r) for group in regions for r in group]
-    pool += [nearest(level, float(lat[c]), float(lon[c]), _PER_CORNER)[0] for c in route]
+    pool += [nearest_to_location(level, c, _PER_CORNER) for c in route]
     pool.append(_near_end(level, mask, route[-1], _AT_END))
     cand = np.unique(np.concatenate(pool))
     cand = cand[np.isin(mask[cand], want)]
@@ -174,17 +174,11 @@ def _near_end(level: Level, mask: NDArray[np.int32], end: int, k: int) -> NDArra
             # in index order: ties rank as among all the letter's landmarks
             box = np.sort(box[(np.abs(lat[box] - lat[end]) <= half) & (mask[box] == mask[end])])
         d = (lat[box] - lat[end]) ** 2 + ((lon[box] - lon[end]) * c) ** 2
-        best = _smallest(d, k)
+        best = smallest(d, k)
         # a landmark outside the window is farther than ``half`` (a hair spared for rounding)
         if wide or (best.size == k and d[best[-1]] < 0.999 * half * half):
             return box[best]
         half *= 2
-
-
-def _smallest(d: NDArray[np.float64], k: int) -> NDArray[np.int64]:
-    """Indices of the ``k`` smallest of ``d``, smallest first, ties by index (as argsort)."""
-    part = np.flatnonzero(d <= np.partition(d, k - 1)[k - 1]) if d.size > k else np.arange(d.size)
-    return part[np.lexsort((part, d[part]))][:k]
 
 
 def _to_nearest(
