@@ -13,6 +13,7 @@ from planner_toy import POINTS, TOWNS, town_boxes, toy_map, unit
 
 from navchat.cli import main
 from navchat.errors import UnreachableError
+from navchat.ltl.dfa import to_dfa
 from navchat.ltl.formula import PAPER_TEMPLATES, parse
 from navchat.maps.hmap import HierarchicalMap, haversine_m
 from navchat.planner.bind import resolve
@@ -72,7 +73,8 @@ def test_thinned_plans_keep_the_trace_and_pass_the_check(
     assert thin.stats["graph_length_m"] == pytest.approx(full.length_m, abs=0.01)
     assert thin.length_m <= full.length_m + 1e-6
     assert len(thin.waypoints) <= len(full.waypoints)
-    assert thin.trace == full.trace
+    # exact's last step may fly another trace, one the formula accepts (planner/accepted.py)
+    assert to_dfa(parse(template)).accepts(thin.trace)
     # never longer than the shortest shortcuts over the graph path's own waypoints (corners
     # may move to nearby landmarks, only when that shortens the route)
     if full.waypoints:
@@ -145,7 +147,9 @@ def test_a_multi_town_route_on_liechtenstein_gets_far_fewer_waypoints(
     assert len(thin.waypoints) * 3 <= len(full.waypoints)
     assert thin.stats["path_nodes"] == len(full.waypoints)
     assert thin.length_m <= full.length_m
-    assert thin.trace == full.trace
+    # in and out of Schaan four times on the graph path; the flight visits it twice
+    assert full.trace.count(("b",)) == 5
+    assert thin.trace == ((), ("b",), (), ("a",), (), ("b",), (), ("c",))
     assert f"thinned from the graph path's {len(full.waypoints)}" in thin.explanation
 
 

@@ -17,6 +17,7 @@ import numpy as np
 from navchat.errors import BadInputError, InternalError, UnreachableError
 from navchat.ltl.formula import Formula, to_str
 from navchat.maps.hmap import Feature, HierarchicalMap, haversine_m
+from navchat.planner.accepted import shortest_accepted
 from navchat.planner.check import Area, CheckResult, check_route
 from navchat.planner.corners import refine_corners
 from navchat.planner.explain import (
@@ -258,12 +259,14 @@ def finish(task: Task, route: Route, planner: str, t0: float, *, thin: bool = Tr
 
 
 def _flown(task: Task, planner: str, graph_nodes: list[int]) -> list[int]:
-    """The corners flown: thinning, corner moves and, for ``exact``, the visibility search.
+    """The corners flown: thinning, corner moves and, for ``exact``, two shortest flights.
 
-    Every step keeps the trace and never lengthens the route. The paper's
-    configurations thin and move corners; ``exact`` flies the shortest route
-    over its candidate corners (:mod:`navchat.planner.visibility`) between the
-    two, so the corner moves start from the corners that search found.
+    No step lengthens the route. The paper's configurations thin and move
+    corners, which keeps the trace; ``exact`` flies the shortest route with
+    that trace over its candidate corners (:mod:`navchat.planner.visibility`)
+    between the two, so the corner moves start from the corners that search
+    found, and then the shortest chain over those corners that the DFA
+    accepts, whatever its trace (:mod:`navchat.planner.accepted`).
     """
     lm = task.hmap.landmarks
     idx = np.asarray(graph_nodes, dtype=np.int64)
@@ -274,7 +277,14 @@ def _flown(task: Task, planner: str, graph_nodes: list[int]) -> list[int]:
         # polish its corners among their nearest landmarks (the search's candidates
         # near a corner are few)
         nodes = visibility_route(lm, task.regions, task.start, nodes)
-    return refine_corners(lm, task.regions, task.start, nodes)
+    nodes = refine_corners(lm, task.regions, task.start, nodes)
+    if planner == "exact":
+        # those keep the trace; a shorter flight may read another one the task accepts
+        idx = np.asarray(nodes, dtype=np.int64)
+        keep = shortest_accepted(task.dfa, task.live, task.regions, task.start, lm.lat[idx],
+                                 lm.lon[idx])  # fmt: skip
+        nodes = [nodes[k] for k in keep]
+    return nodes
 
 
 def _explanation(
