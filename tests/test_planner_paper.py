@@ -123,6 +123,26 @@ def test_summary_counts_shortest_and_ratio() -> None:
     assert s["exact_longer_than_a_paper_planner"] == 0
 
 
+def test_generated_tasks_that_share_a_goal_are_compared_task_by_task() -> None:
+    from navchat.planner.generated import generated_tasks
+
+    # two tasks of one template to one goal: exact is longer than a-s on the first only
+    t1, t2 = (t for t in generated_tasks(14, seed=3) if t.template_index == 2)
+    t2.bindings["a"] = t1.bindings["a"]
+    runs = [(t1, "exact", 120.0), (t1, "a-s", 110.0), (t2, "exact", 100.0), (t2, "a-s", 100.0)]
+    results = [{"ok": True, "task": t, "planner": p, "length_m": m, "time_s": 0.1,
+                "bellman_backups": 0} for t, p, m in runs]  # fmt: skip
+    s = summarise(results, ["exact", "a-s"])
+    assert s["exact_flown_longer_than_a_paper_planner"] == 1
+    assert s["templates"][t1.formula]["exact"]["flown_longer"] == 1
+
+
+def test_bench_rejects_a_negative_generated_count(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", "paper", "--map", "liechtenstein", "--generated", "-3"]) == 2
+    err = capsys.readouterr().err
+    assert "--generated takes a number of tasks" in err and "Traceback" not in err
+
+
 def test_bench_rejects_a_map_without_the_places(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["bench", "paper", "--map", "liechtenstein", "--planners", "exact"]) == 2
     assert "no task of pvd.csv fits" in capsys.readouterr().err

@@ -37,6 +37,15 @@ def bench_paper(
         float, typer.Option("--time-cap", help="Seconds per task and planner.")
     ] = 60.0,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+    generated: Annotated[
+        int,
+        typer.Option(
+            "--generated",
+            help="Run N tasks of the seven templates over random "
+            "places of pvd.csv instead of its 112.",
+        ),
+    ] = 0,
+    seed: Annotated[int, typer.Option("--seed", help="Seed of --generated.")] = 0,
 ) -> int:
     """The paper's 112-task benchmark (pvd.csv), as a table like its Figure 6."""
     from navchat.planner.suite import run_paper_bench
@@ -48,6 +57,8 @@ def bench_paper(
         records=records,
         time_cap_s=time_cap,
         as_json=as_json,
+        generated=generated,
+        seed=seed,
     )
 
 

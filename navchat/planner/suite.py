@@ -143,7 +143,7 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
     flown: dict[tuple[int, str], dict[str, float]] = {}
     for r in results:
         if r["ok"]:
-            key = (r["task"].template_index, r["task"].goal)
+            key = _key(r["task"])
             lengths.setdefault(key, {})[r["planner"]] = _graph_m(r)
             flown.setdefault(key, {})[r["planner"]] = r["length_m"]
     paper_best = {
@@ -171,7 +171,7 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
             rs = [r for r in results if r["task"].template_index == t and r["planner"] == p]
             ok = [r for r in rs if r["ok"]]
             times = [r["time_s"] for r in rs]
-            keys = [(t, r["task"].goal) for r in ok]
+            keys = [_key(r["task"]) for r in ok]
             ratios = [
                 r["length_m"] / flown[k]["exact"]
                 for r, k in zip(ok, keys, strict=True)
@@ -207,6 +207,11 @@ def summarise(results: list[dict[str, Any]], planners: list[str]) -> dict[str, A
         formula = next(r["task"].formula for r in results if r["task"].template_index == t)
         out["templates"][formula] = row
     return out
+
+
+def _key(task: PaperTask) -> tuple[int, str]:
+    """One task's key: its template and places (generated tasks may share a goal)."""
+    return task.template_index, json.dumps(task.bindings, sort_keys=True)
 
 
 def _times(results: list[dict[str, Any]], planners: list[str], key: str) -> dict[str, Any]:
@@ -246,7 +251,7 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(title=f"paper benchmark on {map_name} (pvd.csv)", show_lines=False)
+    table = Table(title=f"paper benchmark on {map_name} ({summary['source']})", show_lines=False)
     cols = ("template", "planner", "solved", "median s", "max s", "exact ÷", "backups",
             "length km", "graph km", "× exact", "waypoints", "nodes", "shortest",
             "longer", "closest m")  # fmt: skip
@@ -283,22 +288,29 @@ def _print(summary: dict[str, Any], planners: list[str], map_name: str, warmup_s
     for p, (solved, n) in totals.items():
         console.print(f"{p}: {solved}/{n} planned and verified")
     console.print(_overall_times(summary, planners))
+    console.print(_overall_times(summary, planners, (("first_times_s", "first plan, wall"),)))
     longer = summary["exact_longer_than_a_paper_planner"]
     flown_longer = summary["exact_flown_longer_than_a_paper_planner"]
     console.print(
         f"exact's graph path longer than some paper configuration's on {longer} tasks; "
         f"exact's thinned route longer on {flown_longer} tasks; "
-        f"warm-up (every planner planned every task once, untimed) {warmup_s:.1f} s"
+        f"warm-up (every planner planned every task once, untimed) {warmup_s:.1f} s; first "
+        "plan: that pass, the first plan to the task's places in this process (exact meets "
+        "them first and labels them for the others)"
     )
 
 
-def _overall_times(summary: dict[str, Any], planners: list[str]) -> str:
+def _overall_times(
+    summary: dict[str, Any],
+    planners: list[str],
+    kinds: tuple[tuple[str, str], ...] = (("times_s", "wall"), ("cpu_s", "CPU")),
+) -> str:
     """Exact's median and largest time per task against every other planner's, same run.
 
     Wall time, and CPU time of the process (the fairer one on a busy machine).
     """
     lines = []
-    for key, what in (("times_s", "wall"), ("cpu_s", "CPU")):
+    for key, what in kinds:
         times = summary.get(key, {})
         if "exact" not in times:
             continue
@@ -320,13 +332,18 @@ def run_paper_bench(
     records: Path | None = None,
     time_cap_s: float = 60.0,
     as_json: bool = False,
+    generated: int = 0,
+    seed: int = 0,
 ) -> int:
     """The ``nav-chat bench paper`` command.
+
+    ``generated`` tasks (:mod:`navchat.planner.generated`, drawn with ``seed``)
+    replace the 112 of ``pvd.csv`` when it is positive.
 
     Raises
     ------
     BadInputError
-        For an unknown planner or template number.
+        For an unknown planner or template number, or a negative ``generated``.
     """
     from navchat.maps.store import open_map
 
@@ -335,7 +352,14 @@ def run_paper_bench(
             msg = f"unknown planner {p!r}; choose from {', '.join(PLANNERS)}"
             raise BadInputError(msg)
     hmap = open_map(map_spec, progress=sys.stderr.isatty())
-    tasks = [t for t in load_tasks() if _fits(hmap, t)]
+    if generated < 0:
+        msg = f"--generated takes a number of tasks, 0 or more, not {generated}"
+        raise BadInputError(msg)
+    from navchat.planner.generated import generated_tasks
+
+    source = f"{generated} generated tasks, seed {seed}" if generated else "pvd.csv"
+    tasks = [t for t in (generated_tasks(generated, seed) if generated else load_tasks())
+             if _fits(hmap, t)]  # fmt: skip
     if templates:
         try:
             wanted = {int(x) for x in templates.split(",") if x.strip()}
@@ -350,7 +374,7 @@ def run_paper_bench(
     # running navigator keeps after a place's first use (its labelling, outline corners, compiled
     # kernels), whichever planner happens to meet a place first.
     t0 = time.perf_counter()
-    run_tasks(hmap, tasks, planners, time_cap_s=time_cap_s, progress=sys.stderr.isatty())
+    first = run_tasks(hmap, tasks, planners, time_cap_s=time_cap_s, progress=sys.stderr.isatty())
     warmup = time.perf_counter() - t0
     out = records.open("w", encoding="utf-8") if records else None
     try:
@@ -360,7 +384,8 @@ def run_paper_bench(
         if out is not None:
             out.close()
     summary = summarise(results, planners)
-    summary.update(map=map_spec, tasks=len(tasks), warmup_s=warmup)
+    summary.update(map=map_spec, tasks=len(tasks), warmup_s=warmup, source=source,
+                   first_times_s=_times(first, planners, "time_s"))  # fmt: skip
     if as_json:
         print(json.dumps(summary))
     else:
