@@ -107,3 +107,23 @@ def test_old_record_without_areas_warns_that_it_has_no_fence(
     assert main(["export", str(path), "--format", "qgc", "-o", str(tmp_path / "m.plan")]) == 0
     assert "no geofence" in capsys.readouterr().err
     assert json.loads((tmp_path / "m.plan").read_text())["geoFence"]["polygons"] == []
+
+
+def test_python_dash_m_runs_the_same_cli(plan_file: Path, tmp_path: Path) -> None:
+    # A source checkout without the console script: `python -m navchat.cli` is nav-chat.
+    import os
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[1]
+    env = {**os.environ, "PYTHONPATH": str(root)}
+    out = tmp_path / "p.gpx"
+    args = ["export", str(plan_file), "--format", "gpx", "-o", str(out)]
+    done = subprocess.run([sys.executable, "-m", "navchat.cli", *args], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert "<rtept" in out.read_text(encoding="utf-8")
+    bad = subprocess.run([sys.executable, "-m", "navchat.cli", "plan-ltl", "F(a)", "-b", "a=Vaduz",
+                          "--map", "liechtenstein", "--clearance-m", "-1"], cwd=tmp_path, env=env,
+                         capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert bad.returncode == 2 and bad.stderr.startswith("nav-chat: error:")
