@@ -7,6 +7,7 @@ import pytest
 
 from navchat.api import Navigator
 from navchat.cli import main
+from navchat.errors import BadInputError
 from navchat.faces.chat import ChatSession
 
 START = "47.06,9.52"  # Balzers, in the south
@@ -138,3 +139,34 @@ def test_milestone_names_the_feature_of_an_ambiguous_place(nav: Navigator) -> No
     prop = {"expression": "the town", "features": feats}
     assert holding_feature(nav.map, prop, 47.1415, 9.5215, 50) == "Vaduz"
     assert holding_feature(nav.map, prop, 47.06, 9.52, 50) is None  # Balzers: neither
+
+
+def test_chat_sets_the_clearance_and_says_what_was_kept(nav: Navigator) -> None:
+    with pytest.raises(BadInputError, match="clearance must be zero or more"):
+        ChatSession(nav, clearance_m=-5.0)  # refused at once, not by every command after
+    chat = ChatSession(nav, start=(47.06, 9.52))
+    assert chat.handle("clearance") == "The clearance is 25 m ('clearance METRES' to change it)."
+    assert chat.handle("clearance 300 m").startswith("Clearance set to 300 m")
+    answer = chat.handle("fly to Vaduz but never enter Triesen")
+    plan = chat.history[-1].plan
+    assert plan.clearance_m == 300.0 and plan.min_clearance_m is not None
+    assert plan.min_clearance_m >= 0.98 * 300.0
+    assert f"at least 300 m from every avoided place; the closest approach is " \
+           f"{plan.min_clearance_m:.0f} m." in answer  # fmt: skip
+    for bad in ("clearance abc", "clearance -1", "clearance nan", "clearance inf"):
+        assert chat.handle(bad).startswith("Sorry:"), bad
+    assert chat.clearance_m == 300.0  # a refused value changes nothing
+    assert chat.handle("clearance 0").startswith("No clearance")
+    assert "No clearance asked" in chat.handle("fly to Vaduz but never enter Triesen")
+    chat.handle("clearance 5000")
+    # The planner's advice names the command line's flag; the chat says its own word.
+    refused = chat.handle("fly to Vaduz but never enter Triesen")
+    assert "say 'clearance" in refused and "--clearance-m" not in refused
+
+
+def test_chat_refuses_a_bad_clearance_before_loading_the_map(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["chat", "--map", "liechtenstein", "--clearance-m", "-5"]) == 2
+    captured = capsys.readouterr()
+    assert "clearance must be zero or more" in captured.err and "Ready" not in captured.out

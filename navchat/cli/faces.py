@@ -111,6 +111,7 @@ def chat(
     from navchat.api import Navigator
     from navchat.faces.chat import ChatSession
 
+    PlanOptions(planner=planner, clearance_m=clearance_m)  # checked before the map loads
     console = Console()
     console.print("nav-chat: loading the map and the language model …")
     nav = Navigator.open(map_spec, progress=sys.stderr.isatty())

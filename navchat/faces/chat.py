@@ -9,11 +9,13 @@ forest on the way") or one of the session's own words:
 ``always b`` / ``enroute b`` (avoid b the whole time / only on the way),
 ``read FORMULA`` (correct the reading),
 ``start LAT,LON`` or ``start NAME`` (where the robot is), ``undo`` (back to
-the plan before), ``planner NAME``, ``export FORMAT FILE``. After a plan,
-corrections in words change the task ("no, avoid Cumberland too", "also go
-through Smithfield", "and then come back", "instead of Warren go to
-Bristol", "not Lincoln, Cumberland"; :mod:`navchat.faces.corrections`), and a
-question about an unclear reading is answered with its number ("1").
+the plan before), ``planner NAME``, ``clearance METRES`` (kept from every
+place a command forbids), ``export FORMAT FILE``
+(:mod:`navchat.faces.session_words`). After a plan, corrections in words
+change the task ("no, avoid Cumberland too", "also go through Smithfield",
+"and then come back", "instead of Warren go to Bristol", "not Lincoln,
+Cumberland"; :mod:`navchat.faces.corrections`), and a question about an
+unclear reading is answered with its number ("1").
 """
 
 from __future__ import annotations
@@ -26,8 +28,10 @@ from typing import TYPE_CHECKING
 from navchat.errors import AmbiguousReadingError, BadInputError, NavChatError
 from navchat.faces.namesake_turns import namesake_question, pick_namesake
 from navchat.faces.namesake_turns import read_choice as _choice
+from navchat.faces.session_words import HELP, is_session_word, read_metres, sorry
 from navchat.faces.turns import Turn, describe_turn
 from navchat.output.exports import export_plan
+from navchat.planner.options import PlanOptions
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -39,48 +43,6 @@ if TYPE_CHECKING:
     from navchat.planner.record import Plan
 
 __all__ = ["ChatSession", "Turn"]
-
-HELP = """Tell the robot where to go, in plain English, e.g.
-  go to Boston and go through the state forest on the way
-  fly to Lincoln but never enter Pawtucket
-Then:
-  why              how the command was read, and the proof that the plan obeys it
-  pick b 2         ground proposition b to its 2nd candidate and plan again
-  always b         avoid b for the whole flight, not only on the way
-  enroute b        avoid b only until the goal is reached
-  read FORMULA     take this reading instead (same letters), e.g. read F(b & F(a)) & G(!c)
-  start 41.8,-71.4 set where the robot is (or: start Providence)
-  planner a-s      use another planner (exact, na-ns, na-s, a-s, a-ns)
-  export gpx FILE  write the last plan (geojson, gpx, kml, qgc, waypoints)
-  undo             go back to the plan before
-  quit             leave
-Corrections in words change the last task:
-  no, avoid Cumberland too · also go through Smithfield · and then come back
-  instead of Warren go to Bristol · not Lincoln, Cumberland"""
-
-
-# What follows a session word when the line is that word and not a command to
-# the robot: "always b" corrects a reading, "always avoid Pawtucket and go to
-# Lincoln" is a command; "start Providence" sets the start, "start by going to
-# Lincoln" is a command.
-_ARGUMENTS = {
-    "help": r"", "quit": r"", "exit": r"", "why": r"", "undo": r"",
-    "pick": r"[a-z]\s+\d+", "always": r"[a-z]", "enroute": r"[a-z]",
-    "start": r"-?\d+(?:\.\d+)?\s*,\s*-?\d+(?:\.\d+)?|(?!(?:by|at|from|with|going)\b)[^,;]{1,60}",
-    "planner": r"[a-z-]+", "export": r"\w+\s+\S+", "read": r".*[()!&|].*|[a-z]",
-}  # fmt: skip
-_COMMAND_WORDS = re.compile(r"\b(?:go|head|fly|drive|then|via|through|visit|avoid|to)\b", re.I)
-
-
-def _is_session_word(word: str, rest: str) -> bool:
-    pattern = _ARGUMENTS.get(word)
-    if pattern is None or not re.fullmatch(pattern, rest):
-        return False
-    return (
-        word != "start"
-        or re.fullmatch(r"[-\d.,\s]+", rest) is not None
-        or not (_COMMAND_WORDS.search(rest))
-    )
 
 
 @dataclass
@@ -115,6 +77,11 @@ class ChatSession:
     # A place named in two states, waiting for its state: (..., the letter asked about).
     choosing: tuple[str, Translation, dict[str, Grounding], str] | None = None
 
+    def __post_init__(self) -> None:
+        # A bad clearance or planner is refused at once, not by every command after.
+        PlanOptions(planner=self.planner, k=self.k, threshold=self.threshold,
+                    clearance_m=self.clearance_m)  # fmt: skip
+
     def handle(self, line: str) -> str:
         """Answer one line of input (never raises for the user's mistakes)."""
         text = line.strip()
@@ -132,12 +99,12 @@ class ChatSession:
                 try:
                     return self._chosen(utterance, options[choice])
                 except NavChatError as err:
-                    return f"Sorry: {err.message}"
+                    return sorry(err)
         word, _, rest = text.partition(" ")
         command = getattr(self, f"_cmd_{word.lower()}", None)
         rest = rest.strip()
         try:
-            if command is not None and _is_session_word(word.lower(), rest):
+            if command is not None and is_session_word(word.lower(), rest):
                 return str(command(rest))
             if self.history:
                 corrected = self._correct(text)
@@ -145,7 +112,7 @@ class ChatSession:
                     return corrected
             return self._plan(text)
         except NavChatError as err:
-            return f"Sorry: {err.message}"
+            return sorry(err)
         except OSError as err:  # a file the user named (export) could not be written
             return f"Sorry: {err.filename or 'a file'}: {err.strerror or err}"
         except Exception as err:  # a bug must not end the session or lose its history
@@ -188,6 +155,16 @@ class ChatSession:
             raise BadInputError(msg)
         self.planner = rest
         return f"Planner set to {rest}."
+
+    def _cmd_clearance(self, rest: str) -> str:
+        if not rest:
+            return f"The clearance is {self.clearance_m:g} m ('clearance METRES' to change it)."
+        metres = read_metres(rest)
+        PlanOptions(clearance_m=metres)  # zero or more, finite
+        self.clearance_m = metres
+        if metres == 0:
+            return "No clearance: a route may pass right by the places a command forbids."
+        return f"Clearance set to {metres:g} m from every place a command forbids."
 
     def _cmd_export(self, rest: str) -> str:
         fmt, _, target = rest.partition(" ")
@@ -353,7 +330,7 @@ class ChatSession:
             try:
                 return self._replan(utterance, translation, groundings)
             except NavChatError as err:
-                return f"Sorry: {err.message}"
+                return sorry(err)
         if answer in {"n", "no", "cancel", "stop"}:
             self.pending = None
             return "Not planned. Name the place another way."
@@ -371,7 +348,7 @@ class ChatSession:
             chosen = self.nav.ground(expression, k=self.k, threshold=self.threshold)
             return self._ask_or_plan(utterance, translation, {**groundings, letter: chosen})
         except NavChatError as err:
-            return f"Sorry: {err.message}"
+            return sorry(err)
 
     def _replan(
         self, utterance: str, translation: Translation, groundings: dict[str, Grounding]

@@ -66,6 +66,13 @@ def describe_turn(turn: Turn, hmap: HierarchicalMap) -> str:
             f"Plan ({plan.planner}): {km:.1f} km, {n} waypoint{'s' if n != 1 else ''}, "
             "checked against the formula."
         )
+    if plan.min_clearance_m is not None:  # a place was avoided: say how far it stayed
+        closest = f"the closest approach is {plan.min_clearance_m:.0f} m"
+        lines.append(
+            f"Clearance: at least {plan.clearance_m:g} m from every avoided place; {closest}."
+            if plan.clearance_m > 0
+            else f"No clearance asked ('clearance METRES' to keep one): {closest}."
+        )
     marks: list[str] = []
     seen: tuple[str, ...] = ()
     for w in plan.waypoints:  # where a proposition starts to hold: the milestones
