@@ -170,3 +170,22 @@ def test_chat_refuses_a_bad_clearance_before_loading_the_map(
     assert main(["chat", "--map", "liechtenstein", "--clearance-m", "-5"]) == 2
     captured = capsys.readouterr()
     assert "clearance must be zero or more" in captured.err and "Ready" not in captured.out
+
+
+def test_batch_says_what_is_wrong_with_a_json_line_in_words(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from navchat.faces.batch import parse_batch_lines
+
+    lines = ['{"utterance": ', '{"start": "47.1,9.5"}', '{"command": "go to Vaduz"}',
+             '{"utterance": "go to Vaduz", "start": ["north", "east"]}']  # fmt: skip
+    errors = [item.error or "" for item in parse_batch_lines(lines)]
+    assert errors[0] == "line 1 is not a usable JSON record: Expecting value at column 15"
+    assert 'needs an "utterance"' in errors[1] and 'needs an "utterance"' in errors[2]
+    assert "'start' must be" in errors[3]
+    assert not [e for e in errors if "Error" in e or "line 1 column" in e]  # no Python names
+    src = tmp_path / "c.txt"
+    src.write_text("\n".join(lines), encoding="utf-8")
+    assert main(["batch", str(src), "--map", "liechtenstein"]) == 1
+    err = capsys.readouterr().err
+    assert "line 1 is not a usable JSON record" in err and "line 1: line 1" not in err

@@ -78,8 +78,9 @@ def batch(
                 ok += 1
             else:
                 failed += 1
-                message = record["error"]["message"]
-                _ERR.print(f"line {record['line']}: {message}", markup=False, highlight=False)
+                message, where = record["error"]["message"], f"line {record['line']}"
+                said = message if message.startswith(f"{where} ") else f"{where}: {message}"
+                _ERR.print(said, markup=False, highlight=False)  # the line named once
             bar.advance(task)
     _ERR.print(f"{ok} planned, {failed} failed" + (f"; records in {out}" if out else ""))
     return 0 if failed == 0 else 1

@@ -36,12 +36,34 @@ class BatchItem:
 def _start_of(value: Any) -> str | tuple[float, float] | None:
     if value is None or isinstance(value, str):
         return value
-    if isinstance(value, list | tuple) and len(value) == 2:
-        return (float(value[0]), float(value[1]))
-    if isinstance(value, dict) and {"lat", "lon"} <= value.keys():
-        return (float(value["lat"]), float(value["lon"]))
+    try:
+        if isinstance(value, list | tuple) and len(value) == 2:
+            return (float(value[0]), float(value[1]))
+        if isinstance(value, dict) and {"lat", "lon"} <= value.keys():
+            return (float(value["lat"]), float(value["lon"]))
+    except (TypeError, ValueError):
+        pass  # not numbers: said below, as for any other shape
     msg = f"'start' must be \"LAT,LON\", [lat, lon], {{'lat','lon'}} or a place name, not {value!r}"
     raise BadInputError(msg)
+
+
+def _json_item(number: int, text: str) -> BatchItem:
+    """The item of a JSON line, or one with the error said in words (no Python names)."""
+    try:
+        obj = json.loads(text)
+        if not isinstance(obj, dict) or "utterance" not in obj:
+            msg = 'it needs an "utterance" (the command), as in {"utterance": "go to Lincoln"}'
+            raise BadInputError(msg)
+        if not isinstance(obj["utterance"], str):
+            msg = "'utterance' must be a string"
+            raise BadInputError(msg)
+        return BatchItem(number, obj["utterance"], _start_of(obj.get("start")))
+    except json.JSONDecodeError as err:  # one line: its column says where
+        detail = f"{err.msg} at column {err.colno}"
+    except BadInputError as err:
+        detail = err.message
+    error = f"line {number} is not a usable JSON record: {detail}"
+    return BatchItem(number, text.strip(), error=error)
 
 
 def parse_batch_lines(lines: Iterable[str | InputLine]) -> Iterator[BatchItem]:
@@ -61,26 +83,14 @@ def parse_batch_lines(lines: Iterable[str | InputLine]) -> Iterator[BatchItem]:
         if isinstance(line, InputLine) and line.error is not None:
             yield BatchItem(number, line.text, error=line.error)
             continue
-        text = (line.text if isinstance(line, InputLine) else line).strip()
+        raw = line.text if isinstance(line, InputLine) else line
+        text = raw.strip()
         if not text or text.startswith("#"):
             continue
         if not text.startswith("{"):
             yield BatchItem(number, text)
             continue
-        try:
-            obj = json.loads(text)
-            utterance = obj["utterance"]
-            if not isinstance(utterance, str):
-                msg = "'utterance' must be a string"
-                raise BadInputError(msg)
-            yield BatchItem(number, utterance, _start_of(obj.get("start")))
-        except (json.JSONDecodeError, KeyError, TypeError, ValueError, BadInputError) as err:
-            detail = (
-                err.message if isinstance(err, BadInputError) else f"{type(err).__name__}: {err}"
-            )
-            yield BatchItem(
-                number, text, error=f"line {number} is not a usable JSON record ({detail})"
-            )
+        yield _json_item(number, raw)  # as in the file, so that a column is the file's
 
 
 def run_batch(
