@@ -145,3 +145,43 @@ def test_close_up_of_the_closest_approach_agrees_with_the_checker(
     assert abs(metres - plan.min_clearance_m) < 1.0
     assert metres >= 0.98 * 25.0
     assert render_plan(record, liechtenstein, tmp_path / "c.png").stat().st_size > 10_000
+
+
+def test_a_close_up_only_zooms_in_and_the_page_draws_the_band_too(
+    liechtenstein: HierarchicalMap, tmp_path: Path
+) -> None:
+    from navchat.output.plan_picture import (
+        close_up_half_m,
+        closest_approach,
+        goal_geometries,
+        metres_to_degrees,
+        view_box,
+    )
+    from navchat.output.records import route_points
+    from navchat.planner.core import plan_ltl
+
+    def window_and_view(record: dict) -> tuple[float | None, float]:
+        near = closest_approach(record, liechtenstein)
+        assert near is not None
+        box = view_box(route_points(record), goal_geometries(record, liechtenstein))
+        dx, dy = metres_to_degrees((box[1] + box[3]) / 2)
+        view_m = min((box[2] - box[0]) / dx, (box[3] - box[1]) / dy)
+        return close_up_half_m(float(record["clearance_m"]), near[4], view_m), view_m
+
+    plan = plan_ltl(liechtenstein, "F(a) & G(!b)", {"a": "Balzers", "b": "Vaduz"},
+                    start="Schaan")  # fmt: skip
+    close = {**plan.to_dict(), "status": "ok"}
+    half, view_m = window_and_view(close)
+    assert half is not None and 2 * half <= view_m / 3  # a route that hugs the band: zoomed in
+    # Passing Balzers kilometres away: a window holding that much would show less than
+    # the map itself, so there is none (the map marks the approach).
+    far_plan = plan_ltl(liechtenstein, "F(a) & G(!b)", {"a": "Schaan", "b": "Balzers"},
+                        start="Vaduz")  # fmt: skip
+    far = {**far_plan.to_dict(), "status": "ok"}
+    assert window_and_view(far)[0] is None
+    assert render_plan(far, liechtenstein, tmp_path / "far.png").stat().st_size > 10_000
+    # The pan-and-zoom page draws the clearance band as the PNG does.
+    page = render_plan(close, liechtenstein, tmp_path / "c.html").read_text(encoding="utf-8")
+    assert "clearance band, 25 m" in page and "stroke-dasharray" in page
+    plain = render_plan(_record(liechtenstein), liechtenstein, tmp_path / "p.html")
+    assert "clearance band" not in plain.read_text(encoding="utf-8")

@@ -20,6 +20,7 @@ import shapely
 from navchat.maps.hmap import HierarchicalMap
 from navchat.output.plan_picture import (
     goal_geometries,
+    grown,
     legend_label,
     nice_length_m,
     roles_of,
@@ -106,6 +107,11 @@ class _Canvas:
 def _features(canvas: _Canvas, record: Mapping[str, Any], hmap: HierarchicalMap) -> list[str]:
     """Draw each proposition's features; return the legend rows."""
     roles = roles_of(str(record.get("lifted") or "true"))
+    clearance = float(record.get("clearance_m") or 0.0)
+    band = (
+        f'fill="none" stroke="{_AVOID}" stroke-width="{0.4 * canvas.u:.2f}" '
+        f'stroke-dasharray="{2 * canvas.u:.2f} {1.2 * canvas.u:.2f}"'
+    )
     rows = []
     for letter, prop in sorted(dict(record.get("propositions", {})).items()):
         role = roles.get(letter, "goal")
@@ -113,6 +119,9 @@ def _features(canvas: _Canvas, record: Mapping[str, Any], hmap: HierarchicalMap)
         fill = "url(#hatch)" if role == "avoid" else colour
         for feat in prop.get("features", []):
             geom = feature_geometry(hmap, feat) if isinstance(feat, Mapping) else None
+            if geom is not None and role == "avoid" and clearance > 0:
+                # The band the route keeps out of, as the PNG draws it (zoom in to see 25 m).
+                canvas.shape(grown(geom, clearance), band, f"{letter}: {clearance:g} m clearance")
             if geom is not None:
                 style = (
                     f'fill="{fill}" fill-opacity="0.35" stroke="{colour}" '
@@ -121,6 +130,9 @@ def _features(canvas: _Canvas, record: Mapping[str, Any], hmap: HierarchicalMap)
                 canvas.shape(geom, style, f"{letter}: {feat.get('name')}")
         swatch = f'<span style="background:{colour};opacity:.5">&nbsp;&nbsp;&nbsp;&nbsp;</span>'
         rows.append(f"<li>{swatch} {html.escape(legend_label(letter, role, prop))}</li>")
+    if clearance > 0:
+        dashes = f"<span style='color:{_AVOID}'>- - -</span>"
+        rows.append(f"<li>{dashes} clearance band, {clearance:g} m</li>")
     return rows
 
 

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 import shapely
+import shapely.affinity
 
 from navchat.ltl.formula import parse, propositions
 from navchat.ltl.rewrite import avoided_on_the_way
@@ -30,8 +31,10 @@ from navchat.output.records import route_points
 from navchat.planner.areas import feature_geometry, whole_task_letters
 
 __all__ = [
+    "close_up_half_m",
     "closest_approach",
     "goal_geometries",
+    "grown",
     "legend_label",
     "metres_to_degrees",
     "nice_length_m",
@@ -138,6 +141,14 @@ def metres_to_degrees(lat: float) -> tuple[float, float]:
     return 1.0 / (_M_PER_DEG * max(np.cos(np.radians(lat)), 1e-6)), 1.0 / _M_PER_DEG
 
 
+def grown(geom: Any, metres: float) -> Any:
+    """``geom`` (lon/lat) grown by ``metres``, buffered in a local metric frame."""
+    c = geom.centroid
+    dx, dy = metres_to_degrees(c.y)
+    local = shapely.affinity.scale(geom, 1 / dx, 1 / dy, origin=(c.x, c.y))
+    return shapely.affinity.scale(local.buffer(metres), dx, dy, origin=(c.x, c.y))
+
+
 def goal_geometries(record: Mapping[str, Any], hmap: HierarchicalMap) -> list[Any]:
     """The areas of the goal features to keep in frame.
 
@@ -177,6 +188,21 @@ def touches_route(geom: Any, record: Mapping[str, Any]) -> bool:
     pts = route_points(record)
     line = shapely.LineString([(lon, lat) for lat, lon, _ in pts]) if len(pts) > 1 else None
     return line is not None and bool(geom.buffer(0.002).intersects(line))
+
+
+def close_up_half_m(clearance_m: float, metres: float, view_m: float) -> float | None:
+    """Half the width of the close-up of a closest approach, or None for no close-up.
+
+    The window is about ten clearances across and holds the approach
+    (``metres`` from the area); it is a close-up only when it is at most a
+    third of the map's smaller side (``view_m``): a wider one would show less
+    than the map beside it.
+
+    >>> close_up_half_m(25.0, 144.0, 8000.0), close_up_half_m(25.0, 948.0, 8000.0)
+    (576.0, None)
+    """
+    half_m = max(5 * clearance_m, 4 * metres, 100.0)
+    return half_m if 2 * half_m <= view_m / 3 else None
 
 
 def closest_approach(

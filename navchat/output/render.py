@@ -15,13 +15,14 @@ from typing import Any
 
 import numpy as np
 import shapely
-import shapely.affinity
 
 from navchat.errors import BadInputError
 from navchat.maps.hmap import HierarchicalMap
 from navchat.output.plan_picture import (
+    close_up_half_m,
     closest_approach,
     goal_geometries,
+    grown,
     legend_label,
     metres_to_degrees,
     nice_length_m,
@@ -112,7 +113,7 @@ def _draw_propositions(ax: Any, record: Mapping[str, Any], hmap: HierarchicalMap
             if touches_route(geom, record):
                 used.append(str(feat.get("name")))
             if role == "avoid" and clearance > 0:
-                _draw(ax, _grown(geom, clearance), edge=colour, face="none", width=0.9, z=1.8,
+                _draw(ax, grown(geom, clearance), edge=colour, face="none", width=0.9, z=1.8,
                       style="--")  # fmt: skip
             _draw(ax, geom, edge=colour, face=colour, width=1.4, alpha=0.22, z=2, hatch=hatch)
             p = geom.representative_point()
@@ -134,18 +135,32 @@ def _closest_inset(
 
     At a town's scale a 25 m band is thinner than the line that draws it; the
     close-up (about ten clearances across) shows the band, the route and the
-    measured distance, on the side away from the approach.
+    measured distance, on the side away from the approach, when it is a
+    close-up (:func:`navchat.output.plan_picture.close_up_half_m`); an
+    approach far outside the band, or a band as wide as the map, is marked on
+    the map instead.
     """
     clearance = float(record.get("clearance_m") or 0.0)
     near = closest_approach(record, hmap)
     if clearance <= 0 or near is None:
         return
     letter, geom, on_route, on_area, metres = near
-    half_m = max(5 * clearance, 4 * metres, 100.0)
+    name = next((str(f.get("name")) for f in record["propositions"][letter]["features"]), letter)
+    said = f"closest approach: {metres:.0f} m to {name} ({letter})"
     dx, dy = metres_to_degrees(on_route[1])
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    half_m = close_up_half_m(clearance, metres, min((x1 - x0) / dx, (y1 - y0) / dy))
+    if half_m is None:  # the map itself shows the band and the approach: mark it there
+        ax.plot([on_route[0], on_area[0]], [on_route[1], on_area[1]], ":", color="black", lw=1.2,
+                zorder=4)  # fmt: skip
+        east = on_area[0] >= on_route[0]  # the words go beyond the area's end, off the route
+        ax.annotate(said, on_area, xytext=(6 if east else -6, 0), textcoords="offset points",
+                    fontsize=7, ha="left" if east else "right", va="center", zorder=6,
+                    bbox={"facecolor": "white", "alpha": 0.85, "edgecolor": "none"})  # fmt: skip
+        return
     cx, cy = (on_route[0] + on_area[0]) / 2, (on_route[1] + on_area[1]) / 2
     lim = (cx - half_m * dx, cy - half_m * dy, cx + half_m * dx, cy + half_m * dy)
-    x0, x1 = ax.get_xlim()
     right = abs(on_route[0] - x0) > abs(on_route[0] - x1)  # away from the approach
     inset = ax.inset_axes([0.02 if right else 0.6, 0.5, 0.38, 0.36])  # below the north arrow
     inset.set_facecolor("#f7f5f0")
@@ -158,16 +173,14 @@ def _closest_inset(
                 if area is not None and area.intersects(window):
                     _draw(inset, area.intersection(window), edge=_GOAL[0], face=_GOAL[0],
                           width=1.2, alpha=0.22, z=1.5)  # fmt: skip
-    _draw(inset, _grown(geom, clearance).intersection(window), edge=_AVOID, face="none",
+    _draw(inset, grown(geom, clearance).intersection(window), edge=_AVOID, face="none",
           width=1.2, z=1.8, style="--")  # fmt: skip
     _draw(inset, geom.intersection(window), edge=_AVOID, face=_AVOID, width=1.4, alpha=0.22,
           z=2, hatch="////")  # fmt: skip
     inset.plot([p[1] for p in points], [p[0] for p in points], "-", color=_ROUTE, lw=2.2, zorder=3)
     inset.plot([on_route[0], on_area[0]], [on_route[1], on_area[1]], ":", color="black", lw=1,
                zorder=4)  # fmt: skip
-    name = next((str(f.get("name")) for f in record["propositions"][letter]["features"]), letter)
-    inset.set_xlabel(f"closest approach: {metres:.0f} m to {name} ({letter})\n"
-                     f"dashed: the {clearance:g} m clearance band", fontsize=7,
+    inset.set_xlabel(f"{said}\ndashed: the {clearance:g} m clearance band", fontsize=7,
                      bbox={"facecolor": "white", "alpha": 0.9, "edgecolor": "none"})  # fmt: skip
     inset.set_xlim(lim[0], lim[2])
     inset.set_ylim(lim[1], lim[3])
@@ -175,14 +188,6 @@ def _closest_inset(
     inset.set_xticks([])
     inset.set_yticks([])
     ax.indicate_inset((*lim[:2], lim[2] - lim[0], lim[3] - lim[1]), inset, edgecolor="#333333")
-
-
-def _grown(geom: Any, metres: float) -> Any:
-    """``geom`` (lon/lat) grown by ``metres``, buffered in a local metric frame."""
-    c = geom.centroid
-    dx, dy = metres_to_degrees(c.y)
-    local = shapely.affinity.scale(geom, 1 / dx, 1 / dy, origin=(c.x, c.y))
-    return shapely.affinity.scale(local.buffer(metres), dx, dy, origin=(c.x, c.y))
 
 
 def _draw_route(ax: Any, points: list[tuple[float, float, str]]) -> None:
