@@ -22,6 +22,7 @@ from navchat.errors import (
     ApproximatePlaceError,
     InternalError,
     NavChatError,
+    UnknownPlaceError,
     UnsatisfiableError,
     error_record,
 )
@@ -138,7 +139,9 @@ class Navigator:
         # The planner (numba and its kernels) loads on the first plan: grounding needs none of it.
         from navchat.planner.core import plan_ltl
 
-        plan = plan_ltl(self._map, formula, bindings, PlanOptions.of(options, **overrides))
+        opts = PlanOptions.of(options, **overrides)
+        _start_point(self._map, opts)  # a bad start named as the start
+        plan = plan_ltl(self._map, formula, bindings, opts)
         # The whole-task areas' shapes go into the record: exports make geofences of them.
         areas = plan_areas(self._map, plan.lifted, plan.propositions, plan.accept_radius_m)
         return replace(plan, areas=tuple(areas))
@@ -315,8 +318,6 @@ class Navigator:
         return {**plan.to_dict(), "map": self._name}
 
     def _plan(self, utterance: str, partial: dict[str, Any], opts: PlanOptions) -> Plan:
-        from navchat.planner.task import parse_start
-
         t0 = time.perf_counter()
         translation = self.translate(utterance)
         t1 = time.perf_counter()
@@ -326,7 +327,7 @@ class Navigator:
             for letter, expression in translation.propositions.items()
             if letter != translation.start  # bound to the start point, not grounded by name
         }
-        near = parse_start(self._map, opts.start)  # equal matches: the nearest first
+        near = _start_point(self._map, opts)  # equal matches: the nearest first
         groundings = self.ground_translation(
             translation, k=opts.k, threshold=opts.threshold, near=near
         )
@@ -338,12 +339,8 @@ class Navigator:
         t2 = time.perf_counter()
         plan = self.plan_grounded(translation, groundings, opts)
         t3 = time.perf_counter()
-        timing = {
-            "translate": round(t1 - t0, 4),
-            "ground": round(t2 - t1, 4),
-            "plan": round(t3 - t2, 4),
-            "total": round(t3 - t0, 4),
-        }
+        timing = {"translate": round(t1 - t0, 4), "ground": round(t2 - t1, 4),
+                  "plan": round(t3 - t2, 4), "total": round(t3 - t0, 4)}  # fmt: skip
         return replace(plan, timing_s=timing)
 
     def render(self, plan: Plan | Mapping[str, Any], path: str | os.PathLike[str]) -> Path:
@@ -361,6 +358,23 @@ class Navigator:
         record = check_plan_record(plan.to_dict() if isinstance(plan, Plan) else plan)
         check_on_map(record, self._map.bbox, self._name)
         return render_plan(record, self._map, Path(path))
+
+
+def _start_point(hmap: HierarchicalMap, opts: PlanOptions) -> tuple[float, float]:
+    """:func:`navchat.planner.task.parse_start`; an unknown name says it is the start's.
+
+    Raises
+    ------
+    BadInputError, UnknownPlaceError, AmbiguousPlaceError
+        As ``parse_start`` (a command names places too: the message says which).
+    """
+    from navchat.planner.task import parse_start
+
+    try:
+        return parse_start(hmap, opts.start)
+    except UnknownPlaceError as err:
+        msg = f"the start {opts.start!r}: {err.message}"
+        raise UnknownPlaceError(msg) from None
 
 
 def _describe_reading(translation: Translation, groundings: Mapping[str, Grounding]) -> str:

@@ -69,7 +69,7 @@ def test_chat_tells_its_own_words_from_commands(nav: Navigator) -> None:
     assert "I read this as F(a) & G(!b)" in chat.handle("always avoid Triesen and go to Vaduz")
     assert "I read this as" in chat.handle("start by going to Schaan")
     assert chat.start == (47.06, 9.52)
-    assert chat.handle("start Vaduz") == "Start set to Vaduz."
+    assert chat.handle("start Vaduz").startswith("Start set to Vaduz (47.1")  # and where
     assert "nothing to fly, the start already satisfies" in chat.handle("never enter Triesen")
 
 
@@ -189,3 +189,18 @@ def test_batch_says_what_is_wrong_with_a_json_line_in_words(
     assert main(["batch", str(src), "--map", "liechtenstein"]) == 1
     err = capsys.readouterr().err
     assert "line 1 is not a usable JSON record" in err and "line 1: line 1" not in err
+
+
+def test_a_start_is_checked_when_it_is_given_and_named_in_errors(
+    nav: Navigator, capsys: pytest.CaptureFixture[str]
+) -> None:
+    chat = ChatSession(nav, start=(47.06, 9.52))
+    assert chat.handle("start Atlantis").startswith("Sorry: no place called 'Atlantis'")
+    assert chat.handle("start 95,20").startswith("Sorry: start 95.0,20.0 is not a latitude")
+    assert chat.start == (47.06, 9.52)  # refused starts change nothing
+    assert "I read this as" in chat.handle("fly to Vaduz")
+    assert chat.handle("start Schaan").startswith("Start set to Schaan (47.")
+    assert chat.start == "Schaan"
+    args = ["plan-ltl", "F(a)", "-b", "a=Vaduz", "--map", "liechtenstein", "--start", "Atlantis"]
+    assert main(args) == 2
+    assert "the start 'Atlantis': no place called 'Atlantis'" in capsys.readouterr().err

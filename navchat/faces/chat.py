@@ -143,9 +143,14 @@ class ChatSession:
         return "Back to the plan before:\n" + describe_turn(self.history[-1], self.nav.map)
 
     def _cmd_start(self, rest: str) -> str:
+        from navchat.planner.task import parse_start
+
         m = re.fullmatch(r"(-?\d+(?:\.\d+)?)\s*,\s*(-?\d+(?:\.\d+)?)", rest)
-        self.start = (float(m.group(1)), float(m.group(2))) if m else rest
-        return f"Start set to {rest}."
+        start = (float(m.group(1)), float(m.group(2))) if m else rest
+        # Checked now (a name on the map, a point on it), not by the next command.
+        lat, lon = parse_start(self.nav.map, start)
+        self.start = start
+        return f"Start set to {rest}" + ("." if m else f" ({lat:.5f}, {lon:.5f}).")
 
     def _cmd_planner(self, rest: str) -> str:
         from navchat.planner.options import PLANNERS

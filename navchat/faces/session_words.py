@@ -6,6 +6,8 @@ robot ("always avoid Pawtucket and go to Lincoln").
 
 >>> is_session_word("start", "41.8,-71.4"), is_session_word("start", "by going to Lincoln")
 (True, False)
+>>> is_session_word("start", "Scituate, RI"), is_session_word("start", "Lincoln, then go to Warren")
+(True, False)
 >>> is_session_word("clearance", "100 m"), is_session_word("clearance", "of Pawtucket please")
 (True, False)
 """
@@ -41,11 +43,13 @@ _UNIT = r"(?:\s*(?:m|metres|meters))?"
 # What follows a session word when the line is that word and not a command to
 # the robot: "always b" corrects a reading, "always avoid Pawtucket and go to
 # Lincoln" is a command; "start Providence" sets the start, "start by going to
-# Lincoln" is a command.
+# Lincoln" is a command; "start Scituate, RI" names the state, as the
+# answer to a name in two states says to.
 _ARGUMENTS = {
     "help": r"", "quit": r"", "exit": r"", "why": r"", "undo": r"",
     "pick": r"[a-z]\s+\d+", "always": r"[a-z]", "enroute": r"[a-z]",
-    "start": r"-?\d+(?:\.\d+)?\s*,\s*-?\d+(?:\.\d+)?|(?!(?:by|at|from|with|going)\b)[^,;]{1,60}",
+    "start": r"-?\d+(?:\.\d+)?\s*,\s*-?\d+(?:\.\d+)?"
+             r"|(?!(?:by|at|from|with|going)\b)[^,;]{1,60}(?:,\s*[A-Za-z][A-Za-z. ]{1,20})?",
     "planner": r"[a-z-]+", "export": r"\w+\s+\S+", "read": r".*[()!&|].*|[a-z]",
     "clearance": rf"(?:\S+{_UNIT})?",
 }  # fmt: skip
