@@ -236,3 +236,27 @@ def test_straight_way_home_across_an_avoided_town_is_reported() -> None:
     record["start"] = {"lat": 41.80, "lon": -71.42}
     assert return_crossings(record) == ["Town"]
     assert return_crossings(_record([TOWN])) == []
+
+
+def test_a_way_home_inside_the_clearance_is_reported(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from navchat.cli import main
+    from navchat.output.missions import return_close_passes
+
+    # The town's west edge is at lon -71.38; home runs north-south along lon -71.3812,
+    # about 100 m from it, inside a 250 m clearance but outside the town.
+    record = {**_record([TOWN]), "start": {"lat": 41.80, "lon": -71.3812}, "clearance_m": 250.0}
+    record["waypoints"] = [{"lat": 41.85, "lon": -71.45, "name": "West"},
+                           {"lat": 41.90, "lon": -71.3812, "name": "North"}]  # fmt: skip
+    (passed,) = return_close_passes(record)
+    assert passed[0] == "Town" and 80 < passed[1] < 120
+    assert return_close_passes({**record, "clearance_m": 50.0}) == []
+    assert return_close_passes({**record, "clearance_m": 0.0}) == []
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(record), encoding="utf-8")
+    assert main(["export", str(path), "--format", "qgc", "--end", "rtl", "--no-fence",
+                 "-o", str(tmp_path / "m.plan")]) == 0  # fmt: skip
+    err = capsys.readouterr().err
+    assert "return to launch flies straight home" in err
+    assert "m from Town, within the plan's 250 m clearance" in err

@@ -54,9 +54,17 @@ def _export_one(record: dict[str, Any], fmt: str, out: Path, options: dict[str, 
         fence = to_waypoints_fence(record, MissionOptions(**{"firmware": "ardupilot", **options}))
     write_text(out, text, "export")
     if options.get("end") == "rtl":
-        from navchat.output.missions import return_crossings
+        from navchat.output.missions import return_close_passes, return_crossings
 
         crossed = return_crossings(record)
+        for name, metres in return_close_passes(record):
+            _ERR.print(
+                f"nav-chat: warning: {out.name}: return to launch flies straight home "
+                f"{metres:.0f} m from {name}, within the plan's {record['clearance_m']:g} m "
+                "clearance (use --end land or none)",
+                markup=False,
+                highlight=False,
+            )
         if crossed:
             _ERR.print(
                 f"nav-chat: warning: {out.name}: return to launch flies straight home across "

@@ -29,6 +29,7 @@ __all__ = [
     "VEHICLES",
     "MissionOptions",
     "mission_items",
+    "return_close_passes",
     "return_crossings",
     "to_qgc_plan",
     "to_waypoints",
@@ -308,3 +309,36 @@ def return_crossings(record: Mapping[str, Any]) -> list[str]:
         if geom.intersects(home) and area.get("name") not in names:
             names.append(str(area.get("name")))
     return names
+
+
+def return_close_passes(record: Mapping[str, Any]) -> list[tuple[str, float]]:
+    """(name, metres) of the avoided areas the flight home passes nearer than the clearance.
+
+    The plan keeps the record's ``clearance_m`` from every avoided area; the
+    straight flight home from the last waypoint is not planned, so an
+    operator must know when it comes closer (crossing is
+    :func:`return_crossings`' warning).
+    """
+    import numpy as np
+    import shapely
+    import shapely.geometry
+
+    clearance = float(record.get("clearance_m") or 0.0)
+    points = route_points(record)
+    if clearance <= 0 or len(points) < 2:
+        return []
+    lat0 = points[0][0]
+    to_m = np.array([111_195.0 * np.cos(np.radians(lat0)), 111_195.0])  # near enough to warn
+    home = shapely.LineString([(p[1], p[0]) for p in (points[-1], points[0])])
+    out: list[tuple[str, float]] = []
+    for area in record.get("areas") or []:
+        if area.get("role") != "avoid":
+            continue
+        geom = shapely.geometry.shape(area["geometry"])
+        near = shapely.transform(geom, lambda c: c * to_m)
+        metres = float(shapely.distance(near, shapely.transform(home, lambda c: c * to_m)))
+        if geom.geom_type == "Point":
+            metres -= float(area.get("radius_m", 50))
+        if 0 < metres < clearance and area.get("name") not in [n for n, _ in out]:
+            out.append((str(area.get("name")), metres))
+    return out
