@@ -50,6 +50,12 @@ def test_geojson_route_and_points_in_lon_lat_order() -> None:
     assert last["properties"]["order"] == 2 and last["properties"]["osm_id"] == 9
 
 
+def test_geojson_route_says_the_clearance_kept() -> None:
+    banded = {**RECORD, "clearance_m": 25.0, "min_clearance_m": 144.2}
+    props = json.loads(to_geojson(banded))["features"][0]["properties"]
+    assert props["clearance_m"] == 25.0 and props["min_clearance_m"] == 144.2
+
+
 def test_gpx_and_kml_are_well_formed_xml_with_every_point() -> None:
     gpx = ET.fromstring(to_gpx(RECORD))
     ns = {"g": "http://www.topografix.com/GPX/1/1"}

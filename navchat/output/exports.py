@@ -41,7 +41,8 @@ def geojson_dict(record: Mapping[str, Any]) -> dict[str, Any]:
     """The plan as a GeoJSON FeatureCollection (lon/lat order).
 
     The first feature is the route (a LineString from the start through every
-    waypoint, or a Point when the start already satisfies the task); then the
+    waypoint, or a Point when the start already satisfies the task; its
+    ``clearance_m`` and ``min_clearance_m`` are the record's); then the
     start (``role: start``) and each waypoint (``role: waypoint``, ``order`` from
     1) with its name, OSM reference, level and labels.
     """
@@ -62,6 +63,9 @@ def geojson_dict(record: Mapping[str, Any]) -> dict[str, Any]:
                 "lifted": record.get("lifted"),
                 "length_m": record.get("length_m"),
                 "planner": record.get("planner"),
+                # What the route keeps from the avoided places, and what it came to.
+                "clearance_m": record.get("clearance_m"),
+                "min_clearance_m": record.get("min_clearance_m"),
             },
         },
         {
