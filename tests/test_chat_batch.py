@@ -204,3 +204,24 @@ def test_a_start_is_checked_when_it_is_given_and_named_in_errors(
     args = ["plan-ltl", "F(a)", "-b", "a=Vaduz", "--map", "liechtenstein", "--start", "Atlantis"]
     assert main(args) == 2
     assert "the start 'Atlantis': no place called 'Atlantis'" in capsys.readouterr().err
+
+
+def test_a_batch_line_may_set_its_clearance_and_a_misspelt_key_is_refused(
+    tmp_path: Path,
+) -> None:
+    vaduz = "fly to Vaduz but never enter Triesen"
+    src = tmp_path / "c.txt"
+    src.write_text("\n".join([
+        json.dumps({"utterance": vaduz, "start": START, "clearance_m": 300}),
+        json.dumps({"utterance": vaduz, "start": START, "clearance": 300}),
+        json.dumps({"utterance": vaduz, "start": START, "clearance_m": -1}),
+        json.dumps({"utterance": vaduz, "start": START}),
+    ]), encoding="utf-8")  # fmt: skip
+    out = tmp_path / "plans.jsonl"
+    assert main(["batch", str(src), "-o", str(out), "--map", "liechtenstein"]) == 1
+    records = [json.loads(line) for line in out.read_text().splitlines()]
+    assert [r["status"] for r in records] == ["ok", "error", "error", "ok"]
+    assert records[0]["clearance_m"] == 300.0 and records[0]["min_clearance_m"] >= 294.0
+    assert "no line takes 'clearance'" in records[1]["error"]["message"]
+    assert "clearance must be zero or more" in records[2]["error"]["message"]
+    assert records[3]["clearance_m"] == 25.0  # the run's own

@@ -1,9 +1,11 @@
 """Batch runs: one utterance per line in, one result record per line out.
 
 Input lines are plain utterances, or JSON objects ``{"utterance": ...,
-"start": "LAT,LON" | [lat, lon] | NAME}``. Blank lines and lines starting
+"start": "LAT,LON" | [lat, lon] | NAME, "clearance_m": METRES}`` (start and
+clearance optional: the run's own otherwise). Blank lines and lines starting
 with ``#`` are skipped. A bad line gives an error record (with its line
-number) and the run goes on.
+number) and the run goes on; so does a key no line takes (a misspelt
+"clearance" would otherwise be flown with the run's clearance, silently).
 """
 
 from __future__ import annotations
@@ -25,12 +27,16 @@ __all__ = ["BatchItem", "parse_batch_lines", "run_batch"]
 
 @dataclass(frozen=True)
 class BatchItem:
-    """One input line: its number, the utterance, and an optional start."""
+    """One input line: its number, the utterance, an optional start and clearance."""
 
     line: int
     utterance: str
     start: str | tuple[float, float] | None = None
     error: str | None = None
+    clearance_m: float | None = None
+
+
+_KEYS = ("utterance", "start", "clearance_m")
 
 
 def _start_of(value: Any) -> str | tuple[float, float] | None:
@@ -57,7 +63,15 @@ def _json_item(number: int, text: str) -> BatchItem:
         if not isinstance(obj["utterance"], str):
             msg = "'utterance' must be a string"
             raise BadInputError(msg)
-        return BatchItem(number, obj["utterance"], _start_of(obj.get("start")))
+        unknown = sorted(set(obj) - set(_KEYS))
+        if unknown:
+            msg = f"no line takes {', '.join(map(repr, unknown))} (only {', '.join(_KEYS)})"
+            raise BadInputError(msg)
+        clearance = obj.get("clearance_m")
+        if clearance is not None:
+            PlanOptions(clearance_m=clearance)  # zero or more finite metres, else said here
+        start = _start_of(obj.get("start"))
+        return BatchItem(number, obj["utterance"], start, clearance_m=clearance)
     except json.JSONDecodeError as err:  # one line: its column says where
         detail = f"{err.msg} at column {err.colno}"
     except BadInputError as err:
@@ -102,7 +116,7 @@ def run_batch(
     """Plan every line; yield one record per line (errors included, with ``line``).
 
     The options are checked once, before the first line (``BadInputError``);
-    a line's own ``start`` replaces the options' start for that line.
+    a line's own ``start`` and ``clearance_m`` replace the options' for that line.
     """
     opts = PlanOptions.of(options, **overrides)
     for item in parse_batch_lines(lines):
@@ -110,6 +124,7 @@ def run_batch(
             err = BadInputError(item.error)
             yield {"line": item.line, **error_record(err, utterance=item.utterance)}
             continue
-        start = item.start if item.start is not None else opts.start
-        record = nav.plan_record(item.utterance, PlanOptions.of(opts, start=start))
+        own = {"start": item.start, "clearance_m": item.clearance_m}
+        line_opts = PlanOptions.of(opts, **{k: v for k, v in own.items() if v is not None})
+        record = nav.plan_record(item.utterance, line_opts)
         yield {"line": item.line, **record}
