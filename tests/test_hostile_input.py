@@ -131,6 +131,11 @@ def test_a_bad_picture_path_is_refused_before_any_work(
         ({"start": {"lat": float("nan"), "lon": 9.5}}, "outside"),
         ({"waypoints": [{"lat": "47", "lon": 9.5}]}, "not a number"),
         ({"status": "error", "error": {"code": "unreachable"}}, "not a successful plan"),
+        # The clearance is drawn as a band and named in warnings: a damaged one is refused.
+        ({"clearance_m": "25"}, "'clearance_m' is '25', which is not a number"),
+        ({"clearance_m": [25]}, "which is not a number"),
+        ({"clearance_m": -5}, "'clearance_m' is -5 outside"),
+        ({"min_clearance_m": "far"}, "'min_clearance_m' is 'far', which"),
     ],
 )
 def test_damaged_plan_files_are_refused_by_export_and_render(

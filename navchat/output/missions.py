@@ -21,7 +21,7 @@ from typing import Any
 
 from navchat.errors import BadInputError
 from navchat.output.geofence import FENCE_VERTEX_LIMITS, Fence, plan_fences
-from navchat.output.records import route_points
+from navchat.output.records import check_plan_record, checked_points, route_points
 
 __all__ = [
     "ENDS",
@@ -323,8 +323,9 @@ def return_close_passes(record: Mapping[str, Any]) -> list[tuple[str, float]]:
     import shapely
     import shapely.geometry
 
+    record = check_plan_record(record)
     clearance = float(record.get("clearance_m") or 0.0)
-    points = route_points(record)
+    points = checked_points(record)
     if clearance <= 0 or len(points) < 2:
         return []
     lat0 = points[0][0]

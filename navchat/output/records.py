@@ -38,7 +38,7 @@ def printable(text: Any) -> str:
 
 def _number(value: Any, what: str, low: float, high: float) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
-        msg = f"{what} is {value!r}, not a number: {_AGAIN}"
+        msg = f"{what} {value!r}, which is not a number: {_AGAIN}"  # what: "'length_m' is"
         raise BadInputError(msg)
     x = float(value)
     if not math.isfinite(x) or not low <= x <= high:
@@ -68,7 +68,7 @@ def check_plan_record(record: Any) -> dict[str, Any]:
     ------
     BadInputError
         When ``record`` is not an object, is a failed plan, or has a missing,
-        mistyped, non-finite or out-of-range start, waypoint or length.
+        mistyped, non-finite or out-of-range start, waypoint, length or clearance.
     """
     if not isinstance(record, Mapping):
         msg = f"a plan record is a JSON object, not {type(record).__name__}"
@@ -97,6 +97,9 @@ def check_plan_record(record: Any) -> dict[str, Any]:
     out["waypoints"] = checked
     if "length_m" in record and record["length_m"] is not None:
         out["length_m"] = _number(record["length_m"], "'length_m' is", 0.0, 4.1e7)
+    for key in ("clearance_m", "min_clearance_m"):  # drawn as a band, said in warnings
+        if record.get(key) is not None:
+            out[key] = _number(record[key], f"'{key}' is", 0.0, 4.1e7)
     if "accept_radius_m" in record:
         out["accept_radius_m"] = _number(
             record["accept_radius_m"], "'accept_radius_m' is", 1e-9, 1e6
