@@ -7,6 +7,7 @@ import pytest
 
 from navchat.api import Navigator
 from navchat.cli import main
+from navchat.errors import BadInputError
 from navchat.faces.chat import ChatSession
 
 START = "47.06,9.52"  # Balzers, in the south
@@ -68,7 +69,7 @@ def test_chat_tells_its_own_words_from_commands(nav: Navigator) -> None:
     assert "I read this as F(a) & G(!b)" in chat.handle("always avoid Triesen and go to Vaduz")
     assert "I read this as" in chat.handle("start by going to Schaan")
     assert chat.start == (47.06, 9.52)
-    assert chat.handle("start Vaduz") == "Start set to Vaduz."
+    assert chat.handle("start Vaduz").startswith("Start set to Vaduz (47.1")  # and where
     assert "nothing to fly, the start already satisfies" in chat.handle("never enter Triesen")
 
 
@@ -138,3 +139,89 @@ def test_milestone_names_the_feature_of_an_ambiguous_place(nav: Navigator) -> No
     prop = {"expression": "the town", "features": feats}
     assert holding_feature(nav.map, prop, 47.1415, 9.5215, 50) == "Vaduz"
     assert holding_feature(nav.map, prop, 47.06, 9.52, 50) is None  # Balzers: neither
+
+
+def test_chat_sets_the_clearance_and_says_what_was_kept(nav: Navigator) -> None:
+    with pytest.raises(BadInputError, match="clearance must be zero or more"):
+        ChatSession(nav, clearance_m=-5.0)  # refused at once, not by every command after
+    chat = ChatSession(nav, start=(47.06, 9.52))
+    assert chat.handle("clearance") == "The clearance is 25 m ('clearance METRES' to change it)."
+    assert chat.handle("clearance 300 m").startswith("Clearance set to 300 m")
+    answer = chat.handle("fly to Vaduz but never enter Triesen")
+    plan = chat.history[-1].plan
+    assert plan.clearance_m == 300.0 and plan.min_clearance_m is not None
+    assert plan.min_clearance_m >= 0.98 * 300.0
+    assert f"at least 300 m from every avoided place; the closest approach is " \
+           f"{plan.min_clearance_m:.0f} m." in answer  # fmt: skip
+    for bad in ("clearance abc", "clearance -1", "clearance nan", "clearance inf"):
+        assert chat.handle(bad).startswith("Sorry:"), bad
+    assert chat.clearance_m == 300.0  # a refused value changes nothing
+    assert chat.handle("clearance 0").startswith("No clearance")
+    assert "No clearance asked" in chat.handle("fly to Vaduz but never enter Triesen")
+    chat.handle("clearance 5000")
+    # The planner's advice names the command line's flag; the chat says its own word.
+    refused = chat.handle("fly to Vaduz but never enter Triesen")
+    assert "say 'clearance" in refused and "--clearance-m" not in refused
+
+
+def test_chat_refuses_a_bad_clearance_before_loading_the_map(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["chat", "--map", "liechtenstein", "--clearance-m", "-5"]) == 2
+    captured = capsys.readouterr()
+    assert "clearance must be zero or more" in captured.err and "Ready" not in captured.out
+
+
+def test_batch_says_what_is_wrong_with_a_json_line_in_words(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from navchat.faces.batch import parse_batch_lines
+
+    lines = ['{"utterance": ', '{"start": "47.1,9.5"}', '{"command": "go to Vaduz"}',
+             '{"utterance": "go to Vaduz", "start": ["north", "east"]}']  # fmt: skip
+    errors = [item.error or "" for item in parse_batch_lines(lines)]
+    assert errors[0] == "line 1 is not a usable JSON record: Expecting value at column 15"
+    assert 'needs an "utterance"' in errors[1] and 'needs an "utterance"' in errors[2]
+    assert "'start' must be" in errors[3]
+    assert not [e for e in errors if "Error" in e or "line 1 column" in e]  # no Python names
+    src = tmp_path / "c.txt"
+    src.write_text("\n".join(lines), encoding="utf-8")
+    assert main(["batch", str(src), "--map", "liechtenstein"]) == 1
+    err = capsys.readouterr().err
+    assert "line 1 is not a usable JSON record" in err and "line 1: line 1" not in err
+
+
+def test_a_start_is_checked_when_it_is_given_and_named_in_errors(
+    nav: Navigator, capsys: pytest.CaptureFixture[str]
+) -> None:
+    chat = ChatSession(nav, start=(47.06, 9.52))
+    assert chat.handle("start Atlantis").startswith("Sorry: no place called 'Atlantis'")
+    assert chat.handle("start 95,20").startswith("Sorry: start 95.0,20.0 is not a latitude")
+    assert chat.start == (47.06, 9.52)  # refused starts change nothing
+    assert "I read this as" in chat.handle("fly to Vaduz")
+    assert chat.handle("start Schaan").startswith("Start set to Schaan (47.")
+    assert chat.start == "Schaan"
+    args = ["plan-ltl", "F(a)", "-b", "a=Vaduz", "--map", "liechtenstein", "--start", "Atlantis"]
+    assert main(args) == 2
+    assert "the start 'Atlantis': no place called 'Atlantis'" in capsys.readouterr().err
+
+
+def test_a_batch_line_may_set_its_clearance_and_a_misspelt_key_is_refused(
+    tmp_path: Path,
+) -> None:
+    vaduz = "fly to Vaduz but never enter Triesen"
+    src = tmp_path / "c.txt"
+    src.write_text("\n".join([
+        json.dumps({"utterance": vaduz, "start": START, "clearance_m": 300}),
+        json.dumps({"utterance": vaduz, "start": START, "clearance": 300}),
+        json.dumps({"utterance": vaduz, "start": START, "clearance_m": -1}),
+        json.dumps({"utterance": vaduz, "start": START}),
+    ]), encoding="utf-8")  # fmt: skip
+    out = tmp_path / "plans.jsonl"
+    assert main(["batch", str(src), "-o", str(out), "--map", "liechtenstein"]) == 1
+    records = [json.loads(line) for line in out.read_text().splitlines()]
+    assert [r["status"] for r in records] == ["ok", "error", "error", "ok"]
+    assert records[0]["clearance_m"] == 300.0 and records[0]["min_clearance_m"] >= 294.0
+    assert "no line takes 'clearance'" in records[1]["error"]["message"]
+    assert "clearance must be zero or more" in records[2]["error"]["message"]
+    assert records[3]["clearance_m"] == 25.0  # the run's own
