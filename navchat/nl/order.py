@@ -42,6 +42,7 @@ from dataclasses import dataclass, field
 from itertools import pairwise
 
 from navchat.ltl.formula import Always, And, Eventually, Formula, Not, Or, Prop, Until, propositions
+from navchat.nl.until import until_disagreements, until_pairs
 
 __all__ = [
     "OrderCues",
@@ -95,11 +96,14 @@ class OrderCues:
     ``unordered`` holds groups that may be visited in any order.
     ``either`` holds groups of places to visit joined by "or" ("go to X or
     Y"): a choice, which a reading must keep as one (``F(x | y)``).
+    ``until`` holds pairs ``(x, y)``: x is avoided until y
+    (:func:`navchat.nl.until.until_pairs`).
     """
 
     before: frozenset[tuple[str, str]] = field(default_factory=frozenset)
     unordered: tuple[frozenset[str], ...] = ()
     either: tuple[frozenset[str], ...] = ()
+    until: frozenset[tuple[str, str]] = field(default_factory=frozenset)
 
 
 def _gap_order(gap: str) -> int:
@@ -169,9 +173,10 @@ def order_cues(
         elif _ANY_ORDER.match(after):
             unordered.append(frozenset(name[i] for i in run))
     either = _choices(low, spans, visit, name)
+    until = until_pairs(text, spans, roles, numbers)
     if any((y, x) in before for x, y in before):
-        return OrderCues(either=either)  # the words contradict themselves on order
-    return OrderCues(frozenset(before), tuple(unordered), either)
+        return OrderCues(either=either, until=until)  # the words contradict themselves on order
+    return OrderCues(frozenset(before), tuple(unordered), either, until)
 
 
 def _choices(
@@ -281,7 +286,7 @@ def order_disagreements(f: Formula, cues: OrderCues) -> list[str]:
         if not any(group <= set(propositions(g)) for g in _choices_in(f)):
             names = " or ".join(sorted(group))
             why.append(f"the command offers a choice ({names}) but the reading drops it")
-    return why
+    return why + until_disagreements(f, cues.until)
 
 
 def ordered_reading(roles: Mapping[str, Sequence[str]], cues: OrderCues) -> Formula | None:

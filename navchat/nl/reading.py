@@ -55,6 +55,7 @@ from navchat.nl.order import (
     ordered_reading,
 )
 from navchat.nl.roles import agrees, limited
+from navchat.nl.until import until_reading
 
 __all__ = [
     "FLOOR",
@@ -188,7 +189,7 @@ def choose(
     if order is not None and order.either:
         by_roles = choice_reading(roles, order)  # "X or Y" is a choice, not a list
     elif by_roles is None and order is not None:
-        by_roles = ordered_reading(roles, order)
+        by_roles = ordered_reading(roles, order) or until_reading(roles, order.until)
     if by_roles is None:
         by_roles = condition_reading(roles, text)
     if by_roles is not None and _contradiction(roles, text):

@@ -78,6 +78,10 @@ def _part(f: Formula, names: Mapping[str, str]) -> str:
     if isinstance(f, Until) and n(f.right):
         if isinstance(f.left, Not) and n(f.left.arg):
             return f"avoid {n(f.left.arg)} until you reach {n(f.right)}"
+        kept = [n(g.arg) or "" for g in getattr(f.left, "args", ()) if isinstance(g, Not)]
+        if isinstance(f.left, And) and all(kept) and len(kept) == len(f.left.args):
+            avoided = ", ".join(kept[:-1]) + f" and {kept[-1]}"
+            return f"avoid {avoided} until you reach {n(f.right)}"
         if n(f.left):
             return f"stay in {n(f.left)} until you reach {n(f.right)}"
     if isinstance(f, Or):
