@@ -124,7 +124,7 @@ def test_summary_counts_shortest_and_ratio() -> None:
 
 
 def test_generated_tasks_that_share_a_goal_are_compared_task_by_task() -> None:
-    from navchat.planner.generated import generated_tasks
+    from navchat.planner.paper_tasks import generated_tasks
 
     # two tasks of one template to one goal: exact is longer than a-s on the first only
     t1, t2 = (t for t in generated_tasks(14, seed=3) if t.template_index == 2)

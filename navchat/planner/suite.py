@@ -19,14 +19,10 @@ are run, as in the paper.
 
 from __future__ import annotations
 
-import ast
-import csv
 import json
 import statistics
 import sys
 import time
-from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -42,36 +38,9 @@ from navchat.planner.bind import resolve
 from navchat.planner.clearance import DEFAULT_CLEARANCE_M
 from navchat.planner.core import plan_ltl
 from navchat.planner.options import PLANNERS
+from navchat.planner.paper_tasks import PaperTask, generated_tasks, load_tasks
 
 __all__ = ["PaperTask", "load_tasks", "run_paper_bench", "run_tasks"]
-
-
-@dataclass(frozen=True)
-class PaperTask:
-    """One row-and-template cell of ``pvd.csv``."""
-
-    template_index: int  # 1-based, in the CSV's column order
-    formula: str
-    bindings: dict[str, str]
-    distance_km: float
-
-    @property
-    def goal(self) -> str:
-        """The goal place (proposition ``a``)."""
-        return self.bindings["a"]
-
-
-def load_tasks() -> list[PaperTask]:
-    """The 112 tasks, template by template."""
-    text = resources.files("navchat.planner").joinpath("data/pvd.csv").read_text(encoding="utf-8")
-    rows = list(csv.reader(text.splitlines()))
-    header, body = rows[0], rows[1:]
-    tasks = []
-    for col in range(1, len(header)):
-        for row in body:
-            formula, binds = ast.literal_eval(row[col])  # literal tuples only: safe
-            tasks.append(PaperTask(col, str(formula), dict(binds), float(row[0])))
-    return tasks
 
 
 def _fits(hmap: HierarchicalMap, task: PaperTask) -> bool:
@@ -337,7 +306,7 @@ def run_paper_bench(
 ) -> int:
     """The ``nav-chat bench paper`` command.
 
-    ``generated`` tasks (:mod:`navchat.planner.generated`, drawn with ``seed``)
+    ``generated`` tasks (:func:`~navchat.planner.paper_tasks.generated_tasks`, drawn with ``seed``)
     replace the 112 of ``pvd.csv`` when it is positive.
 
     Raises
@@ -355,8 +324,6 @@ def run_paper_bench(
     if generated < 0:
         msg = f"--generated takes a number of tasks, 0 or more, not {generated}"
         raise BadInputError(msg)
-    from navchat.planner.generated import generated_tasks
-
     source = f"{generated} generated tasks, seed {seed}" if generated else "pvd.csv"
     tasks = [t for t in (generated_tasks(generated, seed) if generated else load_tasks())
              if _fits(hmap, t)]  # fmt: skip
