@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -127,6 +128,23 @@ def test_a_goal_within_the_clearance_says_so_and_a_smaller_one_is_honoured(
     assert out["error"]["code"] == "unreachable" and "clearance" in out["error"]["message"]
     assert main([*args, "--clearance-m", "0"]) == 0
     assert json.loads(capsys.readouterr().out)["clearance_m"] == 0
+
+
+def test_the_clearance_suggested_plans() -> None:
+    # the viewpoint is 3 m from Middleton: the old advice, the closest approach without a
+    # clearance (3.0 m), does not plan; the advice is the largest clearance that does (to 5 %)
+    m = toy_map(80, seed=4, points=(("Lookout", 0.52, 0.3 - 0.00027),))
+    binds = {"a": "Lookout", "b": "Middleton"}
+    start = unit(0.05, 0.1)
+    with pytest.raises(UnreachableError) as info:
+        plan_ltl(m, "F(a) & G(!b)", binds, start=start, clearance_m=40)
+    found = re.search(r"a clearance of (\d+) m plans \(--clearance-m (\d+)\)", info.value.message)
+    assert found is not None and found.group(1) == found.group(2)
+    most = int(found.group(1))
+    plan = plan_ltl(m, "F(a) & G(!b)", binds, start=start, clearance_m=most)
+    assert plan.min_clearance_m is not None and plan.min_clearance_m >= 0.98 * most
+    with pytest.raises(UnreachableError):
+        plan_ltl(m, "F(a) & G(!b)", binds, start=start, clearance_m=most + max(2, most // 10))
 
 
 def test_avoid_until_then_reach_keeps_clearance_only_while_avoiding() -> None:

@@ -18,6 +18,7 @@ from navchat.errors import BadInputError, InternalError, UnreachableError
 from navchat.ltl.formula import Formula, to_str
 from navchat.maps.hmap import Feature, HierarchicalMap, haversine_m
 from navchat.planner.accepted import shortest_accepted
+from navchat.planner.blame import blame_clearance
 from navchat.planner.check import Area, CheckResult, check_route
 from navchat.planner.corners import refine_corners
 from navchat.planner.explain import (
@@ -122,55 +123,33 @@ def plan_ltl(
     InternalError
         The route failed the check (a bug).
     """
-    t0 = time.perf_counter()
     opts = PlanOptions.of(options, **overrides)
     try:
-        task = prepare(hmap, formula, bindings, opts.start, opts.accept_m, opts.clearance_m)
-        if task.q_start in task.dfa.accepting:
-            route = Route([], {"states": 1, "expanded": 0, "bellman_backups": 0})
-        else:
-            route = run_planner(task, opts.planner, opts.time_cap_s)
+        return _plan(hmap, formula, bindings, opts)
     except UnreachableError as err:
         if opts.clearance_m <= 0 or "clearance" in err.message:
             raise
-        _blame_clearance(err, hmap, formula, bindings, opts)
+        blame_clearance(
+            err, opts.clearance_m,
+            lambda c: _plan(hmap, formula, bindings, PlanOptions.of(opts, clearance_m=c)),
+        )  # fmt: skip
         raise
-    return finish(task, route, opts.planner, t0, thin=opts.thin)
 
 
-def _blame_clearance(
-    err: UnreachableError,
+def _plan(
     hmap: HierarchicalMap,
     formula: str | Formula,
     bindings: Mapping[str, str | Feature | Sequence[Feature]],
     opts: PlanOptions,
-) -> None:
-    """Raise a clearer error when the task has a route only without the clearance.
-
-    Raises
-    ------
-    UnreachableError
-        Naming the clearance and the closest approach a route needs, when a
-        route without clearance exists; nothing is raised otherwise.
-    """
-    from navchat.errors import NavChatError
-
-    try:
-        plain = plan_ltl(hmap, formula, bindings, opts, clearance_m=0.0)
-    except NavChatError:
-        return
-    near = plain.min_clearance_m or 0.0
-    hint = (
-        f"set a clearance of at most {int(near)} m (--clearance-m {int(near)})"
-        if near >= 1
-        else "the task needs the route to touch a place it must avoid; change the task"
-    )
-    msg = (
-        f"no route keeps {opts.clearance_m:g} m from the places {plain.lifted!r} forbids: a goal "
-        f"or the start lies within {opts.clearance_m:g} m of one of them (without a clearance "
-        f"the route comes within {near:.1f} m); {hint}"
-    )
-    raise UnreachableError(msg) from err
+) -> Plan:
+    """:func:`plan_ltl` without the clearer error for a clearance too large."""
+    t0 = time.perf_counter()
+    task = prepare(hmap, formula, bindings, opts.start, opts.accept_m, opts.clearance_m)
+    if task.q_start in task.dfa.accepting:
+        route = Route([], {"states": 1, "expanded": 0, "bellman_backups": 0})
+    else:
+        route = run_planner(task, opts.planner, opts.time_cap_s)
+    return finish(task, route, opts.planner, t0, thin=opts.thin)
 
 
 def _check(task: Task, nodes: Sequence[int]) -> CheckResult:
