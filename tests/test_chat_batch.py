@@ -142,7 +142,7 @@ def test_milestone_names_the_feature_of_an_ambiguous_place(nav: Navigator) -> No
 
 
 def test_chat_sets_the_clearance_and_says_what_was_kept(nav: Navigator) -> None:
-    with pytest.raises(BadInputError, match="clearance must be zero or more"):
+    with pytest.raises(BadInputError, match="finite number of metres, zero or more"):
         ChatSession(nav, clearance_m=-5.0)  # refused at once, not by every command after
     chat = ChatSession(nav, start=(47.06, 9.52))
     assert chat.handle("clearance") == "The clearance is 25 m ('clearance METRES' to change it)."
@@ -169,7 +169,7 @@ def test_chat_refuses_a_bad_clearance_before_loading_the_map(
 ) -> None:
     assert main(["chat", "--map", "liechtenstein", "--clearance-m", "-5"]) == 2
     captured = capsys.readouterr()
-    assert "clearance must be zero or more" in captured.err and "Ready" not in captured.out
+    assert "finite number of metres, zero or more" in captured.err and "Ready" not in captured.out
 
 
 def test_batch_says_what_is_wrong_with_a_json_line_in_words(
@@ -223,5 +223,5 @@ def test_a_batch_line_may_set_its_clearance_and_a_misspelt_key_is_refused(
     assert [r["status"] for r in records] == ["ok", "error", "error", "ok"]
     assert records[0]["clearance_m"] == 300.0 and records[0]["min_clearance_m"] >= 294.0
     assert "no line takes 'clearance'" in records[1]["error"]["message"]
-    assert "clearance must be zero or more" in records[2]["error"]["message"]
+    assert "finite number of metres, zero or more" in records[2]["error"]["message"]
     assert records[3]["clearance_m"] == 25.0  # the run's own

@@ -194,3 +194,12 @@ def test_random_clearance_cases_were_planned() -> None:
     if PLANS:  # the property above must not pass vacuously
         assert len(PLANS) >= 8
         assert min(PLANS) >= 150 * 0.98
+
+
+@pytest.mark.parametrize("value", [True, float("inf"), float("nan"), -1.0, "25"])
+def test_a_clearance_that_is_not_a_finite_distance_is_refused(value: object) -> None:
+    from navchat.errors import BadInputError
+    from navchat.planner.options import PlanOptions
+
+    with pytest.raises(BadInputError, match="finite number of metres, zero or more"):
+        PlanOptions(clearance_m=value)  # type: ignore[arg-type]

@@ -90,9 +90,12 @@ class PlanOptions:
         if not (isinstance(self.threshold, int | float) and 0.0 <= self.threshold <= 1.0):
             msg = f"the similarity threshold must lie in [0, 1], got {self.threshold!r}"
             raise BadInputError(msg)
-        ok = isinstance(self.clearance_m, int | float) and math.isfinite(self.clearance_m)
-        if not ok or self.clearance_m < 0:
-            msg = f"the clearance must be zero or more metres, not {self.clearance_m!r}"
+        ok = isinstance(self.clearance_m, int | float) and not isinstance(self.clearance_m, bool)
+        if not ok or not math.isfinite(self.clearance_m) or self.clearance_m < 0:
+            msg = (
+                f"the clearance must be a finite number of metres, zero or more, "
+                f"not {self.clearance_m!r}"
+            )
             raise BadInputError(msg)
         if self.time_cap_s is not None and not self.time_cap_s > 0:
             msg = f"the time cap must be a positive number of seconds, not {self.time_cap_s!r}"

@@ -218,8 +218,8 @@ def prepare(
     if accept_m <= 0:
         msg = f"the accept radius must be positive, not {accept_m}"
         raise BadInputError(msg)
-    if not clearance_m >= 0:
-        msg = f"the clearance must be zero or more metres, not {clearance_m}"
+    if not 0 <= clearance_m < float("inf"):
+        msg = f"the clearance must be a finite number of metres, zero or more, not {clearance_m}"
         raise BadInputError(msg)
     pf, near = near_formula(f) if clearance_m > 0 else (f, {})
     dfa = to_dfa(f, check_satisfiable=True)
