@@ -93,8 +93,25 @@ def test_osm_reference_binding_and_start_already_done() -> None:
     assert here.waypoints == () and here.length_m == 0.0
 
 
+def _stops_in(areas: list[Area], point: tuple[float, float], accept_m: float) -> bool:
+    """Whether a flight that stops at ``point`` stops in one of ``areas``."""
+    import shapely
+
+    here = shapely.Point(point[1], point[0])
+    return any(
+        a.geometry.covers(here)
+        if a.geometry.geom_type != "Point"
+        else float(haversine_m(a.lat, a.lon, *point)) <= accept_m
+        for a in areas
+    )
+
+
 def _brute_force(hmap, formula, areas, start, accept_m):  # type: ignore[no-untyped-def]
-    """Shortest start → simple landmark path that the checker accepts."""
+    """Shortest start → simple landmark path the checker accepts that stops in the goal ``a``.
+
+    The paper's templates all end at ``a``; a path that clips a corner of it and
+    stops outside is not one the planner flies (it would stop outside the place).
+    """
     lm = hmap.landmarks
     n = len(lm)
     adj: list[list[int]] = [[] for _ in range(n)]
@@ -109,7 +126,10 @@ def _brute_force(hmap, formula, areas, start, accept_m):  # type: ignore[no-unty
         nonlocal best
         if length >= best:
             return
-        if check_route(f, areas, start, [pts[v] for v in path], accept_m=accept_m, step_m=200).ok:
+        flown = [pts[v] for v in path]
+        if check_route(f, areas, start, flown, accept_m=accept_m, step_m=200).ok and _stops_in(
+            areas["a"], flown[-1], accept_m
+        ):
             best = length
             return
         for w in adj[path[-1]]:
@@ -159,6 +179,9 @@ def test_exact_never_longer_than_brute_force(
         assert best == np.inf
     else:
         assert plan.length_m <= best + 1e-6
+        if best < np.inf and plan.waypoints:  # it stops in the place it was sent to
+            last = plan.waypoints[-1]
+            assert _stops_in(areas["a"], (last.lat, last.lon), 400)
 
 
 @settings(max_examples=25, deadline=None, derandomize=True)

@@ -56,6 +56,7 @@ def _exact(task: Task) -> Route:
         task.cand_q,
         task.cand_cost,
         staged=True,
+        end_inside=True,
     )
     if not res.nodes:
         msg = f"no route on this map satisfies {to_str(task.formula)!r} with these places"

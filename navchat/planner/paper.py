@@ -217,8 +217,9 @@ def _project(
     live[[qk, qk1]] = True
     one = (np.array([v]), np.array([qk]), np.array([0.0]))
     res = product_search(
-        lm, task.dfa, task.letters, live, *one, accepting=frozenset({qk1}), node_ok=node_ok
-    )
+        lm, task.dfa, task.letters, live, *one, accepting=frozenset({qk1}), node_ok=node_ok,
+        end_inside=True,
+    )  # fmt: skip
     stats["expanded"] += res.expanded
     return res.nodes or None
 

@@ -143,6 +143,7 @@ def product_search(
     accepting: frozenset[int] | None = None,
     node_ok: NDArray[np.bool_] | None = None,
     staged: bool = False,
+    end_inside: bool = False,
 ) -> SearchResult:
     """Shortest path in the product from any start candidate to an accepting state.
 
@@ -166,6 +167,11 @@ def product_search(
         Use the heuristic that bounds every remaining stage of the task
         (:mod:`navchat.planner.staged`), not only the distance to the next;
         both are consistent, so the path is as short either way.
+    end_inside : bool
+        The task is not done by an edge that clips a corner of the goal and
+        ends outside it (the robot would stop outside the place it was sent
+        to): the shortest path that ends where the task is done, when there is
+        one, else the shortest path.
     """
     g = graph_of(level)
     cr = crossing_entries(g, el)
@@ -179,15 +185,22 @@ def product_search(
     if node_ok is None:
         node_ok = np.ones(len(level), np.bool_)
     size = len(level) * dfa.n_states
-    cost, pred = np.empty(size), np.empty(size, np.int64)
-    state = np.zeros(size, np.int8)
-    goal, expanded, touched = product_astar(
-        g.indptr, g.indices, g.weight, cr.entry, cr.ptr, cr.length, cr.flat, cr.hot,
-        dfa.table.astype(np.int64), live.astype(np.bool_), acc,
-        cl_ptr, cl_xyz, cl_rad, cl_k, _xyz(g), src_node.astype(np.int64),
-        src_q.astype(np.int64), src_cost.astype(np.float64), node_ok.astype(np.bool_),
-        cost, pred, state, np.empty(size),
-    )  # fmt: skip
+    final = np.zeros(dfa.n_states, np.bool_)
+    if end_inside:
+        final[list(dfa.accepting)] = True
+    for _ in range(2):
+        cost, pred = np.empty(size), np.empty(size, np.int64)
+        state = np.zeros(size, np.int8)
+        goal, expanded, touched = product_astar(
+            g.indptr, g.indices, g.weight, cr.entry, cr.ptr, cr.length, cr.flat, cr.hot,
+            dfa.table.astype(np.int64), live.astype(np.bool_), acc,
+            cl_ptr, cl_xyz, cl_rad, cl_k, _xyz(g), src_node.astype(np.int64),
+            src_q.astype(np.int64), src_cost.astype(np.float64), node_ok.astype(np.bool_),
+            cost, pred, state, np.empty(size), final,
+        )  # fmt: skip
+        if goal >= 0 or not final.any():
+            break
+        final[:] = False  # only by clipping the goal: a flight that stops just outside it
     if goal < 0:
         return SearchResult([], [], -1, float("inf"), int(expanded), int(touched))
     nq = dfa.n_states

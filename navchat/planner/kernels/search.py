@@ -36,11 +36,12 @@ def heuristic(w, q, accepting, cl_ptr, cl_xyz, cl_rad, cl_k, xyz):
 @kernel(
     "UniTuple(i8, 3)(i8[::1], i8[::1], f8[::1], i8[::1], i8[::1], i8[::1], i8[::1], b1[::1], "
     "i8[:, ::1], b1[::1], b1[::1], i8[::1], f8[:, ::1], f8[::1], f8[::1], f8[:, ::1], i8[::1], "
-    "i8[::1], f8[::1], b1[::1], f8[::1], i8[::1], i1[::1], f8[::1])"
+    "i8[::1], f8[::1], b1[::1], f8[::1], i8[::1], i1[::1], f8[::1], b1[::1])"
 )
 def product_astar(
     indptr, indices, weight, cr_entry, cr_ptr, cr_len, cr_flat, hot, delta, live, accepting,
     cl_ptr, cl_xyz, cl_rad, cl_k, xyz, src_node, src_q, src_cost, node_ok, g, pred, state, hs,
+    final,
 ):  # fmt: skip
     # g, pred and hs (the heuristic, computed once per state) come uninitialised and state
     # (0 new, 1 open, 2 closed) zeroed by calloc, so a search pays for the pages of the
@@ -80,7 +81,12 @@ def product_astar(
             if k < n_cr and cr_entry[k] == e:
                 for i in range(cr_len[k]):
                     q2 = delta[q2, cr_flat[cr_ptr[k] + i]]
+                # a task done mid-edge (a corner of the goal clipped) whose end is not in
+                # the goal is not done there: the flight would stop outside the place
+                last = cr_flat[cr_ptr[k] + cr_len[k] - 1] if cr_len[k] > 0 else 0
                 k += 1
+                if final[q2] and not final[q] and cr_len[k - 1] > 0 and not final[delta[q, last]]:
+                    continue
             w = indices[e]
             if not node_ok[w]:
                 continue
