@@ -248,3 +248,15 @@ def test_a_proposition_with_many_point_features() -> None:
     assert check_route(parse("G(!b)"), {"b": areas["b"]}, start, pts, accept_m=250, step_m=2).ok
     free = plan_ltl(m, "F(a)", {"a": "Eastham"}, start=start)
     assert plan.length_m >= free.length_m
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("planner", ["exact", "a-s"])
+def test_the_flight_stops_in_the_town_it_was_sent_to(planner: str) -> None:
+    # from Scituate the shortest path clipped a corner of Central Falls and stopped at a
+    # cemetery in Lincoln, just outside it
+    from navchat.maps.store import open_map
+
+    m = open_map("providence-80km", progress=False)
+    plan = plan_ltl(m, "F(a)", {"a": "central falls"}, start="Scituate, RI", planner=planner)
+    assert "a" in plan.waypoints[-1].labels
