@@ -3,33 +3,18 @@
 from __future__ import annotations
 
 import pytest
+from nl_cues import roles_and_cues
 
 from navchat.ltl.formula import parse, to_str
-from navchat.nl.features import mention_numbers
 from navchat.nl.order import (
     choice_reading,
-    order_cues,
     order_disagreements,
     ordered_reading,
     precedences,
 )
 from navchat.nl.reading import condition_reading
-from navchat.nl.roles import disagreements, read_roles
+from navchat.nl.roles import disagreements
 from navchat.nl.words import say
-
-
-def _cues(text: str, places: list[str]):  # type: ignore[no-untyped-def]
-    spans, pos = [], 0
-    for p in places:
-        s = text.index(p, pos)
-        spans.append((s, s + len(p)))
-        pos = s + len(p)
-    found = read_roles(text, spans)
-    numbers = mention_numbers(text, spans)
-    roles: dict[str, list[str]] = {}
-    for k, r in zip(numbers, found.roles, strict=True):
-        roles.setdefault(f"p{k}", []).append(r)
-    return roles, order_cues(text, spans, found.roles, numbers)
 
 
 @pytest.mark.parametrize(
@@ -58,15 +43,17 @@ def _cues(text: str, places: list[str]):  # type: ignore[no-untyped-def]
 def test_orders_come_from_plain_words(
     text: str, places: list[str], before: set[tuple[str, str]]
 ) -> None:
-    assert set(_cues(text, places)[1].before) == before
+    assert set(roles_and_cues(text, places)[1].before) == before
 
 
 def test_a_reading_that_drops_or_reverses_a_stated_order_disagrees() -> None:
-    _, cues = _cues("first hit the gym, then the dining hall", ["the gym", "the dining hall"])
+    _, cues = roles_and_cues(
+        "first hit the gym, then the dining hall", ["the gym", "the dining hall"]
+    )
     assert not order_disagreements(parse("F(p1 & F(p2))"), cues)
     assert order_disagreements(parse("F(p1) & F(p2)"), cues)
     assert order_disagreements(parse("F(p2 & F(p1))"), cues)
-    _, anyway = _cues("visit Lincoln and Warwick in any order", ["Lincoln", "Warwick"])
+    _, anyway = roles_and_cues("visit Lincoln and Warwick in any order", ["Lincoln", "Warwick"])
     assert order_disagreements(parse("F(p1 & F(p2))"), anyway)
     assert not order_disagreements(parse("F(p1) & F(p2)"), anyway)
 
@@ -78,39 +65,43 @@ def test_precedences_follow_sequences_waits_and_chains() -> None:
 
 
 def test_or_between_goals_is_a_choice_and_asks_with_it() -> None:
-    roles, cues = _cues("go to Cranston or Warwick", ["Cranston", "Warwick"])
+    roles, cues = roles_and_cues("go to Cranston or Warwick", ["Cranston", "Warwick"])
     assert cues.either == (frozenset({"p1", "p2"}),)
     assert order_disagreements(parse("F(p1) & F(p2)"), cues)
     assert not order_disagreements(parse("F(p1 | p2)"), cues)
     reading = choice_reading(roles, cues)
     assert reading is not None and to_str(reading) == "F(p1 | p2)"
     # "avoid X or Y" is no choice: both are avoided
-    _, avoid = _cues(
+    _, avoid = roles_and_cues(
         "go to Lincoln and avoid Cranston or Warwick", ["Lincoln", "Cranston", "Warwick"]
     )
     assert avoid.either == ()
 
 
 def test_the_stated_sequence_is_offered_when_asking() -> None:
-    roles, cues = _cues("visit Lincoln and Warwick in that exact order", ["Lincoln", "Warwick"])
+    roles, cues = roles_and_cues(
+        "visit Lincoln and Warwick in that exact order", ["Lincoln", "Warwick"]
+    )
     reading = ordered_reading(roles, cues)
     assert reading is not None and to_str(reading) == "F(p1 & F(p2))"
 
 
 def test_a_condition_is_not_an_obligation() -> None:
     text = "If you visit Marion, never go to Fiskdale afterwards"
-    roles, _ = _cues(text, ["Marion", "Fiskdale"])
+    roles, _ = roles_and_cues(text, ["Marion", "Fiskdale"])
     assert roles == {"p1": ["condition"], "p2": ["avoid"]}
     assert disagreements(parse("F(p1) & G(!p2)"), roles)  # it would fly to Marion
     assert not disagreements(parse("G(p1 -> X(G(!p2)))"), roles)
     # "after you visit X" is mostly a sequence, and stays unconstrained
-    roles, _ = _cues("go to Cumberland after you have been to Lincoln", ["Cumberland", "Lincoln"])
+    roles, _ = roles_and_cues(
+        "go to Cumberland after you have been to Lincoln", ["Cumberland", "Lincoln"]
+    )
     assert roles["p2"] == ["after"]
 
 
 def test_a_condition_is_offered_as_a_condition_and_said_in_words() -> None:
     text = "If you visit Marion, never go to Fiskdale afterwards"
-    roles, _ = _cues(text, ["Marion", "Fiskdale"])
+    roles, _ = roles_and_cues(text, ["Marion", "Fiskdale"])
     reading = condition_reading(roles, text)
     assert reading is not None and to_str(reading) == "G(p1 -> X(G(!p2)))"
     names = {"p1": "Marion", "p2": "Fiskdale"}

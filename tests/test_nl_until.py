@@ -3,29 +3,14 @@
 from __future__ import annotations
 
 import pytest
+from nl_cues import roles_and_cues
 
 from navchat.errors import AmbiguousReadingError
 from navchat.ltl.formula import parse, to_str
-from navchat.nl.features import mention_numbers
-from navchat.nl.order import order_cues, order_disagreements
-from navchat.nl.roles import read_roles
+from navchat.nl.order import order_disagreements
 from navchat.nl.translate import Translator, default_model_path
 from navchat.nl.until import until_reading
 from navchat.nl.words import say
-
-
-def _cues(text: str, places: list[str]):  # type: ignore[no-untyped-def]
-    spans, pos = [], 0
-    for p in places:
-        s = text.index(p, pos)
-        spans.append((s, s + len(p)))
-        pos = s + len(p)
-    found = read_roles(text, spans)
-    numbers = mention_numbers(text, spans)
-    roles: dict[str, list[str]] = {}
-    for k, r in zip(numbers, found.roles, strict=True):
-        roles.setdefault(f"p{k}", []).append(r)
-    return roles, order_cues(text, spans, found.roles, numbers)
 
 
 @pytest.mark.parametrize(
@@ -46,12 +31,12 @@ def _cues(text: str, places: list[str]):  # type: ignore[no-untyped-def]
 def test_the_place_that_ends_an_avoiding_comes_from_the_words(
     text: str, places: list[str], pairs: set[tuple[str, str]]
 ) -> None:
-    _, cues = _cues(text, places)
+    _, cues = roles_and_cues(text, places)
     assert cues.until == pairs
 
 
 def test_a_reading_that_ends_the_avoiding_elsewhere_disagrees() -> None:
-    roles, cues = _cues("go to Warren and avoid Pawtucket until you reach Cumberland",
+    roles, cues = roles_and_cues("go to Warren and avoid Pawtucket until you reach Cumberland",
                         ["Warren", "Pawtucket", "Cumberland"])  # fmt: skip
     # the model's misreading: Pawtucket avoided only until Warren, then Cumberland
     assert order_disagreements(parse("(!p2 U p1) & F(p1 & F(p3))"), cues)
