@@ -168,10 +168,8 @@ def product_search(
         (:mod:`navchat.planner.staged`), not only the distance to the next;
         both are consistent, so the path is as short either way.
     end_inside : bool
-        The task is not done by an edge that clips a corner of the goal and
-        ends outside it (the robot would stop outside the place it was sent
-        to): the shortest path that ends where the task is done, when there is
-        one, else the shortest path.
+        No edge that clips the goal and ends outside it finishes the task (the
+        robot would stop outside the place), unless no other path does.
     """
     g = graph_of(level)
     cr = crossing_entries(g, el)
@@ -185,9 +183,7 @@ def product_search(
     if node_ok is None:
         node_ok = np.ones(len(level), np.bool_)
     size = len(level) * dfa.n_states
-    final = np.zeros(dfa.n_states, np.bool_)
-    if end_inside:
-        final[list(dfa.accepting)] = True
+    final = np.isin(np.arange(dfa.n_states), list(dfa.accepting)) & end_inside
     for _ in range(2):
         cost, pred = np.empty(size), np.empty(size, np.int64)
         state = np.zeros(size, np.int8)
@@ -200,7 +196,7 @@ def product_search(
         )  # fmt: skip
         if goal >= 0 or not final.any():
             break
-        final[:] = False  # only by clipping the goal: a flight that stops just outside it
+        final[:] = False  # only a flight that clips the goal: it stops just outside
     if goal < 0:
         return SearchResult([], [], -1, float("inf"), int(expanded), int(touched))
     nq = dfa.n_states
