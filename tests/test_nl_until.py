@@ -57,5 +57,9 @@ def test_the_misread_command_is_asked_about_with_its_reading_first() -> None:
     # that may cross Pawtucket on the way to Cumberland: it must ask, not fly
     with pytest.raises(AmbiguousReadingError) as info:
         Translator.load().translate("go to Warren and avoid Pawtucket until you reach Cumberland")
-    first = info.value.candidates[0]
+    first, second = info.value.candidates[:2]
     assert first["words"] == "go to Warren; avoid Pawtucket until you reach Cumberland"
+    # the model's own reading is still offered, marked as what the words rule out
+    assert second["words"].startswith("avoid Pawtucket until you reach Warren")
+    assert second["fits_words"] is False and "fits_words" not in first
+    assert "Warren, then Cumberland (though your words say otherwise)?" in info.value.message

@@ -30,6 +30,7 @@ from navchat.faces.namesake_turns import namesake_question, pick_namesake
 from navchat.faces.namesake_turns import read_choice as _choice
 from navchat.faces.session_words import HELP, is_session_word, read_metres, sorry
 from navchat.faces.turns import Turn, describe_turn
+from navchat.nl.translation import options_in_words
 from navchat.output.exports import export_plan
 from navchat.planner.options import PlanOptions
 
@@ -265,7 +266,7 @@ class ChatSession:
             if not err.candidates:
                 raise
             self.asking = (utterance, err.candidates)
-            said = " or ".join(f"({i}) {c['words']}" for i, c in enumerate(err.candidates, 1))
+            said = options_in_words(err.candidates)
             numbers = " or ".join(str(i) for i in range(1, len(err.candidates) + 1))
             return f"Did you mean {said}? Say {numbers}, or rephrase the command."
         groundings = self.nav.ground_translation(translation, k=self.k, threshold=self.threshold)

@@ -88,7 +88,9 @@ class Reading:
 
     formula: Formula
     confidence: float
-    source: str = "model"  # "model": the decoder's; "roles": built from the roles
+    # "model": the decoder's; "roles": built from the roles; "unfit": the decoder's, though the
+    # words rule it out (only ever asked about)
+    source: str = "model"
 
 
 def role_reading(roles: Mapping[str, Sequence[str]], text: str) -> Formula | None:
@@ -207,7 +209,10 @@ def choose(
         options.insert(0, Reading(by_roles, share.get(to_str(by_roles), 0.0), "roles"))
     if len(options) < 2:
         seen = {to_str(o.formula) for o in options}
-        options += [Reading(f, p) for f, p in groups if to_str(f) not in seen][: 2 - len(options)]
+        # the model's own best, though the words rule it out: offered marked so
+        options += [Reading(f, p, "unfit") for f, p in groups if to_str(f) not in seen][
+            : 2 - len(options)
+        ]
     return None, options[:3]
 
 

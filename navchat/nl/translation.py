@@ -9,7 +9,7 @@ and replayed on cached proposals without the model.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
@@ -23,7 +23,7 @@ from navchat.nl.reading import Reading, add_return, choose, sure_alone
 from navchat.nl.roles import read_roles, returns_to_start
 from navchat.nl.words import say
 
-__all__ = ["START_EXPRESSION", "Proposal", "Translation", "settle"]
+__all__ = ["START_EXPRESSION", "Proposal", "Translation", "options_in_words", "settle"]
 
 # The expression of the proposition bound to the start point ("and come back").
 START_EXPRESSION = "the start point"
@@ -167,6 +167,18 @@ def _in_words(
     return lifted, dict(sorted(props.items())), say(lifted, props), letter
 
 
+def options_in_words(candidates: Sequence[Mapping[str, object]]) -> str:
+    """The candidate readings of a question, numbered: ``(1) go to X or (2) ...``.
+
+    A reading the words rule out (``fits_words`` false: offered only because
+    too few fit) says so.
+    """
+    return " or ".join(
+        f"({i}) {c['words']}" + (" (though your words say otherwise)" if "fits_words" in c else "")
+        for i, c in enumerate(candidates, 1)
+    )
+
+
 def _ambiguous(
     utterance: str, options: list[Reading], texts: Mapping[str, str], start: str | None
 ) -> AmbiguousReadingError:
@@ -182,8 +194,10 @@ def _ambiguous(
         }
         if letter is not None:
             option["start"] = letter
+        if r.source == "unfit":
+            option["fits_words"] = False
         shown.append(option)
-    said = " or ".join(f"({i}) {c['words']}" for i, c in enumerate(shown, 1))
+    said = options_in_words(shown)
     if not shown:
         said = "(no reading fits the command's words)"
     msg = (
