@@ -87,3 +87,22 @@ def test_exact_is_not_longer_than_a_s_where_their_traces_differ(
     m = open_map("providence-80km", progress=False)
     exact = plan_ltl(m, formula, binds)
     assert exact.length_m <= plan_ltl(m, formula, binds, planner="a-s").length_m + 1e-6
+
+
+def test_a_route_the_last_step_cannot_read_is_flown_as_it_was(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # should the last step ever fail to read the route as accepted, the plan is still
+    # the checked route of the steps before it, not a traceback
+    from navchat.planner import core
+
+    m = toy_map(40, seed=1, cities=CITIES)
+    before = core.plan_ltl(m, "(!c U b) & F(b & F(a))", BINDS, start=START)
+
+    def unread(*args: object) -> list[int]:
+        msg = "the route's own flight is not accepted by the task's automaton"
+        raise ValueError(msg)
+
+    monkeypatch.setattr(core, "shortest_accepted", unread)
+    plan = core.plan_ltl(m, "(!c U b) & F(b & F(a))", BINDS, start=START)
+    assert plan.length_m >= before.length_m - 1e-6 and plan.waypoints

@@ -261,8 +261,11 @@ def _flown(task: Task, planner: str, graph_nodes: list[int]) -> list[int]:
     if planner == "exact":
         # those keep the trace; a shorter flight may read another one the task accepts
         idx = np.asarray(nodes, dtype=np.int64)
-        keep = shortest_accepted(task.dfa, task.live, task.regions, task.start, lm.lat[idx],
-                                 lm.lon[idx])  # fmt: skip
+        try:
+            keep = shortest_accepted(task.dfa, task.live, task.regions, task.start, lm.lat[idx],
+                                     lm.lon[idx])  # fmt: skip
+        except ValueError:  # not read as accepted here: the checker still judges the route
+            keep = list(range(len(nodes)))
         nodes = [nodes[k] for k in keep]
     return nodes
 
