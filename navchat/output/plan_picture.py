@@ -21,7 +21,6 @@ from typing import Any
 
 import numpy as np
 import shapely
-import shapely.affinity
 
 from navchat.ltl.formula import parse, propositions
 from navchat.ltl.rewrite import avoided_on_the_way
@@ -29,6 +28,7 @@ from navchat.maps.hmap import HierarchicalMap
 from navchat.maps.water import is_water
 from navchat.output.records import route_points
 from navchat.planner.areas import feature_geometry, whole_task_letters
+from navchat.planner.clearance import grown as grown_by_planner
 
 __all__ = [
     "close_up_half_m",
@@ -142,11 +142,8 @@ def metres_to_degrees(lat: float) -> tuple[float, float]:
 
 
 def grown(geom: Any, metres: float) -> Any:
-    """``geom`` (lon/lat) grown by ``metres``, buffered in a local metric frame."""
-    c = geom.centroid
-    dx, dy = metres_to_degrees(c.y)
-    local = shapely.affinity.scale(geom, 1 / dx, 1 / dy, origin=(c.x, c.y))
-    return shapely.affinity.scale(local.buffer(metres), dx, dy, origin=(c.x, c.y))
+    """``geom`` (lon/lat) grown by ``metres``: the band the planner keeps out of, as it grows it."""
+    return grown_by_planner(geom, float(geom.centroid.y), metres)
 
 
 def goal_geometries(record: Mapping[str, Any], hmap: HierarchicalMap) -> list[Any]:
