@@ -72,6 +72,7 @@ from navchat.ltl.occurrences import occurrences
 
 __all__ = [
     "CONSTRAINING",
+    "LIST_ONLY",
     "Roles",
     "agrees",
     "children",
@@ -90,7 +91,8 @@ def _words(text: str) -> frozenset[str]:
 # Roles that constrain a reading (the others say nothing about polarity).
 CONSTRAINING = frozenset({"goal", "through", "avoid", "within", "return"})
 
-_LIST_ONLY = re.compile(r"\s*(?:,|,?\s*(?:and|or|nor|as well as|plus|&)|,\s*(?:and|or)\s+also)\s*")
+# A gap that only continues a list of places (rule 1).
+LIST_ONLY = re.compile(r"\s*(?:,|,?\s*(?:and|or|nor|as well as|plus|&)|,\s*(?:and|or)\s+also)\s*")
 _NEGATOR = re.compile(
     r"\b(?:never|don'?t|do not|does not|doesn'?t|not|without|no|can'?t|cannot|mustn'?t|"
     r"must not|shouldn'?t|should not|won'?t|will not|nowhere near|avoid(?:s|ed|ing)?|"
@@ -225,7 +227,7 @@ def _role(gap: str, after: str, prev: str | None) -> str:
         return "avoid"
     if re.match(r"\s*means\b", after):
         return "condition"  # "going to X means you must ..."
-    if prev is not None and _LIST_ONLY.fullmatch(gap):
+    if prev is not None and LIST_ONLY.fullmatch(gap):
         return prev
     cues = [(m.end(), role) for role, rx in _CUES for m in rx.finditer(gap)]
     neg = _negated(gap)
@@ -272,7 +274,7 @@ def read_roles(text: str, spans: Sequence[tuple[int, int]]) -> Roles:
     for i in range(len(spans) - 2, -1, -1):
         gap = low[spans[i][1] : spans[i + 1][0]]
         after = low[spans[i + 1][1] : spans[i + 2][0] if i + 2 < len(spans) else len(text)]
-        if roles[i] == "unknown" and _LIST_ONLY.fullmatch(gap) and _AFTER_AVOID.match(after):
+        if roles[i] == "unknown" and LIST_ONLY.fullmatch(gap) and _AFTER_AVOID.match(after):
             roles[i] = "avoid"
     return Roles(tuple(roles), returns_to_start(text, spans))
 

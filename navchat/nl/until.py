@@ -29,7 +29,7 @@ from collections.abc import Mapping, Sequence, Set
 
 from navchat.ltl.formula import Always, And, Eventually, Formula, Not, Prop, Until, WeakUntil
 from navchat.ltl.occurrences import occurrences
-from navchat.nl.roles import children
+from navchat.nl.roles import LIST_ONLY, children
 
 __all__ = ["until_disagreements", "until_pairs", "until_reading"]
 
@@ -41,7 +41,6 @@ _UNTIL = re.compile(
     r"pass\w* (?:through|by)|enter\w*|(?:fly|flies|flying|flown|drive\w*) (?:to|over|into))?"
     r"\s*(?:the\s+)?$"
 )
-_LIST = re.compile(r"\s*(?:,|,?\s*(?:and|or|nor|as well as|plus))\s*")
 
 
 def until_pairs(
@@ -61,7 +60,7 @@ def until_pairs(
         while k >= 0 and roles[k] == "avoid":
             if name[k] != name[j]:
                 pairs.add((name[k], name[j]))
-            if k == 0 or not _LIST.fullmatch(low[spans[k - 1][1] : spans[k][0]]):
+            if k == 0 or not LIST_ONLY.fullmatch(low[spans[k - 1][1] : spans[k][0]]):
                 break
             k -= 1
     return frozenset(pairs)
