@@ -31,7 +31,7 @@ from navchat.planner.labels import point_mask
 from navchat.planner.options import PLANNERS, PlanOptions
 from navchat.planner.record import Plan, Waypoint
 from navchat.planner.search import product_search
-from navchat.planner.task import Task, parse_start, prepare
+from navchat.planner.task import Task, never_met, parse_start, prepare
 from navchat.planner.thin import thin_route
 from navchat.planner.visibility import visibility_route
 
@@ -336,8 +336,7 @@ def _pruning(task: Task) -> str:
     cut = [(q, a) for q, a in moves if a not in task.map_letters]
     text = f"Its automaton has {dfa.n_states} state{'s' if dfa.n_states != 1 else ''}"
     if cut:
-        _, a = min(cut, key=lambda m: (bin(m[1]).count("1"), m[1]))
-        example = " & ".join(sorted(dfa.letter_set(a))) or "nothing true"
+        example = never_met(dfa, task.map_letters, task.live)
         text += (
             f"; {len(cut)} of its {len(moves)} state-changing transitions need places this map "
             f"never has at once (such as {example}) and were pruned"

@@ -31,7 +31,7 @@ from navchat.planner.labels import (
 )
 from navchat.planner.nearby import nearest
 
-__all__ = ["Task", "parse_start", "prepare"]
+__all__ = ["Task", "never_met", "parse_start", "prepare"]
 
 _START_CANDIDATES = 16
 _MAP_MARGIN_DEG = 0.02  # about 2 km beyond the outermost location
@@ -191,6 +191,60 @@ def _start_moves(
     return cand, dist, cand_q, seen
 
 
+def never_met(
+    dfa: DFA, seen: frozenset[int] | set[int], live: np.ndarray | None = None
+) -> str | None:
+    """A set of places the automaton needs at once that this map never has (``a & b``).
+
+    The fewest places among the letters that would move the automaton on
+    (from a ``live`` state, when given) but that no point of the map reads;
+    None when every such letter is read.
+    """
+    states = [q for q in range(dfa.n_states) if live is None or live[q]]
+    cut = [a for q in states for a in range(dfa.n_letters)
+           if int(dfa.table[q, a]) != q and a not in seen]  # fmt: skip
+    if not cut:
+        return None
+    a = min(cut, key=lambda m: (bin(m).count("1"), m))
+    return " & ".join(sorted(dfa.letter_set(a))) or "nothing true"
+
+
+def _why_not_from_start(
+    f: Formula,
+    dfa: DFA,
+    live: set[int] | frozenset[int],
+    seen: frozenset[int] | set[int],
+    start_letter: int,
+    near: Mapping[str, str],
+    bound: Mapping[str, Sequence[Feature]],
+    shown: Mapping[str, Sequence[Region]],
+    start: tuple[float, float],
+    clearance_m: float,
+) -> str:
+    """Why no route from the start satisfies ``f``, in words, and what to do."""
+    inside = [p for i, p in enumerate(dfa.props) if start_letter >> i & 1]
+    if dfa.initial not in live:
+        example = never_met(dfa, seen)
+        need = f": it needs places this map never has at once ({example})" if example else ""
+        return f"no route on this map can satisfy {to_str(f)!r} with these places{need}"
+    if not inside:
+        places = ", ".join(f"{p} ({bound[p][0].name})" for p in dfa.props if p not in near)
+        return (
+            f"{to_str(f)!r} must already hold at the start, which lies outside "
+            f"{places or 'every place'}: no route from here satisfies it; start inside the "
+            "place it needs there, or change the task"
+        )
+    where = ", ".join(f"{near.get(p, p)} ({bound[p][0].name})" for p in inside)
+    really = point_mask([shown[near.get(p, p)] for p in inside], np.array([start[0]]),
+                        np.array([start[1]]))[0]  # fmt: skip
+    rel = "inside" if really else f"within the {clearance_m:g} m clearance of"
+    return (
+        f"the start lies {rel} {where}, which {to_str(f)!r} forbids: no route from here "
+        "satisfies the task; start elsewhere, change the task"
+        + ("" if really else " or set a smaller clearance (--clearance-m)")
+    )
+
+
 def prepare(
     hmap: HierarchicalMap,
     formula: str | Formula,
@@ -245,19 +299,8 @@ def prepare(
     live = np.zeros(dfa.n_states, bool)
     live[list(live_set)] = True
     if q_start not in live_set:
-        inside = [p for i, p in enumerate(dfa.props) if start_letter >> i & 1]
-        if inside and dfa.initial in live_set:
-            where = ", ".join(f"{near.get(p, p)} ({bound[p][0].name})" for p in inside)
-            really = point_mask([shown[near.get(p, p)] for p in inside], np.array([lat]),
-                                np.array([lon]))[0]  # fmt: skip
-            rel = "inside" if really else f"within the {clearance_m:g} m clearance of"
-            msg = (
-                f"the start lies {rel} {where}, which {to_str(f)!r} forbids: no route from here "
-                "satisfies the task; start elsewhere, change the task"
-                + ("" if really else " or set a smaller clearance (--clearance-m)")
-            )
-        else:
-            msg = f"no route on this map can satisfy {to_str(f)!r} with these places"
+        msg = _why_not_from_start(f, dfa, live_set, seen, start_letter, near, bound, shown,
+                                  (lat, lon), clearance_m)  # fmt: skip
         raise UnreachableError(msg)
     qs = np.asarray(cand_q, np.int64)
     ok = live[qs]
