@@ -29,10 +29,22 @@ CASES = [
     ("F(a) & G(!a)", ["a=Vaduz"], [], 1, "unsatisfiable", "cannot be satisfied"),
     ("F(a & b)", ["a=Vaduz", "b=Balzers"], [], 1, "unreachable", "never has at once (a & b)"),
     # the task must hold from the first point on: the message says where the start is
-    ("G(a)", ["a=Vaduz"], ["--start", "Schaan"], 1, "unreachable", "hold at the start, which lies "
-     "outside a (Vaduz)"),
-    ("a U b", ["a=Vaduz", "b=Balzers"], ["--start", "Schaan"], 1, "unreachable",
-     "outside a (Vaduz), b (Balzers)"),
+    (
+        "G(a)",
+        ["a=Vaduz"],
+        ["--start", "Schaan"],
+        1,
+        "unreachable",
+        "hold at the start, which lies outside a (Vaduz)",
+    ),
+    (
+        "a U b",
+        ["a=Vaduz", "b=Balzers"],
+        ["--start", "Schaan"],
+        1,
+        "unreachable",
+        "outside a (Vaduz), b (Balzers)",
+    ),
     ("F(a) & G(!b)", ["a=Vaduz", "b=Schaan"], ["--start", "Schaan"], 1, "unreachable", "inside b"),
     ("F(a", ["a=Vaduz"], [], 2, "bad_formula", "')'"),
     ("a U", ["a=Vaduz"], [], 2, "bad_formula", "operand is missing"),
