@@ -260,3 +260,19 @@ def test_the_flight_stops_in_the_town_it_was_sent_to(planner: str) -> None:
     m = open_map("providence-80km", progress=False)
     plan = plan_ltl(m, "F(a)", {"a": "central falls"}, start="Scituate, RI", planner=planner)
     assert "a" in plan.waypoints[-1].labels
+
+
+@pytest.mark.parametrize("planner", ["exact", "a-s"])
+@pytest.mark.parametrize(
+    ("town", "start"), [("Eschen", (47.19552, 9.58301)), ("Mauren", (47.22764, 9.56076))]
+)
+def test_the_first_segment_does_not_stop_just_past_the_town(
+    planner: str, town: str, start: tuple[float, float]
+) -> None:
+    # from 400 m outside the town the nearest start moves crossed a corner of it and
+    # stopped outside: F(a) was done, but the robot was not in the town it was sent to
+    from navchat.maps.store import open_map
+
+    m = open_map("liechtenstein", progress=False)
+    plan = plan_ltl(m, "F(a)", {"a": town}, start=start, planner=planner)
+    assert "a" in plan.waypoints[-1].labels

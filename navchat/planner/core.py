@@ -57,6 +57,7 @@ def _exact(task: Task) -> Route:
         task.cand_cost,
         staged=True,
         end_inside=True,
+        src_clips=task.cand_clips,
     )
     if not res.nodes:
         msg = f"no route on this map satisfies {to_str(task.formula)!r} with these places"

@@ -45,7 +45,7 @@ def dfa_chains(task: Task) -> list[list[int]]:
     """Chains of DFA states from the start state to acceptance, fewest subtasks first."""
     dfa = task.dfa
     letters = sorted(set(task.letters.letters) | {task.start_letter})
-    q0 = int(task.cand_q[0])
+    q0 = int(task.cand_q[task.first_candidate()])
     succ = {
         q: sorted({int(dfa.table[q, a]) for a in letters} - {q})
         for q in range(dfa.n_states)
@@ -250,7 +250,7 @@ def plan_paper(
     stats = {"states": 0, "expanded": 0, "bellman_backups": 0}
     chains = dfa_chains(task) if len(task.cand_node) else []
     for chain in chains:
-        v = int(task.cand_node[0])
+        v = int(task.cand_node[task.first_candidate()])
         nodes = [v]
         for qk, qk1 in itertools.pairwise(chain):
             bits = _relevant_bits(task, qk, qk1)

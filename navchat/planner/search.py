@@ -144,6 +144,7 @@ def product_search(
     node_ok: NDArray[np.bool_] | None = None,
     staged: bool = False,
     end_inside: bool = False,
+    src_clips: NDArray[np.bool_] | None = None,
 ) -> SearchResult:
     """Shortest path in the product from any start candidate to an accepting state.
 
@@ -170,6 +171,9 @@ def product_search(
     end_inside : bool
         No edge that clips the goal and ends outside it finishes the task (the
         robot would stop outside the place), unless no other path does.
+    src_clips : ndarray of bool, optional
+        Start candidates whose first segment does just that: with
+        ``end_inside`` they are left out unless no other path exists.
     """
     g = graph_of(level)
     cr = crossing_entries(g, el)
@@ -184,19 +188,23 @@ def product_search(
         node_ok = np.ones(len(level), np.bool_)
     size = len(level) * dfa.n_states
     final = np.isin(np.arange(dfa.n_states), list(dfa.accepting)) & end_inside
+    src = np.arange(src_node.shape[0])
+    if end_inside and src_clips is not None and not src_clips.all():
+        src = np.flatnonzero(~src_clips)
     for _ in range(2):
         cost, pred = np.empty(size), np.empty(size, np.int64)
         state = np.zeros(size, np.int8)
         goal, expanded, touched = product_astar(
             g.indptr, g.indices, g.weight, cr.entry, cr.ptr, cr.length, cr.flat, cr.hot,
             dfa.table.astype(np.int64), live.astype(np.bool_), acc,
-            cl_ptr, cl_xyz, cl_rad, cl_k, _xyz(g), src_node.astype(np.int64),
-            src_q.astype(np.int64), src_cost.astype(np.float64), node_ok.astype(np.bool_),
+            cl_ptr, cl_xyz, cl_rad, cl_k, _xyz(g), src_node[src].astype(np.int64),
+            src_q[src].astype(np.int64), src_cost[src].astype(np.float64), node_ok.astype(np.bool_),
             cost, pred, state, np.empty(size), final,
         )  # fmt: skip
         if goal >= 0 or not final.any():
             break
         final[:] = False  # only a flight that clips the goal: it stops just outside
+        src = np.arange(src_node.shape[0])
     if goal < 0:
         return SearchResult([], [], -1, float("inf"), int(expanded), int(touched))
     nq = dfa.n_states
@@ -206,7 +214,7 @@ def product_search(
         nodes.append(s // nq)
         states.append(s % nq)
         s = int(pred[s])
-    source = -2 - s
+    source = int(src[-2 - s])
     return SearchResult(
         nodes[::-1], states[::-1], source, float(cost[goal]), int(expanded), int(touched)
     )

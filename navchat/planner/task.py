@@ -61,6 +61,9 @@ class Task:
     cand_node, cand_q, cand_cost : ndarray
         Landmarks reachable from the start by a straight segment, the DFA
         state on arrival and the segment's length.
+    cand_clips : ndarray of bool
+        Per candidate: its segment finishes the task only by clipping a goal
+        on the way, and ends outside it (the flight would stop outside).
     clearance_m : float
         Metres kept from the places the formula forbids; ``dfa`` is then the
         automaton of the formula whose negative occurrences read places dilated
@@ -90,6 +93,16 @@ class Task:
     clearance_m: float = 0.0
     props: tuple[str, ...] = ()
     shown_regions: list[list[Region]] | None = None
+    cand_clips: np.ndarray | None = None
+
+    def first_candidate(self) -> int:
+        """The nearest start candidate whose segment does not stop outside the goal it clips.
+
+        The nearest of all when every one does.
+        """
+        if self.cand_clips is None or self.cand_clips.all():
+            return 0
+        return int(np.flatnonzero(~self.cand_clips)[0])
 
 
 _LATLON = re.compile(r"^\s*(-?\d+(?:\.\d*)?)\s*,\s*(-?\d+(?:\.\d*)?)\s*$")
@@ -164,11 +177,12 @@ def _start_moves(
     lat: float,
     lon: float,
     start_letter: int,
-) -> tuple[np.ndarray, np.ndarray, list[int], set[int]]:
+) -> tuple[np.ndarray, np.ndarray, list[int], set[int], np.ndarray]:
     """The landmarks a straight first segment reaches, their DFA state on arrival, the letters.
 
-    Returns the candidates, their distances, the state after each first segment
-    and every letter the map (and those segments) can produce.
+    Returns the candidates, their distances, the state after each first segment,
+    every letter the map (and those segments) can produce, and whether each
+    segment finishes the task only by clipping a goal and ends outside it.
     """
     q_start = dfa.step(dfa.initial, start_letter)
     lm = hmap.landmarks
@@ -177,7 +191,9 @@ def _start_moves(
         regions, np.full(len(cand), lat), np.full(len(cand), lon), lm.lat[cand], lm.lon[cand]
     )
     cand_q = []
+    clips = np.zeros(len(cand), np.bool_)
     seen = set(letters.letters) | {start_letter}
+    done = dfa.accepting
     for k, seq in enumerate(seqs):
         seq = [start_letter, *seq[1:-1], int(letters.node[cand[k]])]
         seen.update(seq)
@@ -188,7 +204,11 @@ def _start_moves(
                 q = dfa.step(q, m)
             prev = m
         cand_q.append(q)
-    return cand, dist, cand_q, seen
+        end = seq[-1]
+        # as the graph search's rule for edges: done mid-segment, but not at its end
+        at_end = q_start if end == start_letter else dfa.step(q_start, end)
+        clips[k] = q in done and q_start not in done and at_end not in done
+    return cand, dist, cand_q, seen, clips
 
 
 def never_met(
@@ -294,7 +314,8 @@ def prepare(
     start_letter = int(point_mask(regions, np.array([lat]), np.array([lon]))[0])
     q_start = dfa.step(dfa.initial, start_letter)
 
-    cand, dist, cand_q, seen = _start_moves(hmap, dfa, regions, letters, lat, lon, start_letter)
+    cand, dist, cand_q, seen, clips = _start_moves(hmap, dfa, regions, letters, lat, lon,
+                                                   start_letter)  # fmt: skip
     live_set = dfa.live_states(seen)
     live = np.zeros(dfa.n_states, bool)
     live[list(live_set)] = True
@@ -307,7 +328,8 @@ def prepare(
     return Task(
         hmap=hmap, formula=f, dfa=dfa, bound=bound, regions=regions, letters=letters, live=live,
         start=(lat, lon), start_letter=start_letter, q_start=q_start, cand_node=cand[ok],
-        cand_q=qs[ok], cand_cost=np.asarray(dist, float)[ok], accept_m=float(accept_m),
+        cand_q=qs[ok], cand_cost=np.asarray(dist, float)[ok], cand_clips=clips[ok],
+        accept_m=float(accept_m),
         map_letters=frozenset(seen),
         expressions={p: v for p, v in bindings.items() if isinstance(v, str)},
         clearance_m=float(clearance_m), props=tuple(props),
