@@ -50,3 +50,29 @@ def test_a_segment_into_the_hole_of_a_ring_crosses_the_ring() -> None:
     assert letters == [0, 4, 0]
     assert enters(0.04, 0.07, 0.07, 0.07, 4, *PACKED.arrays(), np.empty(4096))
     assert not enters(0.04, 0.07, 0.07, 0.07, 3, *PACKED.arrays(), np.empty(4096))
+
+
+def test_a_segment_reads_every_one_of_many_small_places_it_crosses() -> None:
+    # 'avoid every school': hundreds of disks, packed by longitude and read only where a
+    # segment's longitudes can meet them; a wide town among them spans many of their runs
+    rng = np.random.default_rng(3)
+    lon, lat = rng.uniform(0.0, 0.3, 400), rng.uniform(0.0, 0.3, 400)
+    small = [Region(None, float(y), float(x), 300.0, ("d", k, 300.0, 0.0))
+             for k, (x, y) in enumerate(zip(lon, lat, strict=True))]  # fmt: skip
+    town = Region(shapely.box(0.1, 0.05, 0.25, 0.08), 0.065, 0.175, 50.0, ("t", 0, 50.0, 0.0))
+    regions = [small[:200], [*small[200:], town]]
+    packed = pack(regions)
+    for _ in range(60):
+        (ax, bx), (ay, by) = rng.uniform(0.0, 0.3, 2), rng.uniform(0.0, 0.3, 2)
+        letters = segment_letters(packed, np.array([ay]), np.array([ax]), np.array([by]),
+                                  np.array([bx]), np.array([0]), np.array([0]))[0]  # fmt: skip
+        read = 0
+        for m in letters:
+            read |= m
+        t = np.linspace(0.0, 1.0, 4001)[1:-1]
+        px, py = ax + t * (bx - ax), ay + t * (by - ay)
+        seen = 0
+        for b, group in enumerate(regions):
+            if any(r.contains(py, px).any() for r in group):
+                seen |= 1 << b
+        assert seen & ~read == 0, ((ax, ay), (bx, by), letters)

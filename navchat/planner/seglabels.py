@@ -27,8 +27,12 @@ __all__ = ["Packed", "letter_arrays", "pack", "segment_letters"]
 class Packed:
     """Regions as flat arrays.
 
-    ``box[r]`` is ``(minlon, minlat, maxlon, maxlat)``, ``bit[r]`` the letter
-    bit, ``kind[r]`` 0 for a polygon (rings ``ring_ptr[r]:ring_ptr[r+1]``
+    ``box[r]`` is ``(minlon, minlat, maxlon, maxlat, reach)``, the regions
+    in order of ``minlon`` and ``reach`` the largest ``maxlon`` so far, so
+    that a segment reads only the run of regions whose longitudes can meet
+    its own (:func:`~navchat.planner.kernels.segments.lon_span`: "avoid every
+    school" binds thousands of small places), ``bit[r]`` the letter bit,
+    ``kind[r]`` 0 for a polygon (rings ``ring_ptr[r]:ring_ptr[r+1]``
     into ``ring_start``, coordinates ``x, y``) or 1 for a disk (centre
     ``cx, cy`` in degrees, radius ``rad`` in metres).
     """
@@ -67,25 +71,28 @@ def _pack(regions: Sequence[Sequence[Region]]) -> Packed:
     ys: list[NDArray[np.float64]] = []
     cx, cy, rad = [], [], []
     n_xy = 0
-    for b, group in enumerate(regions):
-        for reg in group:
-            box.append(reg.bounds())
-            bit.append(b)
-            cx.append(reg.lon)
-            cy.append(reg.lat)
-            rad.append(reg.radius_m)
-            if reg.polygon is None:
-                kind.append(1)
-            else:
-                kind.append(0)
-                for xy in reg.rings:
-                    xs.append(xy[:, 0])
-                    ys.append(xy[:, 1])
-                    n_xy += xy.shape[0]
-                    ring_start.append(n_xy)
-            ring_ptr.append(len(ring_start) - 1)
+    members = [(b, reg) for b, group in enumerate(regions) for reg in group]
+    members.sort(key=lambda m: m[1].bounds()[0])  # stable: ties keep the regions' order
+    for b, reg in members:
+        box.append(reg.bounds())
+        bit.append(b)
+        cx.append(reg.lon)
+        cy.append(reg.lat)
+        rad.append(reg.radius_m)
+        if reg.polygon is None:
+            kind.append(1)
+        else:
+            kind.append(0)
+            for xy in reg.rings:
+                xs.append(xy[:, 0])
+                ys.append(xy[:, 1])
+                n_xy += xy.shape[0]
+                ring_start.append(n_xy)
+        ring_ptr.append(len(ring_start) - 1)
+    bounds = np.asarray(box, np.float64).reshape(-1, 4)
+    reach = np.maximum.accumulate(bounds[:, 2]) if len(bounds) else np.zeros(0)
     return Packed(
-        box=np.asarray(box, np.float64).reshape(-1, 4),
+        box=np.ascontiguousarray(np.column_stack([bounds, reach])),
         bit=np.asarray(bit, np.int64),
         kind=np.asarray(kind, np.int64),
         ring_ptr=np.asarray(ring_ptr, np.int64),

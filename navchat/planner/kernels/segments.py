@@ -132,6 +132,17 @@ def _emit(letter, m, seq, want, lo, n_want):
 
 
 @kernel(inline=True)
+def lon_span(box, lo_x, hi_x):
+    """The run ``r0:r1`` of the packed regions whose longitudes can meet ``[lo_x, hi_x]``.
+
+    The regions come in order of their least longitude (``box[:, 0]``) and
+    ``box[:, 4]`` is the largest greatest longitude so far, so those before
+    ``r0`` all end west of ``lo_x`` and those from ``r1`` on start east of ``hi_x``.
+    """
+    return np.searchsorted(box[:, 4], lo_x), np.searchsorted(box[:, 0], hi_x, side="right")
+
+
+@kernel(inline=True)
 def _read(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_start, x, y, cx, cy, rad,
           seq, cuts, near, want, lo, n_want):  # fmt: skip
     """:func:`letters_one`, or (``n_want >= 0``) whether the letters are ``want[lo:lo + n_want]``:
@@ -141,7 +152,8 @@ def _read(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_start, x, 
     lo_y, hi_y = min(ay, by), max(ay, by)
     n = 0
     any_near = False
-    for r in range(box.shape[0]):
+    r0, r1 = lon_span(box, lo_x, hi_x)
+    for r in range(r0, r1):
         near[r] = (
             box[r, 0] <= hi_x and box[r, 2] >= lo_x and box[r, 1] <= hi_y and box[r, 3] >= lo_y
         )
@@ -160,7 +172,7 @@ def _read(ax, ay, bx, by, first, last, box, bit, kind, ring_ptr, ring_start, x, 
         t, px, py = _stretch(ax, ay, bx, by, cuts, n, k, prev)
         if t - prev > 1e-12 or not any_near:
             letter = 0
-            for r in range(box.shape[0]):
+            for r in range(r0, r1):
                 if (
                     near[r]
                     and (letter >> bit[r]) & 1 == 0
@@ -199,7 +211,8 @@ def enters(ax, ay, bx, by, bits, box, bit, kind, ring_ptr, ring_start, x, y, cx,
     """
     lo_x, hi_x = min(ax, bx), max(ax, bx)
     lo_y, hi_y = min(ay, by), max(ay, by)
-    for r in range(box.shape[0]):
+    r0, r1 = lon_span(box, lo_x, hi_x)
+    for r in range(r0, r1):
         if (bits >> bit[r]) & 1 == 0:
             continue
         if not (box[r, 0] <= hi_x and box[r, 2] >= lo_x and box[r, 1] <= hi_y
