@@ -195,8 +195,8 @@ def _bulk_crossings(level: Level, regs: Sequence[Region]) -> None:
     if polys:
         bounds = np.asarray([shapely.boundary(r.polygon) for r in polys], dtype=object)
         ri, ei = level.edge_tree.query(bounds, predicate="intersects")
-        for k, r in enumerate(polys):
-            found[r.key].append(ei[ri == k])
+        for r, hit in zip(polys, _by_query(ri, ei, len(polys)), strict=True):
+            found[r.key].append(hit)
     if disks:
         boxes = shapely.box(*np.asarray([r.bounds() for r in disks]).T)
         ri, ei = level.edge_tree.query(boxes)
@@ -211,10 +211,21 @@ def _bulk_crossings(level: Level, regs: Sequence[Region]) -> None:
         qa = np.maximum(dx * dx + dy * dy, 1e-18)
         t = np.clip(-(ax * dx + ay * dy) / qa, 0.0, 1.0)  # closest approach
         close = (ax + t * dx) ** 2 + (ay + t * dy) ** 2 <= rad**2
-        for k, r in enumerate(disks):
-            found[r.key].append(ei[(ri == k) & close])
+        for r, hit in zip(disks, _by_query(ri[close], ei[close], len(disks)), strict=True):
+            found[r.key].append(hit)
     for key, parts in found.items():
         cache[key] = np.unique(np.concatenate(parts)) if parts else np.zeros(0, np.int64)
+
+
+def _by_query(ri: NDArray[np.int64], ei: NDArray[np.int64], n: int) -> list[NDArray[np.int64]]:
+    """``ei`` split by query ``ri``, each part in its order: one sort, not a scan per region.
+
+    >>> [p.tolist() for p in _by_query(np.array([1, 0, 1]), np.array([5, 6, 7]), 3)]
+    [[6], [5, 7], []]
+    """
+    order = np.argsort(ri, kind="stable")
+    cut = np.searchsorted(ri[order], np.arange(n + 1))
+    return [ei[order[cut[k] : cut[k + 1]]] for k in range(n)]
 
 
 def boundary_landmarks(level: Level, reg: Region) -> NDArray[np.int64]:
