@@ -17,7 +17,7 @@ from navchat.maps.derived import KeptValues
 from navchat.maps.hmap import EARTH_RADIUS_M, Level, haversine_m
 from navchat.planner.labels import lon_order
 
-__all__ = ["nearest", "nearest_to_location", "smallest"]
+__all__ = ["nearest", "nearest_many", "nearest_to_location", "smallest"]
 
 _DEG_M = np.pi / 180.0 * EARTH_RADIUS_M
 
@@ -49,6 +49,50 @@ def nearest(
             if d[part[-1]] <= half * _DEG_M * 0.999 or hi - lo >= n:
                 return sel[part].astype(np.int64), d[part]
         half *= 2
+
+
+_HUDDLE_DEG = 0.01  # points closer together than this share one window (nearest_many)
+
+
+def nearest_many(
+    level: Level, lat: NDArray[np.float64], lon: NDArray[np.float64], k: int
+) -> list[NDArray[np.int64]]:
+    """:func:`nearest` of each point (indices only), points huddled together read from one window.
+
+    The corners of a small place (a school's outline) lie within metres of
+    each other: their windows are nearly the same, so one window round them
+    all is read once, and each point ranks its points by the same rule as
+    :func:`nearest`. A point whose ``k``-th is not within the window's
+    margin, and points spread wider than ``_HUDDLE_DEG``, ask :func:`nearest`.
+    """
+    lat, lon = np.asarray(lat, float), np.asarray(lon, float)
+    if lat.size == 0:
+        return []
+    spread = max(float(np.ptp(lat)), float(np.ptp(lon)))
+    k = min(k, len(level))
+    if spread > _HUDDLE_DEG or k == 0 or lat.size == 1:
+        return [nearest(level, float(a), float(b), k)[0] for a, b in zip(lat, lon, strict=True)]
+    order, lon_sorted = lon_order(level)
+    half = 0.01  # degrees of latitude, as nearest's first window
+    c = max(float(np.cos(np.radians(np.abs(lat).max()))), 1e-6)
+    lo = np.searchsorted(lon_sorted, lon.min() - half / c)
+    hi = np.searchsorted(lon_sorted, lon.max() + half / c, "right")
+    strip = order[lo:hi]
+    sel = strip[(level.lat[strip] >= lat.min() - half) & (level.lat[strip] <= lat.max() + half)]
+    if sel.size < k:
+        return [nearest(level, float(a), float(b), k)[0] for a, b in zip(lat, lon, strict=True)]
+    d = np.asarray(haversine_m(lat[:, None], lon[:, None], level.lat[sel][None, :],
+                               level.lon[sel][None, :]), dtype=float)  # fmt: skip
+    part = np.argsort(d, axis=1, kind="stable")[:, :k]
+    kth = np.take_along_axis(d, part[:, -1:], axis=1)[:, 0]
+    out = []
+    for i, (a, b) in enumerate(zip(lat, lon, strict=True)):
+        # every point outside the window is farther than ``half`` from each of these
+        if kth[i] <= half * _DEG_M * 0.999:
+            out.append(sel[part[i]].astype(np.int64))
+        else:
+            out.append(nearest(level, float(a), float(b), k)[0])
+    return out
 
 
 _KEPT = 1 << 16  # (location, k) pairs whose neighbours are kept at most (96 of them: 50 MB)

@@ -35,7 +35,7 @@ from navchat.maps.hmap import Level
 from navchat.planner.kernels.greatcircle import distance_m
 from navchat.planner.kernels.visibility import nearest_of, visibility_search
 from navchat.planner.labels import Region, boundary_landmarks, level_mask, lon_order, point_mask
-from navchat.planner.nearby import nearest, nearest_to_location, smallest
+from navchat.planner.nearby import nearest_many, nearest_to_location, smallest
 from navchat.planner.regions import DEG_M
 from navchat.planner.seglabels import pack, segment_letters
 
@@ -67,7 +67,7 @@ def _vertex_landmarks(level: Level, reg: Region) -> NDArray[np.int64]:
         while xy.shape[0] > _VERTICES:
             xy = shapely.get_coordinates(shapely.simplify(outline, tol))
             tol *= 2
-        near = [nearest(level, float(p[1]), float(p[0]), _PER_VERTEX)[0] for p in xy]
+        near = nearest_many(level, xy[:, 1], xy[:, 0], _PER_VERTEX)
         return np.unique(np.concatenate(near)) if near else np.zeros(0, np.int64)
 
     return level.derived.get(f"planner.vertex_landmarks.{reg.key}", build)
