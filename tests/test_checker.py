@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pytest
 import shapely
 
 from navchat.ltl.formula import parse
@@ -54,3 +55,32 @@ def test_length_and_final_position() -> None:
     assert abs(res.length_m - 166_792) < 200  # 1.5 degrees of longitude at lat 0.5
     # ending outside again is fine for F(b) but not for a goal that must hold at the end
     assert not check_route(parse("F(b & G(b))"), {"b": [B]}, (0.5, -1.0), [(0.5, 1.5)]).ok
+
+
+def test_the_closest_of_many_avoided_places_is_found_nearest_first(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # 'avoid every school': the checker reads places in order of a lower bound and stops
+    # when none left can be closer; it must find what reading every place finds
+    import numpy as np
+
+    from navchat.planner import check
+
+    rng = np.random.default_rng(5)
+    lon, lat = rng.uniform(-71.6, -71.2, 300), rng.uniform(41.6, 42.0, 300)
+    areas = [Area(shapely.Point(x, y), float(y), float(x)) for x, y in zip(lon, lat, strict=True)]
+    areas += [Area(shapely.box(x, y, x + 0.03, y + 0.02), y + 0.01, x + 0.015)
+              for x, y in zip(lon[:60] + 0.01, lat[:60], strict=True)]  # fmt: skip
+    tried = 0
+    for f in ("G(!b)", "F(a) & G(!b)", "!b U a"):
+        for _ in range(6):
+            lats, lons = rng.uniform(41.6, 42.0, 3), rng.uniform(-71.6, -71.2, 3)
+            route = [(float(a), float(b)) for a, b in zip(lats, lons, strict=True)]
+            places = {"a": [B], "b": areas}
+            res = check_route(parse(f), places, (41.8, -71.4), route, clearance_m=25.0)
+            with monkeypatch.context() as m:  # no bound: every place is read
+                m.setattr(check, "_lower_bounds", lambda v, *_: np.zeros(len(v)))
+                every = check_route(parse(f), places, (41.8, -71.4), route, clearance_m=25.0)
+            assert (res.min_clearance_m, res.closest) == (every.min_clearance_m, every.closest)
+            tried += res.min_clearance_m is not None
+    assert tried >= 12

@@ -220,7 +220,13 @@ def _clearance(
     must = _must_avoid(formula, tuple(trace), tuple(props))
     best: float | None = None
     who: str | None = None
-    for (p, _), view in zip(flat, views, strict=True):
+    # nearest first by a bound no larger than the distance: the rest cannot be closer
+    # ("avoid every school" is some 9,000 places, nearly all of them kilometres away)
+    bound = _lower_bounds(views, flight.corners, accept_m)
+    for k in np.argsort(bound, kind="stable"):
+        if best is not None and bound[k] >= best:
+            break
+        (p, _), view = flat[k], views[k]
         sel = np.flatnonzero(must[pos, props.index(p)])
         if sel.size == 0:
             continue
@@ -228,6 +234,39 @@ def _clearance(
         if best is None or d < best:
             best, who = d, p
     return best, who
+
+
+def _lower_bounds(
+    views: Sequence[View], corners: NDArray[np.float64], accept_m: float
+) -> NDArray[np.float64]:
+    """Per area, metres from the whole flight to a disk holding the area (in its plane).
+
+    Never more than :func:`_distance_m` of any stretch of the flight: the
+    stretches lie on the flight, and the area in the disk (a point feature's
+    disk is its accept radius; a polygon's holds its bounding box).
+    """
+    if not views:
+        return np.zeros(0)
+    n = len(views)
+    centre, radius, plane = np.empty((n, 2)), np.empty(n), np.empty((n, 2))
+    for k, v in enumerate(views):
+        plane[k] = v.plane
+        if v.polygonal:
+            x0, y0, x1, y1 = shapely.bounds(v.area.geometry)
+            centre[k] = (x0 + x1) / 2, (y0 + y1) / 2
+            radius[k] = np.hypot((x1 - x0) / 2 * v.plane[0], (y1 - y0) / 2 * v.plane[1])
+        else:
+            centre[k], radius[k] = (v.area.lon, v.area.lat), accept_m
+    pts = corners[None, :, :] * plane[:, None, :]  # (area, corner, xy) in each area's plane
+    c = (centre * plane)[:, None, :]
+    if pts.shape[1] == 1:
+        gap = np.hypot(*(pts[:, 0, :] - c[:, 0, :]).T)
+    else:
+        a, d = pts[:, :-1, :], pts[:, 1:, :] - pts[:, :-1, :]
+        t = np.clip(((c - a) * d).sum(-1) / np.maximum((d * d).sum(-1), 1e-18), 0.0, 1.0)
+        gap = np.hypot(*np.moveaxis(a + t[..., None] * d - c, -1, 0)).min(axis=1)
+    # a hair below: the same arithmetic as _distance_m, so rounding cannot lift it above
+    return np.maximum(gap - radius, 0.0) * (1 - 1e-9) - 1e-6
 
 
 def _distance_m(view: View, line: NDArray[np.float64], accept_m: float) -> float:
