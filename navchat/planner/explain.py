@@ -172,6 +172,23 @@ def _prepared_areas(level: Level) -> np.ndarray:
     return level.derived.get("planner.prepared_areas", build)
 
 
+def _near_route(
+    regions: Sequence[Region], lat: np.ndarray, lon: np.ndarray
+) -> np.ndarray:
+    """Indices of the regions whose bounds meet the box of some leg of the flight (or the start).
+
+    Only those can hold the start or meet a leg: a proposition bound to
+    thousands of places ("avoid every school") is read near the route alone.
+    """
+    box = np.asarray([r.bounds() for r in regions], float).reshape(-1, 4)
+    a, b = (slice(None, -1), slice(1, None)) if len(lat) > 1 else (slice(None), slice(None))
+    lo_x, hi_x = np.minimum(lon[a], lon[b]), np.maximum(lon[a], lon[b])
+    lo_y, hi_y = np.minimum(lat[a], lat[b]), np.maximum(lat[a], lat[b])
+    x0, y0, x1, y1 = (box[:, j : j + 1] for j in range(4))
+    meets = (lo_x <= x1) & (hi_x >= x0) & (lo_y <= y1) & (hi_y >= y0)
+    return np.flatnonzero(meets.any(axis=1))
+
+
 def describe_used(
     bound: Mapping[str, Sequence[Feature]],
     regions: Sequence[Sequence[Region]],
@@ -198,7 +215,8 @@ def describe_used(
         if len(feats) < 2 or i >= len(regions):
             continue
         first: tuple[int, float, int] | None = None
-        for k, reg in enumerate(regions[i]):
+        for k in _near_route(regions[i], lat, lon):
+            reg = regions[i][k]
             hit: tuple[int, float, int] | None = None
             if bool(reg.contains(lat[:1], lon[:1])[0]):
                 hit = (-1, 0.0, k)

@@ -48,20 +48,32 @@ def point_mask(
     """Letter bit masks of points: bit ``i`` when inside any region of ``regions[i]``."""
     lat, lon = np.atleast_1d(np.asarray(lat, float)), np.atleast_1d(np.asarray(lon, float))
     mask = np.zeros(lat.shape[0], np.int32)
+    flat, box = _flat_bounds(regions)
+    if not flat or lat.shape[0] == 0:
+        return mask
     order = np.argsort(lon, kind="stable")
     lon_sorted = lon[order]
-    for bit, group in enumerate(regions):
-        for reg in group:
-            x0, y0, x1, y1 = reg.bounds()
-            # points in the region's longitude strip, then its latitude range
-            strip = order[
-                np.searchsorted(lon_sorted, x0) : np.searchsorted(lon_sorted, x1, "right")
-            ]
-            sel = strip[(lat[strip] >= y0) & (lat[strip] <= y1)]
-            if sel.size:
-                hit = sel[reg.contains(lat[sel], lon[sel])]
-                mask[hit] |= 1 << bit
+    # each region's longitude strip of the points at once: most regions of a long list
+    # ('every school') hold none of a route's few points
+    lo = np.searchsorted(lon_sorted, box[:, 0])
+    hi = np.searchsorted(lon_sorted, box[:, 2], "right")
+    for k in np.flatnonzero(hi > lo):
+        bit, reg = flat[k]
+        strip = order[lo[k] : hi[k]]
+        sel = strip[(lat[strip] >= box[k, 1]) & (lat[strip] <= box[k, 3])]
+        if sel.size:
+            hit = sel[reg.contains(lat[sel], lon[sel])]
+            mask[hit] |= 1 << bit
     return mask
+
+
+def _flat_bounds(
+    regions: Sequence[Sequence[Region]],
+) -> tuple[list[tuple[int, Region]], NDArray[np.float64]]:
+    """Every region with its letter bit, and their bounds as an (R, 4) array."""
+    flat = [(bit, reg) for bit, group in enumerate(regions) for reg in group]
+    box = np.asarray([reg.bounds() for _, reg in flat], np.float64).reshape(-1, 4)
+    return flat, box
 
 
 def segment_sequences(
@@ -78,15 +90,15 @@ def segment_sequences(
     lo_x, hi_x = np.minimum(a_lon, b_lon), np.maximum(a_lon, b_lon)
     lo_y, hi_y = np.minimum(a_lat, b_lat), np.maximum(a_lat, b_lat)
     spans: list[list[tuple[float, float, int]]] = [[] for _ in range(n)]
-    for bit, group in enumerate(regions):
-        for reg in group:
-            x0, y0, x1, y1 = reg.bounds()
-            near = np.flatnonzero((lo_x <= x1) & (hi_x >= x0) & (lo_y <= y1) & (hi_y >= y0))
-            if near.size == 0:
-                continue
-            ivs = reg.intervals(a_lon[near], a_lat[near], b_lon[near], b_lat[near])
-            for k, iv in zip(near, ivs, strict=True):
-                spans[k].extend((t0, t1, bit) for t0, t1 in iv)
+    flat, box = _flat_bounds(regions)
+    x0, y0, x1, y1 = (box[:, i : i + 1] for i in range(4))
+    meets = (lo_x <= x1) & (hi_x >= x0) & (lo_y <= y1) & (hi_y >= y0)  # (region, segment)
+    for r in np.flatnonzero(meets.any(axis=1)):
+        bit, reg = flat[r]
+        near = np.flatnonzero(meets[r])
+        ivs = reg.intervals(a_lon[near], a_lat[near], b_lon[near], b_lat[near])
+        for k, iv in zip(near, ivs, strict=True):
+            spans[k].extend((t0, t1, bit) for t0, t1 in iv)
     start = point_mask(regions, a_lat, a_lon)
     end = point_mask(regions, b_lat, b_lon)
     return [_sequence(spans[k], int(start[k]), int(end[k])) for k in range(n)]

@@ -82,6 +82,11 @@ class Region:
 
     def bounds(self) -> tuple[float, float, float, float]:
         """``(minlon, minlat, maxlon, maxlat)``."""
+        return self._bounds
+
+    @cached_property
+    def _bounds(self) -> tuple[float, float, float, float]:
+        # read by every labelling of every task that binds this place
         if self.polygon is not None:
             b = self.polygon.bounds
             return (b[0], b[1], b[2], b[3])
