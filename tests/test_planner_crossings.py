@@ -42,3 +42,26 @@ def test_every_entry_that_changes_the_letter_is_read(
         assert dense.tolist() == sparse.tolist()
     assert cr.hot[g.src[cr.entry]].all()
     assert int(cr.hot.sum()) == np.unique(g.src[cr.entry]).size
+
+
+def test_the_bulk_query_finds_the_edges_each_region_finds_alone() -> None:
+    # many places ('avoid every hospital') are labelled by one R-tree query once the tree
+    # is built, one by one before: both must give every region the same edges
+    from navchat.maps.derived import DerivedState
+    from navchat.planner.labels import _bulk_crossings, _crossing_edges, region_of
+
+    hmap = open_map("liechtenstein", progress=False)
+    lm = hmap.landmarks
+    towns = hmap.levels["city"]
+    regions = [region_of(towns, i, 50.0) for i in range(len(towns))]
+    regions += [region_of(lm, int(i), 150.0) for i in np.linspace(0, len(lm) - 1, 40).astype(int)]
+    alone = {r.key: _crossing_edges(lm, r).tolist() for r in regions}
+    saved = lm.derived
+    object.__setattr__(lm, "derived", DerivedState())  # an empty cache: the bulk query fills it
+    try:
+        _bulk_crossings(lm, regions)
+        together = {r.key: _crossing_edges(lm, r).tolist() for r in regions}
+    finally:
+        object.__setattr__(lm, "derived", saved)
+    assert together == alone
+    assert sum(map(len, alone.values())) > 100

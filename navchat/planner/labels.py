@@ -25,7 +25,7 @@ import shapely
 from numpy.typing import NDArray
 
 from navchat.maps.derived import KeptValues
-from navchat.maps.edgeboxes import edges_meeting_box
+from navchat.maps.edgeboxes import box_index, edges_meeting_box
 from navchat.maps.hmap import Level
 from navchat.planner.boundgrid import near_boundary
 from navchat.planner.regions import DEG_M, Region, RegionKey, region_of
@@ -195,7 +195,12 @@ def _crossing_edges(level: Level, reg: Region) -> NDArray[np.int64]:
     return cache[reg.key]
 
 
-_BULK = 8  # more uncached regions than this: one R-tree query for all of them
+_BULK = 8  # more uncached regions than this: one query of the edge R-tree for all of them
+# ... once the R-tree is built. A process without it (a one-shot command) builds it (0.7 s
+# on the 80 km twin) only for more regions than this, and reads fewer one by one, about
+# 1 ms each, by the box index (a fifth of a second to make) when more than _INDEXED
+_BULK_COLD = 500
+_INDEXED = 30
 
 
 def _bulk_crossings(level: Level, regs: Sequence[Region]) -> None:
@@ -321,8 +326,11 @@ def _edge_sequences(
 
     cache = _crossings_cache(level)
     todo = [r for group in regions for r in group if r.key not in cache]
-    if len(todo) > _BULK and level.edges.shape[0]:
+    built = "edge_tree" in vars(level)
+    if len(todo) > (_BULK if built else _BULK_COLD) and level.edges.shape[0]:
         _bulk_crossings(level, todo)
+    elif len(todo) > _INDEXED:
+        box_index(level)
     cand = [_crossing_edges(level, reg) for group in regions for reg in group]
     crossing = np.unique(np.concatenate(cand)) if cand else np.zeros(0, np.int64)
     e = level.edges[crossing]
