@@ -207,14 +207,18 @@ def product_search(
         src = np.arange(src_node.shape[0])
     if goal < 0:
         return SearchResult([], [], -1, float("inf"), int(expanded), int(touched))
-    nq = dfa.n_states
+    nodes, states, source = _path_to(int(goal), pred, dfa.n_states)
+    return SearchResult(
+        nodes, states, int(src[source]), float(cost[goal]), int(expanded), int(touched)
+    )
+
+
+def _path_to(goal: int, pred: NDArray[np.int64], nq: int) -> tuple[list[int], list[int], int]:
+    """Landmarks and DFA states from a start candidate to ``goal``, and that candidate's index."""
     nodes, states = [], []
-    s = int(goal)
+    s = goal
     while s >= 0:
         nodes.append(s // nq)
         states.append(s % nq)
         s = int(pred[s])
-    source = int(src[-2 - s])
-    return SearchResult(
-        nodes[::-1], states[::-1], source, float(cost[goal]), int(expanded), int(touched)
-    )
+    return nodes[::-1], states[::-1], -2 - s
