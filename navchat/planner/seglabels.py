@@ -65,16 +65,23 @@ def pack(regions: Sequence[Sequence[Region]]) -> Packed:
     return packed
 
 
+def _finite(bounds: tuple[float, float, float, float]) -> tuple[float, float, float, float]:
+    """The bounds, or the whole plane when they are not numbers (always read, never skipped)."""
+    if all(np.isfinite(bounds)):
+        return bounds
+    return (-np.inf, -np.inf, np.inf, np.inf)
+
+
 def _pack(regions: Sequence[Sequence[Region]]) -> Packed:
     box, bit, kind, ring_ptr, ring_start = [], [], [], [0], [0]
     xs: list[NDArray[np.float64]] = []
     ys: list[NDArray[np.float64]] = []
     cx, cy, rad = [], [], []
     n_xy = 0
-    members = [(b, reg) for b, group in enumerate(regions) for reg in group]
-    members.sort(key=lambda m: m[1].bounds()[0])  # stable: ties keep the regions' order
-    for b, reg in members:
-        box.append(reg.bounds())
+    members = [(b, reg, _finite(reg.bounds())) for b, group in enumerate(regions) for reg in group]
+    members.sort(key=lambda m: m[2][0])  # stable: ties keep the regions' order
+    for b, reg, reg_box in members:
+        box.append(reg_box)
         bit.append(b)
         cx.append(reg.lon)
         cy.append(reg.lat)
