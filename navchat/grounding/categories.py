@@ -8,7 +8,8 @@ against their names: "the hospital" is an ``amenity=hospital``, never the
 state forest, never the footpath "Forest Trail".
 
 :func:`category_kinds` reads the expression: its words without determiners,
-singular, are one of the map's kinds ("school"), or mean one closely enough
+singular, are one of the map's kinds ("school"; "every school" and "all
+schools" too), or mean one closely enough
 by embedding ("train station" → railway station). The kind named comes
 first; kinds nearly as close follow, ranked below every feature of the
 kind named.
@@ -34,6 +35,16 @@ RELATED_KIND_SIMILARITY = 0.72
 _NOT_CATEGORIES = frozenset({"place", "yes"})
 # The most related kinds offered besides the one named.
 _MAX_RELATED = 4
+# Words that say how many of a kind, never which kind: "every hospital", "all state forests".
+_QUANTIFIERS = frozenset({"all", "every", "each"})
+
+
+def _kind_words(text: str) -> list[str]:
+    """The content words of ``text`` without a leading quantifier ("all" state forests)."""
+    words = tokenize(text)
+    while words and words[0] in _QUANTIFIERS:
+        words = words[1:]
+    return words
 
 
 def singular(phrase: str) -> str:
@@ -59,7 +70,7 @@ def singular(phrase: str) -> str:
 
 def kind_said(text: str) -> str:
     """The common kind of place ``text`` is a reference to ("the hospitals" → hospital), or ""."""
-    phrase = singular(" ".join(tokenize(text)))
+    phrase = singular(" ".join(_kind_words(text)))
     return phrase if phrase in COMMON_KINDS else ""
 
 
@@ -84,7 +95,7 @@ def category_kinds(
     list of (kind, similarity)
         Empty when the expression names no kind of place.
     """
-    words = tokenize(text)
+    words = _kind_words(text)
     if not words:
         return []
     phrase = " ".join(words)
