@@ -193,6 +193,7 @@ class Navigator:
         UnsatisfiableError, UnreachableError
             No plan exists.
         """
+        from navchat.grounding.avoided import describe_reading
         from navchat.grounding.namesakes import check_namesakes
         from navchat.ltl.formula import parse
         from navchat.nl.words import say
@@ -229,7 +230,9 @@ class Navigator:
         # The ground record without its status: the plan record's proposition object.
         for letter, g in groundings.items():
             props[letter] = {k: v for k, v in g.to_dict().items() if k != "status"}
-        reading = _describe_reading(translation, groundings)
+        reading = describe_reading(
+            translation.utterance, translation.lifted, translation.start, groundings
+        )
         timing = {**plan.timing_s, "plan": round(time.perf_counter() - t0, 4)}
         return replace(
             plan,
@@ -255,13 +258,18 @@ class Navigator:
 
         Under "stay inside X" (a place held throughout, ``G(x)``) a place to
         visit is looked for inside X ("a school" → "a school in X"): one
-        outside could never be reached.
+        outside could never be reached. A place only avoided keeps every
+        feature that matches as well as the ``k``-th ("avoid the hospital":
+        all 45 hospitals, :func:`navchat.grounding.avoided.ground_avoided`).
 
         Raises
         ------
         UnknownPlaceError
             When an expression matches nothing on the map.
+        BadInputError
+            When an avoided expression matches too many places to avoid them all.
         """
+        from navchat.grounding.avoided import ground_avoided
         from navchat.ltl.occurrences import occurrences
 
         occ = occurrences(parse(translation.lifted))
@@ -271,8 +279,12 @@ class Navigator:
         for letter, expression in translation.propositions.items():
             if letter == translation.start:
                 continue
-            if within is not None and letter not in held and occ.get(letter, (False,))[0]:
+            pos, neg = occ.get(letter, (False, False))[:2]
+            if within is not None and letter not in held and pos:
                 expression = f"{expression} in {within}"
+            if neg and not pos:
+                out[letter] = ground_avoided(self._map, expression, k, threshold, near)
+                continue
             out[letter] = self.ground(expression, k=k, threshold=threshold, near=near)
         return out
 
@@ -375,24 +387,3 @@ def _start_point(hmap: HierarchicalMap, opts: PlanOptions) -> tuple[float, float
     except UnknownPlaceError as err:
         msg = f"the start {opts.start!r}: {err.message}"
         raise UnknownPlaceError(msg) from None
-
-
-def _describe_reading(translation: Translation, groundings: Mapping[str, Grounding]) -> str:
-    parts = []
-    for letter, g in groundings.items():
-        best = g.candidates[0]
-        if len(g.candidates) > 1:
-            names = ", ".join(c.describe() for c in g.candidates)
-            parts.append(
-                f"{letter} = {g.expression!r}: any of {len(g.candidates)} places ({names})"
-            )
-        else:
-            parts.append(
-                f"{letter} = {g.expression!r}: {best.describe()}, similarity {best.score:.2f}"
-            )
-        parts[-1] += f", {g.describe_relation()}" if g.relation else ""
-    if translation.start is not None:
-        parts.append(f"{translation.start} = the start point (to come back to)")
-    return (
-        f"I read {translation.utterance!r} as {translation.lifted}, where " + "; ".join(parts) + "."
-    )
