@@ -43,7 +43,7 @@ def test_k_and_threshold_limit_candidates(resolver: Resolver) -> None:
 
 
 def test_unknown_place_suggests_close_names(resolver: Resolver) -> None:
-    with pytest.raises(UnknownPlaceError, match="rhein"):
+    with pytest.raises(UnknownPlaceError, match="did you mean 'Rhein'"):
         resolver.ground("Rhine")
     with pytest.raises(UnknownPlaceError, match="Boston"):
         resolver.ground("Boston")

@@ -189,7 +189,7 @@ def test_an_unknown_anchor_is_named(li: Resolver) -> None:
     with pytest.raises(UnknownPlaceError) as err:
         li.ground("the church in Vaaduuzz")
     msg = err.value.message
-    assert "'Vaaduuzz' (in 'the church in Vaaduuzz')" in msg and "'vaduz'" in msg
+    assert "'Vaaduuzz' (in 'the church in Vaaduuzz')" in msg and "'Vaduz'" in msg
     assert "\n" not in msg and err.value.exit_code == 2
 
 

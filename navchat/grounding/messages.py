@@ -92,10 +92,13 @@ def no_head_message(
 
 
 def close_names(idx: GroundingIndex, text: str) -> str:
+    """``; did you mean 'Royville', 'Bayville'?``: names as the map writes them, or ""."""
     close = difflib.get_close_matches(
         normalize_name(text), list(idx.by_exact_name), n=3, cutoff=0.6
     )
-    return f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+    # The index keys are case-folded; a person retypes the name as the map spells it.
+    shown = [idx.keys[idx.exact(c)[0]][0] for c in close]
+    return f"; did you mean {', '.join(repr(c) for c in shown)}?" if shown else ""
 
 
 def unknown_message(idx: GroundingIndex, text: str, threshold: float) -> str:
