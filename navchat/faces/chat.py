@@ -359,6 +359,12 @@ class ChatSession:
     def _replan(
         self, utterance: str, translation: Translation, groundings: dict[str, Grounding]
     ) -> str:
+        from navchat.grounding.namesakes import check_namesakes
+        from navchat.ltl.formula import parse
+
+        # The places the plan flies to, as planning settles them ("Lincoln": Lincoln, RI
+        # only), so that the turn shows, and 'pick' chooses among, what is flown.
+        groundings = check_namesakes(parse(translation.lifted), groundings)
         plan = self.nav.plan_grounded(
             translation, groundings, start=self.start, planner=self.planner,
             clearance_m=self.clearance_m,

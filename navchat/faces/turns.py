@@ -39,6 +39,11 @@ def describe_turn(turn: Turn, hmap: HierarchicalMap) -> str:
                 f"  {letter} = {g.expression!r} → {best.feature.name} "
                 f"({g.level}{kind}, similarity {best.score:.2f})"
             )
+            if g.namesake_note:  # "Lincoln": Lincoln, RI; say so, and how to ask for the other
+                other = " or ".join(
+                    repr(n.expression) for n in g.namesakes if n.state != best.state
+                )
+                lines.append(f"    ({g.namesake_note}; say {other} for that one)")
             continue
         lines.append(f"  {letter} = {g.expression!r} → any of {len(g.candidates)} places:")
         options = "; ".join(

@@ -1,0 +1,32 @@
+"""The chat as an operator drives it: it shows what it flies, and keeps its questions open."""
+
+from __future__ import annotations
+
+import pytest
+from twostates_map import START, twostates_map
+
+from navchat.api import Navigator
+from navchat.faces.chat import ChatSession
+from navchat.maps.hmap import HierarchicalMap
+
+
+@pytest.fixture(scope="module")
+def twostates() -> HierarchicalMap:
+    return twostates_map()
+
+
+@pytest.fixture
+def chat(twostates: HierarchicalMap) -> ChatSession:
+    return ChatSession(Navigator(twostates, name="two states"), start=START)
+
+
+def test_a_plainly_meant_namesake_is_shown_as_flown(chat: ChatSession) -> None:
+    # The chat said "a = 'Lincoln' → any of 2 places: 1. Lincoln (city, RI); 2. Lincoln
+    # (city, MA) (they fit about equally well ...)" while the plan flew to Lincoln, RI only.
+    answer = chat.handle("go to Lincoln")
+    assert "any of 2 places" not in answer and "Lincoln (city, MA)" not in answer
+    assert "a = 'Lincoln' → Lincoln (city" in answer
+    assert "there is also Lincoln, MA" in answer and "say 'Lincoln, MA' for that one" in answer
+    shown = chat.history[-1].groundings["a"].candidates
+    assert [c.state for c in shown] == ["RI"]
+    assert chat.history[-1].plan.waypoints[-1].lat < 41.95
