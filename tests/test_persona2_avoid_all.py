@@ -54,7 +54,7 @@ def test_an_avoided_kind_binds_every_equal_match_not_the_k_nearest(
         "Kent Hospital",
         "Hull Hospital",
     }
-    assert "b = 'the hospital': all 2 places (Kent Hospital" in plan.explanation
+    assert "b = 'the hospital': both places (Kent Hospital" in plan.explanation
     visit = Translation("go to the hospital", "F(a)", MappingProxyType({"a": "the hospital"}))
     assert len(nav.ground_translation(visit, k=1, near=START)["a"].candidates) == 1
 

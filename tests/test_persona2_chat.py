@@ -30,3 +30,14 @@ def test_a_plainly_meant_namesake_is_shown_as_flown(chat: ChatSession) -> None:
     shown = chat.history[-1].groundings["a"].candidates
     assert [c.state for c in shown] == ["RI"]
     assert chat.history[-1].plan.waypoints[-1].lat < 41.95
+
+
+def test_an_avoided_place_is_shown_as_avoided_everywhere_with_nothing_to_pick(
+    chat: ChatSession,
+) -> None:
+    # The chat listed "b = 'Scituate' → any of 2 places: 1. ...; 2. ... (they fit about
+    # equally well; say 'pick b N' to choose one)" for a place avoided in both states, and
+    # all 45 hospitals of "avoid the hospital" numbered on one line, inviting a pick.
+    answer = chat.handle("go to Cranston but never enter Scituate")
+    assert "b = 'Scituate' → both places (Scituate (city" in answer and "each avoided" in answer
+    assert "pick b" not in answer and "any of" not in answer

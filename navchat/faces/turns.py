@@ -28,34 +28,46 @@ class Turn:
     picture: Path | None = None
 
 
+def _place_lines(letter: str, g: Grounding, avoided: bool) -> list[str]:
+    """The lines of one proposition: its place, or its places to pick from, or all avoided."""
+    from navchat.grounding.avoided import describe_places
+
+    best = g.candidates[0]
+    kind = "" if best.kind == g.level else f", {best.kind}"
+    if len(g.candidates) == 1:
+        lines = [
+            f"  {letter} = {g.expression!r} → {best.feature.name} "
+            f"({g.level}{kind}, similarity {best.score:.2f})"
+        ]
+        if g.namesake_note:  # "Lincoln": Lincoln, RI; say so, and how to ask for the other
+            other = " or ".join(repr(n.expression) for n in g.namesakes if n.state != best.state)
+            lines.append(f"    ({g.namesake_note}; say {other} for that one)")
+        return lines
+    if avoided:  # every one is avoided: none to pick, and maybe thousands
+        return [f"  {letter} = {g.expression!r} → {describe_places(g, True)}, each avoided"]
+    options = "; ".join(f"{i}. {c.describe()} {c.score:.2f}" for i, c in enumerate(g.candidates, 1))
+    lines = [
+        f"  {letter} = {g.expression!r} → any of {len(g.candidates)} places:",
+        f"    {options}",
+    ]
+    if g.ambiguous:
+        lines.append(f"    (they fit about equally well; say 'pick {letter} N' to choose one)")
+    return lines
+
+
 def describe_turn(turn: Turn, hmap: HierarchicalMap) -> str:
     """What the chat says about a planned turn: the reading, the places, the plan."""
-    lines = [f"I read this as {turn.translation.lifted}, where"]
-    for letter, g in turn.groundings.items():
-        best = g.candidates[0]
-        kind = "" if best.kind == g.level else f", {best.kind}"
-        if len(g.candidates) == 1:
-            lines.append(
-                f"  {letter} = {g.expression!r} → {best.feature.name} "
-                f"({g.level}{kind}, similarity {best.score:.2f})"
-            )
-            if g.namesake_note:  # "Lincoln": Lincoln, RI; say so, and how to ask for the other
-                other = " or ".join(
-                    repr(n.expression) for n in g.namesakes if n.state != best.state
-                )
-                lines.append(f"    ({g.namesake_note}; say {other} for that one)")
-            continue
-        lines.append(f"  {letter} = {g.expression!r} → any of {len(g.candidates)} places:")
-        options = "; ".join(
-            f"{i}. {c.describe()} {c.score:.2f}" for i, c in enumerate(g.candidates, 1)
-        )
-        lines.append(f"    {options}")
-        if g.ambiguous:
-            lines.append(f"    (they fit about equally well; say 'pick {letter} N' to choose one)")
     from navchat.ltl.formula import parse
+    from navchat.ltl.occurrences import occurrences
     from navchat.ltl.rewrite import avoided_on_the_way
 
-    for letter in avoided_on_the_way(parse(turn.translation.lifted)):
+    formula = parse(turn.translation.lifted)
+    occ = occurrences(formula)
+    lines = [f"I read this as {turn.translation.lifted}, where"]
+    for letter, g in turn.groundings.items():
+        pos, neg = occ.get(letter, (False, False))[:2]
+        lines.extend(_place_lines(letter, g, neg and not pos))
+    for letter in avoided_on_the_way(formula):
         lines.append(
             f"  ({letter} is avoided only on the way; say 'always {letter}' to avoid it "
             "for the whole flight)"

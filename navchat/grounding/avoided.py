@@ -67,11 +67,22 @@ def ground_avoided(
 
 
 def describe_places(g: Grounding, avoided: bool) -> str:
-    """``any of 3 places (A, B, C)``; avoided, ``all 45 places (A, ..., and 37 more)``."""
+    """``any of 3 places (A, B, C)``; avoided, ``all 45 places (A, ..., and 37 more)``.
+
+    Examples
+    --------
+    >>> from navchat.grounding.result import Candidate, Grounding
+    >>> from navchat.maps.hmap import Feature
+    >>> c = [Candidate(Feature("city", i, "relation", i, n, 0, 0), 1, "city") for i, n in
+    ...      enumerate(["Scituate", "Scituate"])]
+    >>> describe_places(Grounding("Scituate", "city", tuple(c), True), avoided=True)
+    'both places (Scituate (city), Scituate (city))'
+    """
     n = len(g.candidates)
     names = ", ".join(c.describe() for c in g.candidates[:_NAMES_SHOWN])
     more = f", and {n - _NAMES_SHOWN} more" if n > _NAMES_SHOWN else ""
-    return f"{f'all {n}' if avoided else f'any of {n}'} places ({names}{more})"
+    many = ("both" if n == 2 else f"all {n}") if avoided else f"any of {n}"
+    return f"{many} places ({names}{more})"
 
 
 def describe_reading(
