@@ -41,3 +41,21 @@ def test_an_avoided_place_is_shown_as_avoided_everywhere_with_nothing_to_pick(
     answer = chat.handle("go to Cranston but never enter Scituate")
     assert "b = 'Scituate' → both places (Scituate (city" in answer and "each avoided" in answer
     assert "pick b" not in answer and "any of" not in answer
+
+
+def test_a_session_word_keeps_the_question_open(chat: ChatSession) -> None:
+    # "go to Scituate", then "why": "there is no plan yet" and the question was dropped,
+    # so the answer "2" after it was read as a command ("the utterance has no words").
+    assert chat.handle("go to Scituate").startswith("Did you mean (1) Scituate, RI")
+    why = chat.handle("why")
+    assert "no plan yet" in why and "(Still asking: Did you mean (1) Scituate, RI" in why
+    assert "Still asking" in chat.handle("help")
+    answer = chat.handle("2")
+    assert "'Scituate, MA'" in answer
+    assert chat.history[-1].plan.waypoints[-1].lat > 42.1  # flown to Massachusetts
+
+
+def test_a_number_with_nothing_asked_says_so(chat: ChatSession) -> None:
+    assert chat.handle("1") == (
+        "Sorry: nothing was asked; give the robot a command, e.g. 'go to Boston'"
+    )

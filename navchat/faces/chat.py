@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from navchat.errors import AmbiguousReadingError, BadInputError, NavChatError
-from navchat.faces.namesake_turns import namesake_question, pick_namesake
+from navchat.faces.namesake_turns import namesake_question, open_question, pick_namesake
 from navchat.faces.namesake_turns import read_choice as _choice
 from navchat.faces.session_words import HELP, is_session_word, read_metres, sorry
 from navchat.faces.turns import Turn, describe_turn
@@ -90,6 +90,12 @@ class ChatSession:
             return ""
         if self.pending is not None:
             return self._answer(text)
+        word, _, rest = text.partition(" ")
+        own = is_session_word(word.lower(), rest.strip()) and hasattr(self, f"_cmd_{word.lower()}")
+        asked = open_question(self.asking, self.choosing)
+        if own and asked:  # "help", "why", "start X" answer, and the question stays open
+            reply = self._respond(text, own=True)
+            return reply if self.done else f"{reply}\n{asked}"
         if self.choosing is not None and (picked := self._namesake_answer(text)) is not None:
             return picked
         if self.asking is not None:
@@ -101,12 +107,16 @@ class ChatSession:
                     return self._chosen(utterance, options[choice])
                 except NavChatError as err:
                     return sorry(err)
+        elif not asked and _choice(text, 9) is not None:
+            return "Sorry: nothing was asked; give the robot a command, e.g. 'go to Boston'"
+        return self._respond(text, own=own)
+
+    def _respond(self, text: str, own: bool) -> str:
+        """A session word's answer (``own``), or a correction's, or a new command's plan."""
         word, _, rest = text.partition(" ")
-        command = getattr(self, f"_cmd_{word.lower()}", None)
-        rest = rest.strip()
         try:
-            if command is not None and is_session_word(word.lower(), rest):
-                return str(command(rest))
+            if own:
+                return str(getattr(self, f"_cmd_{word.lower()}")(rest.strip()))
             if self.history:
                 corrected = self._correct(text)
                 if corrected is not None:

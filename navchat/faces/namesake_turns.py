@@ -16,12 +16,13 @@ from navchat.errors import AmbiguousPlaceError
 from navchat.grounding.forms import state_said
 from navchat.grounding.namesakes import check_namesakes, question
 from navchat.ltl.formula import parse
+from navchat.nl.translation import options_in_words
 
 if TYPE_CHECKING:
     from navchat.grounding.result import Grounding
     from navchat.nl.translate import Translation
 
-__all__ = ["namesake_question", "pick_namesake", "read_choice"]
+__all__ = ["namesake_question", "open_question", "pick_namesake", "read_choice"]
 
 _ORDINALS = {"first": 0, "second": 1, "third": 2, "one": 0, "two": 1, "three": 2}
 
@@ -60,3 +61,15 @@ def pick_namesake(text: str, grounding: Grounding) -> str | None:
         _, state = state_said(f"it {text.strip(' .!')}")
         k = next((i for i, n in enumerate(grounding.namesakes) if n.state == state), None)
     return None if k is None else grounding.namesakes[k].expression
+
+
+def open_question(
+    asking: tuple[str, tuple[dict[str, object], ...]] | None,
+    choosing: tuple[str, Translation, dict[str, Grounding], str] | None,
+) -> str:
+    """The chat's open question, said again ("(Still asking: did you mean ...?)"), or ""."""
+    if choosing is not None:
+        return f"(Still asking: {question(choosing[2][choosing[3]])} Say its number.)"
+    if asking is not None:
+        return f"(Still asking: did you mean {options_in_words(asking[1])}? Say its number.)"
+    return ""
