@@ -139,10 +139,12 @@ def _allocate(ladders: list[list[Any]], budget: int, names: list[str]) -> list[A
     while sum(size(i, rung[i]) for i in range(len(ladders))) > budget:
         movable = [i for i in range(len(ladders)) if rung[i] + 1 < len(ladders[i])]
         if not movable:
+            least = sum(size(i, len(ladders[i]) - 1) for i in range(len(ladders)))
             msg = (
-                f"the geofence of {', '.join(sorted(set(names)))} needs more than {budget} "
-                "vertices to cover it without the planned route breaching it; raise "
-                "--fence-vertices or export with --no-fence"
+                f"the geofence of {_named(names)} needs {least} vertices, more than {budget}, "
+                "to cover it without the planned route breaching it; raise "
+                f"--fence-vertices to {least} if the firmware takes that many, or export with "
+                "--no-fence"
             )
             raise BadInputError(msg)
         rung[min(movable, key=cost)] += 1
@@ -217,3 +219,16 @@ def plan_fences(
 def _circle(inclusion: bool, name: str, area: Mapping[str, Any]) -> Fence:
     lon, lat = (float(v) for v in area["geometry"]["coordinates"])
     return Fence(inclusion, name, center=(lat, lon), radius_m=float(area.get("radius_m", 50)))
+
+
+def _named(names: list[str], shown: int = 3) -> str:
+    """``Pawtucket, Warren`` or, for many areas, ``45 areas (A, B, C and 42 more)``.
+
+    >>> _named(["Warren", "Pawtucket", "Warren"]), _named(list("abcde"))
+    ('Pawtucket, Warren', '5 areas (a, b, c and 2 more)')
+    """
+    unique = sorted(set(names))
+    if len(unique) <= shown:
+        return ", ".join(unique)
+    return f"{len(unique)} areas ({', '.join(unique[:shown])} and {len(unique) - shown} more)"
+
