@@ -231,4 +231,3 @@ def _named(names: list[str], shown: int = 3) -> str:
     if len(unique) <= shown:
         return ", ".join(unique)
     return f"{len(unique)} areas ({', '.join(unique[:shown])} and {len(unique) - shown} more)"
-

@@ -35,6 +35,7 @@ __all__ = [
     "closest_approach",
     "goal_geometries",
     "grown",
+    "inset_slot",
     "legend_label",
     "metres_to_degrees",
     "nice_length_m",
@@ -235,3 +236,43 @@ def closest_approach(
             a, b = shapely.get_coordinates(shapely.shortest_line(line, local))
             best = (letter, geom, (a[0] * dx, a[1] * dy), (b[0] * dx, b[1] * dy), d)
     return best
+
+
+#: Where a close-up may stand, in axes fractions: the upper corners (below the north
+#: arrow), then the lower ones (above the scale bar); and its width and height.
+INSET_SLOTS = ((0.02, 0.5), (0.6, 0.5), (0.02, 0.12), (0.6, 0.12))
+INSET_SIZE = (0.38, 0.36)
+
+
+def inset_slot(
+    box: tuple[float, float, float, float],
+    route: list[tuple[float, float, str]],
+    approach: tuple[float, float],
+) -> tuple[float, float, float, float]:
+    """The close-up's place (x, y, width, height in axes fractions) that hides least.
+
+    A close-up drawn over the route hides its waypoints and legs, the very
+    thing it explains: the slot covering the fewest waypoints, then the least
+    of the route, is taken, never one over the approach itself; on a tie the
+    side away from the approach, upper first.
+
+    >>> route = [(41.05, -71.95, "start"), (41.75, -71.2, "1")]  # ends up right
+    >>> inset_slot((-72.0, 41.0, -71.0, 42.0), route, (-71.6, 41.3))
+    (0.6, 0.12, 0.38, 0.36)
+    """
+    x0, y0, x1, y1 = box
+    w, h = INSET_SIZE
+    line = shapely.LineString([(lon, lat) for lat, lon, _ in route]) if len(route) > 1 else None
+    marks = shapely.MultiPoint([(lon, lat) for lat, lon, _ in route])
+    away = 0.02 if abs(approach[0] - x0) > abs(approach[0] - x1) else 0.6
+    best: tuple[tuple[int, float, int], tuple[float, float, float, float]] | None = None
+    for k, (sx, sy) in enumerate(sorted(INSET_SLOTS, key=lambda s: (s[0] != away, -s[1]))):
+        cell = shapely.box(x0 + sx * (x1 - x0), y0 + sy * (y1 - y0),
+                           x0 + (sx + w) * (x1 - x0), y0 + (sy + h) * (y1 - y0))  # fmt: skip
+        if cell.intersects(shapely.Point(approach)):
+            continue
+        hidden = float(line.intersection(cell).length) if line is not None else 0.0
+        cost = (len(shapely.get_coordinates(marks.intersection(cell))), hidden, k)
+        if best is None or cost < best[0]:
+            best = (cost, (sx, sy, w, h))
+    return best[1] if best is not None else (away, 0.5, w, h)

@@ -23,6 +23,7 @@ from navchat.output.plan_picture import (
     closest_approach,
     goal_geometries,
     grown,
+    inset_slot,
     legend_label,
     metres_to_degrees,
     nice_length_m,
@@ -161,8 +162,7 @@ def _closest_inset(
         return
     cx, cy = (on_route[0] + on_area[0]) / 2, (on_route[1] + on_area[1]) / 2
     lim = (cx - half_m * dx, cy - half_m * dy, cx + half_m * dx, cy + half_m * dy)
-    right = abs(on_route[0] - x0) > abs(on_route[0] - x1)  # away from the approach
-    inset = ax.inset_axes([0.02 if right else 0.6, 0.5, 0.38, 0.36])  # below the north arrow
+    inset = ax.inset_axes(list(inset_slot((x0, y0, x1, y1), points, on_route)))
     inset.set_facecolor("#f7f5f0")
     window = shapely.box(*lim)
     roles = roles_of(str(record.get("lifted") or "true"))
