@@ -29,3 +29,12 @@ def test_the_close_up_stands_where_it_hides_no_waypoint() -> None:
     assert not cell.intersects(marks) and not cell.intersects(shapely.Point(approach))
     line = shapely.LineString([(lon, lat) for lat, lon, _ in route])
     assert line.intersection(cell).length < line.intersection(old).length
+
+
+def test_the_legend_tells_namesakes_apart_by_their_state() -> None:
+    # "stay out of Barrington and Warren": the legend said "c  avoid: Warren, Warren (city)".
+    from navchat.output.plan_picture import legend_label
+
+    prop = {"expression": "Warren", "level": "city", "features": [
+        {"name": "Warren", "state": "RI"}, {"name": "Warren", "state": "MA"}]}  # fmt: skip
+    assert legend_label("c", "avoid", prop) == 'c  avoid: Warren, RI; Warren, MA (city) — "Warren"'

@@ -66,11 +66,18 @@ def legend_label(
     ...     {"name": "Douglas"}, {"name": "Nipmuck"}, {"name": "Foxborough"}]}
     >>> legend_label("b", "goal", prop, used=("Foxborough",))
     'b  goal: Foxborough, Douglas +1 more (landmark) — "the state forest"'
+
+    Namesakes say their state: ``c  avoid: Warren, RI; Warren, MA (city) — "Warren"``.
     """
     feats = [f for f in prop.get("features", []) if isinstance(f, Mapping)]
-    names = [str(f.get("name") or "?") for f in feats]
-    names = [n for n in names if n in used] + [n for n in names if n not in used]
-    shown = ", ".join(names[:2]) + (f" +{len(names) - 2} more" if len(names) > 2 else "")
+    bare = [str(f.get("name") or "?") for f in feats]
+    # One name for two towns ("Warren" in RI and MA) reads as a slip unless the state is said.
+    names = [f"{n}, {f['state']}" if bare.count(n) > 1 and f.get("state") else n
+             for n, f in zip(bare, feats, strict=True)]  # fmt: skip
+    reached = [n for n, b in zip(names, bare, strict=True) if b in used]
+    names = reached + [n for n in names if n not in reached]
+    sep = "; " if any(", " in n for n in names) else ", "
+    shown = sep.join(names[:2]) + (f" +{len(names) - 2} more" if len(names) > 2 else "")
     level = prop.get("level") or (feats[0].get("level") if feats else "")
     words = str(prop.get("expression") or "").strip()
     said = f' — "{words}"' if words else ""
