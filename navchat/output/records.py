@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
 from collections.abc import Mapping
 from typing import Any
 
@@ -68,7 +69,8 @@ def check_plan_record(record: Any) -> dict[str, Any]:
     ------
     BadInputError
         When ``record`` is not an object, is a failed plan, or has a missing,
-        mistyped, non-finite or out-of-range start, waypoint, length or clearance.
+        mistyped, non-finite or out-of-range start, waypoint, length or clearance,
+        or an area whose shape cannot be read.
     """
     if not isinstance(record, Mapping):
         msg = f"a plan record is a JSON object, not {type(record).__name__}"
@@ -107,6 +109,45 @@ def check_plan_record(record: Any) -> dict[str, Any]:
     for key in ("utterance", "lifted", "planner"):
         if record.get(key) is not None:
             out[key] = printable(record[key])
+    if record.get("areas") is not None:
+        out["areas"] = _checked_areas(record["areas"])
+    return out
+
+
+def _checked_areas(areas: Any) -> list[dict[str, Any]]:
+    """The record's ``areas``, each with a role and a readable shape of finite coordinates.
+
+    Raises
+    ------
+    BadInputError
+        When ``areas`` is not a list, or an area is not an object with a
+        GeoJSON ``geometry`` shapely can read (an edited file's broken ring).
+    """
+    import shapely
+    import shapely.geometry
+
+    if not isinstance(areas, list):
+        msg = f"'areas' is {type(areas).__name__}, not a list: {_AGAIN}"
+        raise BadInputError(msg)
+    out = []
+    for i, area in enumerate(areas, start=1):
+        if not isinstance(area, Mapping):
+            msg = f"area {i} is {type(area).__name__}, not an object with a 'geometry': {_AGAIN}"
+            raise BadInputError(msg)
+        what = f"area {i} ({printable(area['name'])})" if area.get("name") else f"area {i}"
+        try:
+            with warnings.catch_warnings():  # a NaN is refused below, in words
+                warnings.simplefilter("ignore", RuntimeWarning)
+                geom = shapely.geometry.shape(area["geometry"])
+            coords = shapely.get_coordinates(geom)
+        except (KeyError, TypeError, ValueError, AttributeError, IndexError,
+                shapely.errors.GEOSException) as err:  # fmt: skip
+            msg = f"{what} has no usable geometry ({err}): {_AGAIN}"
+            raise BadInputError(msg) from None
+        if geom.is_empty or not all(math.isfinite(float(c)) for c in coords.ravel()):
+            msg = f"{what} has an empty geometry or coordinates that are not numbers: {_AGAIN}"
+            raise BadInputError(msg)
+        out.append({**area, "name": printable(area.get("name") or "")})
     return out
 
 
