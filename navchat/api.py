@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 from navchat.errors import (
     ApproximatePlaceError,
     InternalError,
+    MapError,
     NavChatError,
     UnknownPlaceError,
     UnsatisfiableError,
@@ -73,10 +74,14 @@ class Navigator:
         Raises
         ------
         MapError
-            When the map cannot be found, read or built.
+            When the map cannot be found, read or built, or ``map_spec`` is
+            neither a name nor a path.
         """
         from navchat.maps.store import DEFAULT_MAP, open_map
 
+        if map_spec is not None and not isinstance(map_spec, str | os.PathLike):
+            msg = f"a map is a built-in name, an OSM file or a bundle folder, not {map_spec!r}"
+            raise MapError(msg)
         name = os.fspath(map_spec) if map_spec is not None else DEFAULT_MAP
         nav = cls(open_map(map_spec, progress=progress), name=name)
         if warm:

@@ -46,3 +46,13 @@ def test_export_of_a_broken_area_exits_2_with_one_line(
     err = capsys.readouterr().err
     assert code == 2 and err.count("\n") == 1
     assert err.startswith("nav-chat: error: area 1 (Barrington) has no usable geometry")
+
+
+@pytest.mark.parametrize("spec", [5, ["providence-80km"], b"porto"])
+def test_a_map_that_is_no_name_nor_path_is_a_map_error(spec: object) -> None:
+    # Navigator.open(5) raised TypeError ("expected str, bytes or os.PathLike object").
+    from navchat.api import Navigator
+    from navchat.errors import MapError
+
+    with pytest.raises(MapError, match="a map is a built-in name, an OSM file or a bundle"):
+        Navigator.open(spec, warm=False)  # type: ignore[arg-type]
