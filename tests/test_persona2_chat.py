@@ -59,3 +59,11 @@ def test_a_number_with_nothing_asked_says_so(chat: ChatSession) -> None:
     assert chat.handle("1") == (
         "Sorry: nothing was asked; give the robot a command, e.g. 'go to Boston'"
     )
+
+
+def test_export_without_a_file_says_how(chat: ChatSession) -> None:
+    # "export gpx" was planned as a command: "no place on this map matches 'gpx' ...".
+    assert "I read this as" in chat.handle("go to Cranston")
+    assert chat.handle("export gpx") == (
+        "Sorry: say 'export FORMAT FILE', e.g. 'export gpx route.gpx'"
+    )

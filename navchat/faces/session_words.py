@@ -50,7 +50,7 @@ _ARGUMENTS = {
     "pick": r"[a-z]\s+\d+", "always": r"[a-z]", "enroute": r"[a-z]",
     "start": r"-?\d+(?:\.\d+)?\s*,\s*-?\d+(?:\.\d+)?"
              r"|(?!(?:by|at|from|with|going)\b)[^,;]{1,60}(?:,\s*[A-Za-z][A-Za-z. ]{1,20})?",
-    "planner": r"[a-z-]+", "export": r"\w+\s+\S+", "read": r".*[()!&|].*|[a-z]",
+    "planner": r"[a-z-]+", "export": r"\w+(?:\s+\S+)?", "read": r".*[()!&|].*|[a-z]",
     "clearance": rf"(?:\S+{_UNIT})?",
 }  # fmt: skip
 _COMMAND_WORDS = re.compile(r"\b(?:go|head|fly|drive|then|via|through|visit|avoid|to)\b", re.I)
