@@ -20,7 +20,8 @@ previous mention, or the start, and this one):
      clear of", "keep off", "skip", "bypass", "go around", "not through", or a
      negation ("never", "don't", "do not", "without", "no", "not", "can't")
      followed only by words of moving ("never *go through*", "without *ever
-     passing through*", "at no point should you *enter*");
+     passing through*", "at no point should you *enter*"), "instead of (going to)",
+     "rather than", a negated stop ("don't stop in", "never stay at", "do not land on");
    - **condition** ("whenever you visit X" makes X an antecedent, which a
      reading must not make an obligation): "whenever", "if", "every time",
      "each time", "should you", "in case", "right after", "immediately after";
@@ -94,7 +95,8 @@ CONSTRAINING = frozenset({"goal", "through", "avoid", "within", "return"})
 # A gap that only continues a list of places (rule 1).
 LIST_ONLY = re.compile(r"\s*(?:,|,?\s*(?:and|or|nor|as well as|plus|&)|,\s*(?:and|or)\s+also)\s*")
 _NEGATOR = re.compile(
-    r"\b(?:never|don'?t|do not|does not|doesn'?t|not|without|no|can'?t|cannot|mustn'?t|"
+    r"\b(?:never|don'?t|do not|does not|doesn'?t|not|without|no|can'?t|cannot|mustn'?t|instead of|"
+    r"rather than|"
     r"must not|shouldn'?t|should not|won'?t|will not|nowhere near|avoid(?:s|ed|ing)?|"
     r"refrain from|(?:stay|keep|steer)(?:ing)? (?:well |far )?(?:clear|away|out)(?: of| from)?|"
     r"skip(?:ping)?|bypass(?:ing)?)\b"
@@ -117,14 +119,17 @@ _MOVING = _words(
 _CUES: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
     (role, re.compile(pattern))
     for role, pattern in (
-        ("within", r"\b(?:stay|staying|stays|remain|remaining|keep|keeping)\s+(?:\w+\s+)?"
-                   r"(?:in|inside|within)(?:\s+the\s+(?:boundaries|bounds|limits|borders|"
+        ("within", r"\b(?<!not )(?<!never )(?<!n't )(?<!dont )(?:stay|staying|stays|remain|"
+                   r"remaining|keep|keeping)\s+(?:\w+\s+)?(?:in|inside|within)(?:\s+the\s+(?:boundaries|bounds|limits|borders|"
                    r"confines)\s+of)?\b"),
         ("within", r"\b(?:don'?t|do not|never|without|not|no)\s+(?:ever\s+)?(?:leave|leaving|exit|"
                    r"exiting|go(?:ing)? outside(?: of)?|stray(?:ing)? (?:outside|from|out of)|"
                    r"step(?:ping)? outside(?: of)?)\b"),
         ("within", r"\bkeep(?:ing)?\s+to\b"),
         ("avoid", r"\bavoid(?:s|ed|ing)?\b"),
+        ("avoid", r"(?:\bnever|n't|\bdont|\bnot)\s+(?:ever\s+)?(?:stay|stop|remain|linger|"
+                  r"loiter|hover|park|land|wait)(?:s|ing|ping)?\s+(?:\w+\s+)?"
+                  r"(?:in|inside|within|at|on|over)\b"),
         ("avoid", r"\b(?:stay|staying|keep|keeping|steer|steering|stays)\s+(?:well\s+|far\s+)?"
                   r"(?:clear|away|out)\b(?:\s+of|\s+from)?"),
         ("avoid", r"\b(?:keep|keeping)\s+(?:off|your distance from|a distance from)\b"),
