@@ -36,9 +36,9 @@ previous mention, or the start, and this one):
 
 3. A place named by what it is not ("the room that is not yellow", "the
    non red room", "the opposite of the red room") is **avoid**.
-4. After the mention, "is off limits", "is a no-go zone", "must be avoided"
-   make it **avoid**; after a list ("X and Y are a no-fly zone"), every
-   place of the list that has no other cue.
+4. After the mention, "is off limits", "is a no-go zone", "must be avoided", "isn't
+   allowed", "should not be entered", "excluded" make it **avoid**; after a list, every
+   place of the list that has no other cue ("X and Y are a no-fly zone").
 5. No cue: **unknown** (no constraint).
 
 A return to the start with no place named ("and come back", "return home",
@@ -96,7 +96,7 @@ CONSTRAINING = frozenset({"goal", "through", "avoid", "within", "return"})
 LIST_ONLY = re.compile(r"\s*(?:,|,?\s*(?:and|or|nor|as well as|plus|&)|,\s*(?:and|or)\s+also)\s*")
 _NEGATOR = re.compile(
     r"\b(?:never|don'?t|do not|does not|doesn'?t|not|without|no|can'?t|cannot|mustn'?t|instead of|"
-    r"rather than|"
+    r"rather than|except|"
     r"must not|shouldn'?t|should not|won'?t|will not|nowhere near|avoid(?:s|ed|ing)?|"
     r"refrain from|(?:stay|keep|steer)(?:ing)? (?:well |far )?(?:clear|away|out)(?: of| from)?|"
     r"skip(?:ping)?|bypass(?:ing)?)\b"
@@ -113,7 +113,7 @@ _MOVING = _words(
     up down use using travel traveling travelling route routing end up pop swing let yourself
     trespass trespassing intrude on onto step stepping of fly over overfly overflying ride
     walk walking move moving navigate navigating even flies enters passes drives crosses
-    visits reaches travels goes heads cuts touches
+    visits reaches travels goes heads cuts touches way ways detour detours
     """
 )
 _CUES: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
@@ -158,11 +158,12 @@ _CUES: tuple[tuple[str, re.Pattern[str]], ...] = tuple(
 )  # fmt: skip
 _AFTER_AVOID = re.compile(
     r"\s*(?:is|are|'s)\s+(?:strictly\s+|totally\s+|completely\s+|both\s+)?"
-    r"(?:off[- ]?limits|forbidden|out of bounds|a no[- ](?:fly|go)\b|not allowed|prohibited|"
-    r"closed|restricted|to be avoided|dangerous|unsafe|hazardous|blocked|a hazard|"
-    r"(?:a\s+)?danger(?:ous)?\s+zone|under construction|a no[- ]go)"
-    r"|\s*must be avoided|\s*should be avoided|\s*as\s+(?:an?\s+)?(?:no[- ](?:go|fly)|"
-    r"off[- ]?limits|forbidden|exclusion)"
+    r"(?:off[- ]?limits|forbidden|out of bounds|a no[- ](?:fly|go)\b|not (?:allowed|permitted)|"
+    r"prohibited|excluded|closed|restricted|to be avoided|dangerous|unsafe|hazardous|blocked|"
+    r"a hazard|(?:a\s+)?danger(?:ous)?\s+zone|under construction|a no[- ]go)"
+    r"|\s*(?:must|should) be avoided|\s*(?:must|should|may|can)(?:'t| ?not) be (?:entered|crossed"
+    r"|visited|flown)|\s*(?:isn't|aren't) (?:allowed|permitted)|\W*(?:excluded|off[- ]?limits)"
+    r"|\s*as\s+(?:an?\s+)?(?:no[- ](?:go|fly)|off[- ]?limits|forbidden|exclusion)"
     r"|\W*(?:\w+\W+){0,3}?(?:stay|keep|steer)\s+(?:well\s+|far\s+)?(?:away|clear|out)"
     r"(?:\s+(?:of|from)\s+(?:it|them|there|both|those|these))?\W*$"
     r"|\W*(?:so\s+|please\s+)?avoid\s+(?:it|them|both|those|these|there)\b"
