@@ -103,6 +103,11 @@ VERB_PHRASES = _set(
     )
 )
 _LEADING_NOT = re.compile(r"(?-i:not|non)(?:\s+|-)(?=\S)")
+# An ordinal said before a name ("first Lincoln, second Cumberland"): the order, not the name.
+_LEADING_ORDINAL = re.compile(
+    r"(?:second|third|fourth|fifth|sixth|seventh|eighth|ninth|tenth|next|last|lastly|finally)"
+    r",?\s+(?=[A-Z0-9])"
+)
 _LEADING_VERB = re.compile(
     r"(?:"
     + "|".join(sorted((re.escape(v.strip()) for v in VERB_PHRASES), key=len, reverse=True))
@@ -232,7 +237,7 @@ def tidy_spans(text: str, spans: Sequence[tuple[int, int]]) -> list[tuple[int, i
         m = _LEADING_VERB.match(text, s, e)
         if m is not None and (text[s].islower() or s == 0):
             s = m.end()  # "find the pharmacy", "Swing by Dunkin'" at the start
-        m = _LEADING_NOT.match(text, s, e)
+        m = _LEADING_NOT.match(text, s, e) or _LEADING_ORDINAL.match(text, s, e)
         if m is not None:
             s = m.end()  # "not yellow": the place is yellow; the words before it say not
         words = _words(text[s:e])
