@@ -26,7 +26,8 @@ next to each other in the command (the *gap* is the text between them):
   after another": the list in the order named; followed by "in any order",
   "in whatever order", "in no particular order": no order among them.
 
-A gap with cues both ways states nothing.
+A gap with cues both ways states nothing. An order stated next to a list holds
+for every place of it ("go to Warren, but first Bristol and Barrington").
 
 >>> cues = order_cues("first check out X, then look for Y", [(16, 17), (33, 34)],
 ...                   ["goal", "goal"], [1, 2])
@@ -145,14 +146,15 @@ def order_cues(
     visit = [r in _VISIT for r in roles]
     name = [f"p{k}" for k in numbers]
     before: set[tuple[str, str]] = set()
+    run_of = {i: run for run in _runs(low, spans, visit) for i in run}
     for i in range(1, len(spans)):
         if not (visit[i - 1] and visit[i]) or name[i - 1] == name[i]:
             continue
         way = _gap_order(low[spans[i - 1][1] : spans[i][0]])
-        if way > 0:
-            before.add((name[i - 1], name[i]))
-        elif way < 0:
-            before.add((name[i], name[i - 1]))
+        # The order holds for a whole list on either side: "go to X, but first Y and Z".
+        left, right = run_of[i - 1], run_of[i]
+        pairs = {(name[a], name[b]) for a in left for b in right if name[a] != name[b]}
+        before |= pairs if way > 0 else {(y, x) for x, y in pairs} if way < 0 else set()
     if len(spans) >= 2 and visit[0] and visit[1] and name[0] != name[1]:
         opening = low[: spans[0][0]]
         gap = low[spans[0][1] : spans[1][0]]
@@ -307,11 +309,27 @@ def ordered_reading(roles: Mapping[str, Sequence[str]], cues: OrderCues) -> Form
     prec = _closure(set(cues.before))
     chain = sorted(places, key=lambda x: -sum((x, y) in prec for y in places))
     if any((a, b) not in prec for a, b in pairwise(chain)):
-        return None
+        return _partial_order(places, prec)
     f: Formula = Eventually(Prop(chain[-1]))
     for x in reversed(chain[:-1]):
         f = Eventually(And((Prop(x), f)))
     return f
+
+
+def _partial_order(places: list[str], prec: Set[tuple[str, str]]) -> Formula | None:
+    """``F(b & F(a)) & F(c & F(a))`` when the stated orders are no chain ("a, but first b and c").
+
+    One ``F(x & F(y))`` for each order not implied by two others, every
+    other place ``F(z)``; None when nothing is ordered.
+    """
+    direct = sorted((x, y) for x, y in prec if not any((x, z) in prec and (z, y) in prec
+                                                       for z in places))  # fmt: skip
+    if not direct:
+        return None
+    ordered = {p for pair in direct for p in pair}
+    parts: list[Formula] = [Eventually(And((Prop(x), Eventually(Prop(y))))) for x, y in direct]
+    parts += [Eventually(Prop(z)) for z in places if z not in ordered]
+    return parts[0] if len(parts) == 1 else And(tuple(parts))
 
 
 def choice_reading(roles: Mapping[str, Sequence[str]], cues: OrderCues) -> Formula | None:
