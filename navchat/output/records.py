@@ -62,8 +62,12 @@ def _point(value: Any, what: str) -> tuple[float, float]:
     )
 
 
-def check_plan_record(record: Any) -> dict[str, Any]:
+def check_plan_record(record: Any, areas: bool = True) -> dict[str, Any]:
     """A checked copy of a successful plan record, names made printable.
+
+    ``areas=False`` leaves the ``areas`` unchecked, for a caller that reads only
+    the route (:func:`route_points`): a picture asks for the route once per
+    feature it draws, and "avoid the schools" has 9,275.
 
     Raises
     ------
@@ -109,7 +113,7 @@ def check_plan_record(record: Any) -> dict[str, Any]:
     for key in ("utterance", "lifted", "planner"):
         if record.get(key) is not None:
             out[key] = printable(record[key])
-    if record.get("areas") is not None:
+    if areas and record.get("areas") is not None:
         out["areas"] = _checked_areas(record["areas"])
     return out
 
@@ -184,7 +188,7 @@ def route_points(record: Mapping[str, Any]) -> list[tuple[float, float, str]]:
     BadInputError
         When the record is not a successful plan (no ``start`` or waypoints).
     """
-    return checked_points(check_plan_record(record))
+    return checked_points(check_plan_record(record, areas=False))
 
 
 def checked_points(checked: Mapping[str, Any]) -> list[tuple[float, float, str]]:

@@ -77,7 +77,7 @@ def render_plan_png(
         if view.contains(shapely.Point(cities.lon[i], cities.lat[i])):
             ax.annotate(cities.names[i], (cities.lon[i], cities.lat[i]), fontsize=7,
                         color="#555555", ha="center", zorder=1.5)  # fmt: skip
-    _draw_propositions(ax, record, hmap)
+    _draw_propositions(ax, record, hmap, view)
     _draw_route(ax, points)
     ax.set_xlim(box[0], box[2])
     ax.set_ylim(box[1], box[3])
@@ -96,8 +96,14 @@ def render_plan_png(
     plt.close(fig)
 
 
-def _draw_propositions(ax: Any, record: Mapping[str, Any], hmap: HierarchicalMap) -> None:
-    """Goals green, avoided areas hatched red (with a clearance band), labelled by letter."""
+def _draw_propositions(
+    ax: Any, record: Mapping[str, Any], hmap: HierarchicalMap, view: Any
+) -> None:
+    """Goals green, avoided areas hatched red (with a clearance band), labelled by letter.
+
+    Only the features in ``view`` are drawn: "avoid the schools" binds 9,275, and
+    drawing those off the picture took minutes.
+    """
     roles = roles_of(str(record.get("lifted") or "true"))
     clearance = float(record.get("clearance_m") or 0.0)
     n_goal = 0
@@ -109,7 +115,7 @@ def _draw_propositions(ax: Any, record: Mapping[str, Any], hmap: HierarchicalMap
         used: list[str] = []
         for feat in prop.get("features", []):
             geom = feature_geometry(hmap, feat) if isinstance(feat, Mapping) else None
-            if geom is None:
+            if geom is None or not geom.intersects(view):
                 continue
             if touches_route(geom, record):
                 used.append(str(feat.get("name")))
