@@ -72,7 +72,10 @@ def legend_label(
     feats = [f for f in prop.get("features", []) if isinstance(f, Mapping)]
     bare = [str(f.get("name") or "?") for f in feats]
     # One name for two towns ("Warren" in RI and MA) reads as a slip unless the state is said.
-    names = [f"{n}, {f['state']}" if bare.count(n) > 1 and f.get("state") else n
+    states: dict[str, set[str]] = {}
+    for n, f in zip(bare, feats, strict=True):
+        states.setdefault(n, set()).add(str(f.get("state") or ""))
+    names = [f"{n}, {f['state']}" if len(states[n]) > 1 and f.get("state") else n
              for n, f in zip(bare, feats, strict=True)]  # fmt: skip
     reached = [n for n, b in zip(names, bare, strict=True) if b in used]
     names = reached + [n for n in names if n not in reached]
@@ -218,7 +221,8 @@ def closest_approach(
     Returns the area's letter, its geometry, the two nearest points (lon/lat,
     on the route and on the area) and the distance in metres, or None when no
     avoided area is near or the route enters it (an avoid-until constraint
-    that ends). Distances are taken in the local metric plane of the route.
+    that ends). Distances are taken in the local metric plane of the route,
+    to a point feature's accept disc (``accept_radius_m``), as the checker does.
     """
     pts = route_points(record)
     if len(pts) < 2:
@@ -228,6 +232,7 @@ def closest_approach(
     to_m = np.array([1 / dx, 1 / dy])
     line = shapely.LineString([(lon / dx, lat / dy) for lat, lon, _ in pts])
     roles = roles_of(str(record.get("lifted") or "true"))
+    accept = float(record.get("accept_radius_m") or 50.0)
     best: tuple[str, Any, tuple[float, float], tuple[float, float], float] | None = None
     for letter, prop in sorted(dict(record.get("propositions", {})).items()):
         if roles.get(letter) != "avoid":
@@ -237,6 +242,8 @@ def closest_approach(
             if geom is None:
                 continue
             local = shapely.transform(geom, lambda c: c * to_m)
+            if isinstance(local, shapely.Point):  # a place without an area is its accept disc,
+                local = local.buffer(accept, 32)  # as the checker measures it
             d = float(shapely.distance(line, local))
             if d <= 0 or (best is not None and d >= best[4]):
                 continue
