@@ -41,3 +41,25 @@ def test_too_many_fenced_areas_name_a_few_and_the_vertices_needed() -> None:
     plan = json.loads(to_qgc_plan(_record(20), firmware="px4", fence_vertices=needed))
     fences = plan["geoFence"]["polygons"]
     assert len(fences) == 20 and sum(len(f["polygon"]) for f in fences) <= needed
+
+
+def _point(lat: float, lon: float, name: str) -> dict:
+    return {"role": "avoid", "letter": "b", "name": name, "radius_m": 50,
+            "geometry": {"type": "Point", "coordinates": [lon, lat]}}  # fmt: skip
+
+
+def test_more_circles_than_fence_items_say_how_many_not_a_negative_budget() -> None:
+    # "avoid the schools" (8,407 of them points): "... needs 3472 vertices, more than -8343".
+    record = _record(2)
+    record["areas"] += [_point(41.80 + 0.001 * i, -71.30, f"School {i:03d}") for i in range(70)]
+    with pytest.raises(BadInputError) as info:
+        to_qgc_plan(record, firmware="px4", fence_vertices=64)
+    msg = info.value.message
+    assert "70 places without an area" in msg and "needs 70 items, more than 64" in msg
+    assert "-" not in msg.split("more than")[1].split(";")[0]
+    record["areas"] = record["areas"][:2] + record["areas"][2:62]  # 60 circles, 2 squares
+    with pytest.raises(
+        BadInputError,
+        match=r"of Hospital 00, Hospital 01 and 60 circles needs 68 items, more than 64",
+    ):
+        to_qgc_plan(record, firmware="px4", fence_vertices=64)

@@ -112,12 +112,15 @@ def _ladder(part: Any, inclusion: bool, route: Any) -> list[Any]:
     return out
 
 
-def _allocate(ladders: list[list[Any]], budget: int, names: list[str]) -> list[Any]:
+def _allocate(
+    ladders: list[list[Any]], budget: int, names: list[str], circles: int = 0
+) -> list[Any]:
     """One rung per ladder, the finest that fit ``budget`` vertices in all.
 
     Greedy: each step coarsens the shape whose next rung adds the least area
     per vertex saved, so a town far from the route gives up detail cheaply
-    and no fence grows much more than it must.
+    and no fence grows much more than it must. ``circles`` fence items are
+    taken already (places without an area): the message counts them too.
     """
     for ladder, name in zip(ladders, names, strict=True):
         if not ladder:
@@ -139,9 +142,11 @@ def _allocate(ladders: list[list[Any]], budget: int, names: list[str]) -> list[A
     while sum(size(i, rung[i]) for i in range(len(ladders))) > budget:
         movable = [i for i in range(len(ladders)) if rung[i] + 1 < len(ladders[i])]
         if not movable:
-            least = sum(size(i, len(ladders[i]) - 1) for i in range(len(ladders)))
+            least = sum(size(i, len(ladders[i]) - 1) for i in range(len(ladders))) + circles
+            also = f" and {circles} circles" if circles else ""
             msg = (
-                f"the geofence of {_named(names)} needs {least} vertices, more than {budget}, "
+                f"the geofence of {_named(names)}{also} needs {least} items, more than "
+                f"{budget + circles}, "
                 "to cover it without the planned route breaching it; raise "
                 f"--fence-vertices to {least} if the firmware takes that many, or export with "
                 "--no-fence"
@@ -201,6 +206,14 @@ def plan_fences(
     if not shapes:
         return []
     circles = [_circle(inc, name, s) for inc, name, s in shapes if isinstance(s, Mapping)]
+    if len(circles) > max_items:  # places without an area: one circle item each
+        msg = (
+            f"the geofence of {len(circles)} places without an area (one circle each: "
+            f"{_named([c.name for c in circles])}) needs {len(circles)} items, more than "
+            f"{max_items}; raise --fence-vertices to {len(circles)} if the "
+            "firmware takes that many, or export with --no-fence"
+        )
+        raise BadInputError(msg)
     polys = [(inc, name, s) for inc, name, s in shapes if not isinstance(s, Mapping)]
     line = _route_line(route)
     frames = [_projection(s) for _, _, s in polys]
@@ -208,7 +221,7 @@ def plan_fences(
         _ladder(_to_m(s, *f), inc, _to_m(line, *f))
         for (inc, _, s), f in zip(polys, frames, strict=True)
     ]
-    chosen = _allocate(ladders, max_items - len(circles), [n for _, n, _ in polys])
+    chosen = _allocate(ladders, max_items - len(circles), [n for _, n, _ in polys], len(circles))
     out = []
     for (inc, name, _), f, simple in zip(polys, frames, chosen, strict=True):
         ring = shapely.geometry.polygon.orient(_to_deg(simple, *f), sign=1.0).exterior.coords[:-1]
