@@ -153,13 +153,15 @@ def fences(record: Mapping[str, Any], options: MissionOptions) -> list[Fence]:
     Raises
     ------
     BadInputError
-        When they cannot be fenced within the budget without breaching the route.
+        When they cannot be fenced within the budget without breaching the route,
+        or the record (its areas included) is malformed.
     """
+    checked = check_plan_record(record)  # the areas too: a hand-edited ring is bad input
     if not options.fence:
         return []
     budget = options.fence_vertices or FENCE_VERTEX_LIMITS[options.firmware]
-    route = [(lat, lon) for lat, lon, _ in route_points(record)]
-    return plan_fences(record.get("areas") or [], route, budget)
+    route = [(lat, lon) for lat, lon, _ in checked_points(checked)]
+    return plan_fences(checked.get("areas") or [], route, budget)
 
 
 def to_qgc_plan(record: Mapping[str, Any], options: MissionOptions | None = None) -> str:
