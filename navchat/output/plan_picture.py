@@ -35,6 +35,7 @@ __all__ = [
     "closest_approach",
     "goal_geometries",
     "grown",
+    "inset_slot",
     "legend_label",
     "metres_to_degrees",
     "nice_length_m",
@@ -65,11 +66,21 @@ def legend_label(
     ...     {"name": "Douglas"}, {"name": "Nipmuck"}, {"name": "Foxborough"}]}
     >>> legend_label("b", "goal", prop, used=("Foxborough",))
     'b  goal: Foxborough, Douglas +1 more (landmark) — "the state forest"'
+
+    Namesakes say their state: ``c  avoid: Warren, RI; Warren, MA (city) — "Warren"``.
     """
     feats = [f for f in prop.get("features", []) if isinstance(f, Mapping)]
-    names = [str(f.get("name") or "?") for f in feats]
-    names = [n for n in names if n in used] + [n for n in names if n not in used]
-    shown = ", ".join(names[:2]) + (f" +{len(names) - 2} more" if len(names) > 2 else "")
+    bare = [str(f.get("name") or "?") for f in feats]
+    # One name for two towns ("Warren" in RI and MA) reads as a slip unless the state is said.
+    states: dict[str, set[str]] = {}
+    for n, f in zip(bare, feats, strict=True):
+        states.setdefault(n, set()).add(str(f.get("state") or ""))
+    names = [f"{n}, {f['state']}" if len(states[n]) > 1 and f.get("state") else n
+             for n, f in zip(bare, feats, strict=True)]  # fmt: skip
+    reached = [n for n, b in zip(names, bare, strict=True) if b in used]
+    names = reached + [n for n in names if n not in reached]
+    sep = "; " if any(", " in n for n in names) else ", "
+    shown = sep.join(names[:2]) + (f" +{len(names) - 2} more" if len(names) > 2 else "")
     level = prop.get("level") or (feats[0].get("level") if feats else "")
     words = str(prop.get("expression") or "").strip()
     said = f' — "{words}"' if words else ""
@@ -210,7 +221,8 @@ def closest_approach(
     Returns the area's letter, its geometry, the two nearest points (lon/lat,
     on the route and on the area) and the distance in metres, or None when no
     avoided area is near or the route enters it (an avoid-until constraint
-    that ends). Distances are taken in the local metric plane of the route.
+    that ends). Distances are taken in the local metric plane of the route,
+    to a point feature's accept disc (``accept_radius_m``), as the checker does.
     """
     pts = route_points(record)
     if len(pts) < 2:
@@ -220,6 +232,7 @@ def closest_approach(
     to_m = np.array([1 / dx, 1 / dy])
     line = shapely.LineString([(lon / dx, lat / dy) for lat, lon, _ in pts])
     roles = roles_of(str(record.get("lifted") or "true"))
+    accept = float(record.get("accept_radius_m") or 50.0)
     best: tuple[str, Any, tuple[float, float], tuple[float, float], float] | None = None
     for letter, prop in sorted(dict(record.get("propositions", {})).items()):
         if roles.get(letter) != "avoid":
@@ -229,9 +242,51 @@ def closest_approach(
             if geom is None:
                 continue
             local = shapely.transform(geom, lambda c: c * to_m)
+            if isinstance(local, shapely.Point):  # a place without an area is its accept disc,
+                local = local.buffer(accept, 32)  # as the checker measures it
             d = float(shapely.distance(line, local))
             if d <= 0 or (best is not None and d >= best[4]):
                 continue
             a, b = shapely.get_coordinates(shapely.shortest_line(line, local))
             best = (letter, geom, (a[0] * dx, a[1] * dy), (b[0] * dx, b[1] * dy), d)
     return best
+
+
+#: Where a close-up may stand, in axes fractions: the upper corners (below the north
+#: arrow), then the lower ones (above the scale bar); and its width and height.
+INSET_SLOTS = ((0.02, 0.5), (0.6, 0.5), (0.02, 0.12), (0.6, 0.12))
+INSET_SIZE = (0.38, 0.36)
+
+
+def inset_slot(
+    box: tuple[float, float, float, float],
+    route: list[tuple[float, float, str]],
+    approach: tuple[float, float],
+) -> tuple[float, float, float, float]:
+    """The close-up's place (x, y, width, height in axes fractions) that hides least.
+
+    A close-up drawn over the route hides its waypoints and legs, the very
+    thing it explains: the slot covering the fewest waypoints, then the least
+    of the route, is taken, never one over the approach itself; on a tie the
+    side away from the approach, upper first.
+
+    >>> route = [(41.05, -71.95, "start"), (41.75, -71.2, "1")]  # ends up right
+    >>> inset_slot((-72.0, 41.0, -71.0, 42.0), route, (-71.6, 41.3))
+    (0.6, 0.12, 0.38, 0.36)
+    """
+    x0, y0, x1, y1 = box
+    w, h = INSET_SIZE
+    line = shapely.LineString([(lon, lat) for lat, lon, _ in route]) if len(route) > 1 else None
+    marks = shapely.MultiPoint([(lon, lat) for lat, lon, _ in route])
+    away = 0.02 if abs(approach[0] - x0) > abs(approach[0] - x1) else 0.6
+    best: tuple[tuple[int, float, int], tuple[float, float, float, float]] | None = None
+    for k, (sx, sy) in enumerate(sorted(INSET_SLOTS, key=lambda s: (s[0] != away, -s[1]))):
+        cell = shapely.box(x0 + sx * (x1 - x0), y0 + sy * (y1 - y0),
+                           x0 + (sx + w) * (x1 - x0), y0 + (sy + h) * (y1 - y0))  # fmt: skip
+        if cell.intersects(shapely.Point(approach)):
+            continue
+        hidden = float(line.intersection(cell).length) if line is not None else 0.0
+        cost = (len(shapely.get_coordinates(marks.intersection(cell))), hidden, k)
+        if best is None or cost < best[0]:
+            best = (cost, (sx, sy, w, h))
+    return best[1] if best is not None else (away, 0.5, w, h)

@@ -23,6 +23,7 @@ from navchat.output.plan_picture import (
     closest_approach,
     goal_geometries,
     grown,
+    inset_slot,
     legend_label,
     metres_to_degrees,
     nice_length_m,
@@ -76,7 +77,7 @@ def render_plan_png(
         if view.contains(shapely.Point(cities.lon[i], cities.lat[i])):
             ax.annotate(cities.names[i], (cities.lon[i], cities.lat[i]), fontsize=7,
                         color="#555555", ha="center", zorder=1.5)  # fmt: skip
-    _draw_propositions(ax, record, hmap)
+    _draw_propositions(ax, record, hmap, view)
     _draw_route(ax, points)
     ax.set_xlim(box[0], box[2])
     ax.set_ylim(box[1], box[3])
@@ -95,8 +96,14 @@ def render_plan_png(
     plt.close(fig)
 
 
-def _draw_propositions(ax: Any, record: Mapping[str, Any], hmap: HierarchicalMap) -> None:
-    """Goals green, avoided areas hatched red (with a clearance band), labelled by letter."""
+def _draw_propositions(
+    ax: Any, record: Mapping[str, Any], hmap: HierarchicalMap, view: Any
+) -> None:
+    """Goals green, avoided areas hatched red (with a clearance band), labelled by letter.
+
+    Only the features in ``view`` are drawn: "avoid the schools" binds 9,275, and
+    drawing those off the picture took minutes.
+    """
     roles = roles_of(str(record.get("lifted") or "true"))
     clearance = float(record.get("clearance_m") or 0.0)
     n_goal = 0
@@ -108,7 +115,7 @@ def _draw_propositions(ax: Any, record: Mapping[str, Any], hmap: HierarchicalMap
         used: list[str] = []
         for feat in prop.get("features", []):
             geom = feature_geometry(hmap, feat) if isinstance(feat, Mapping) else None
-            if geom is None:
+            if geom is None or not geom.intersects(view):
                 continue
             if touches_route(geom, record):
                 used.append(str(feat.get("name")))
@@ -161,8 +168,7 @@ def _closest_inset(
         return
     cx, cy = (on_route[0] + on_area[0]) / 2, (on_route[1] + on_area[1]) / 2
     lim = (cx - half_m * dx, cy - half_m * dy, cx + half_m * dx, cy + half_m * dy)
-    right = abs(on_route[0] - x0) > abs(on_route[0] - x1)  # away from the approach
-    inset = ax.inset_axes([0.02 if right else 0.6, 0.5, 0.38, 0.36])  # below the north arrow
+    inset = ax.inset_axes(list(inset_slot((x0, y0, x1, y1), points, on_route)))
     inset.set_facecolor("#f7f5f0")
     window = shapely.box(*lim)
     roles = roles_of(str(record.get("lifted") or "true"))
