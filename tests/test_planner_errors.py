@@ -27,7 +27,14 @@ def nav() -> Navigator:
 CASES = [
     # (formula, binds, extra args, exit code, error code, words in the message)
     ("F(a) & G(!a)", ["a=Vaduz"], [], 1, "unsatisfiable", "cannot be satisfied"),
-    ("F(a & b)", ["a=Vaduz", "b=Balzers"], [], 1, "unreachable", "never has at once (a & b)"),
+    (
+        "F(a & b)",
+        ["a=Vaduz", "b=Balzers"],
+        [],
+        1,
+        "unreachable",
+        "a point in both a (Vaduz) and b (Balzers)",
+    ),
     # the task must hold from the first point on: the message says where the start is
     (
         "G(a)",
@@ -43,7 +50,7 @@ CASES = [
         ["--start", "Schaan"],
         1,
         "unreachable",
-        "outside a (Vaduz), b (Balzers)",
+        "outside a (Vaduz) and b (Balzers)",
     ),
     ("F(a) & G(!b)", ["a=Vaduz", "b=Schaan"], ["--start", "Schaan"], 1, "unreachable", "inside b"),
     ("F(a", ["a=Vaduz"], [], 2, "bad_formula", "')'"),
@@ -103,5 +110,11 @@ def test_api_errors(nav: Navigator) -> None:
 
 def test_goal_inside_an_avoided_region(nav: Navigator) -> None:
     # satisfiable as a formula, but on this map a lies inside b: no route can do both
-    with pytest.raises(UnreachableError, match="no route"):
+    with pytest.raises(UnreachableError, match=r"a point in a \(Vaduz\) outside b \(Vaduz\)"):
         nav.plan_ltl("F(a) & G(!b)", {"a": "Vaduz", "b": "Vaduz"})
+
+
+def test_one_waypoint_is_one_waypoint(nav: Navigator) -> None:
+    plan = nav.plan_ltl("F(a)", {"a": "Vaduz"}, start="Schaan")
+    assert len(plan.waypoints) == 1
+    assert " over 1 waypoint," in plan.explanation or " over 1 waypoint (" in plan.explanation

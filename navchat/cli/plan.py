@@ -246,7 +246,7 @@ def _print_plan_object(plan: Any) -> None:
         )
     console.print(table)
     console.print(
-        f"length {plan.length_m / 1000:.2f} km, {len(wps)} waypoints, "
+        f"length {plan.length_m / 1000:.2f} km, {len(wps)} waypoint{'s' if len(wps) != 1 else ''}, "
         f"planned in {plan.timing_s['plan']:.2f} s, checked"
     )
     console.print(plan.explanation, soft_wrap=True)

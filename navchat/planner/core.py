@@ -293,7 +293,8 @@ def _explanation(
     return (
         f"Read {lifted} as: {describe_formula(task.formula)}. {_pruning(task)}"
         f"Places: {describe_bindings(task.bound) or 'none'}. "
-        f"{route_text}; {km:.1f} km over {n_waypoints} waypoints{_thinned(graph_nodes, nodes)}, "
+        f"{route_text}; {km:.1f} km over {n_waypoints} waypoint{'s' if n_waypoints != 1 else ''}"
+        f"{_thinned(graph_nodes, nodes)}, "
         f"planned by {planner}. "
         f"Checked along the flight: the propositions hold in the order {trace}, "
         f"which satisfies {lifted}.{_clearance_text(task, verdict)}"

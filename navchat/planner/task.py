@@ -220,13 +220,46 @@ def never_met(
     (from a ``live`` state, when given) but that no point of the map reads;
     None when every such letter is read.
     """
+    a = _unseen_letter(dfa, seen, live)
+    return None if a is None else " & ".join(sorted(dfa.letter_set(a))) or "nothing true"
+
+
+def _unseen_letter(
+    dfa: DFA, seen: frozenset[int] | set[int], live: np.ndarray | None = None
+) -> int | None:
     states = [q for q in range(dfa.n_states) if live is None or live[q]]
     cut = [a for q in states for a in range(dfa.n_letters)
            if int(dfa.table[q, a]) != q and a not in seen]  # fmt: skip
-    if not cut:
-        return None
-    a = min(cut, key=lambda m: (bin(m).count("1"), m))
-    return " & ".join(sorted(dfa.letter_set(a))) or "nothing true"
+    return min(cut, key=lambda m: (bin(m).count("1"), m)) if cut else None
+
+
+def _named(props: Sequence[str], bound: Mapping[str, Sequence[Feature]]) -> str:
+    """``a (Pawtucket) and b (Butler Hospital, one of 45)``."""
+
+    def one(p: str) -> str:
+        feats = bound[p]
+        more = f", one of {len(feats)}" if len(feats) > 1 else ""
+        return f"{p} ({feats[0].name or feats[0].ref}{more})"
+
+    names = [one(p) for p in props]
+    return " and ".join([", ".join(names[:-1]), names[-1]]) if len(names) > 1 else "".join(names)
+
+
+def _never_had(
+    dfa: DFA, seen: frozenset[int] | set[int], near: Mapping[str, str],
+    bound: Mapping[str, Sequence[Feature]],
+) -> str:  # fmt: skip
+    """``: it needs a point in a (…) outside b (…), and this map has none`` (or nothing)."""
+    a = _unseen_letter(dfa, seen)
+    if a is None:
+        return ""
+    held = sorted({near.get(p, p) for p in dfa.letter_set(a)})
+    others = sorted({near.get(p, p) for p in dfa.props} - set(held))
+    if not held:
+        return f": it needs a point outside {_named(others, bound)}, and this map has none"
+    both = "both " if len(held) == 2 else ("all of " if len(held) > 2 else "")
+    outside = f" outside {_named(others, bound)}" if others else ""
+    return f": it needs a point in {both}{_named(held, bound)}{outside}, and this map has none"
 
 
 def _why_not_from_start(
@@ -244,11 +277,10 @@ def _why_not_from_start(
     """Why no route from the start satisfies ``f``, in words, and what to do."""
     inside = [p for i, p in enumerate(dfa.props) if start_letter >> i & 1]
     if dfa.initial not in live:
-        example = never_met(dfa, seen)
-        need = f": it needs places this map never has at once ({example})" if example else ""
+        need = _never_had(dfa, seen, near, bound)
         return f"no route on this map can satisfy {to_str(f)!r} with these places{need}"
     if not inside:
-        places = ", ".join(f"{p} ({bound[p][0].name})" for p in dfa.props if p not in near)
+        places = _named([p for p in dfa.props if p not in near], bound)
         return (
             f"{to_str(f)!r} must already hold at the start, which lies outside "
             f"{places or 'every place'}: no route from here satisfies it; start inside the "
@@ -260,8 +292,9 @@ def _why_not_from_start(
     rel = "inside" if really else f"within the {clearance_m:g} m clearance of"
     return (
         f"the start lies {rel} {where}, which {to_str(f)!r} forbids: no route from here "
-        "satisfies the task; start elsewhere, change the task"
-        + ("" if really else " or set a smaller clearance (--clearance-m)")
+        "satisfies the task; start elsewhere"
+        + (" or change the task" if really else ", change the task or set a smaller clearance "
+           "(--clearance-m)")
     )
 
 
