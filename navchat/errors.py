@@ -20,6 +20,7 @@ __all__ = [
     "MonaMissingError",
     "NavChatError",
     "TimeCapError",
+    "UnknownOptionError",
     "UnknownPlaceError",
     "UnreachableError",
     "UnsatisfiableError",
@@ -54,6 +55,10 @@ class BadInputError(NavChatError, ValueError):
 
     code = "bad_input"
     exit_code = 2
+
+
+class UnknownOptionError(BadInputError, TypeError):
+    """A keyword that is no option of the call (a ``TypeError`` too, as Python's own would be)."""
 
 
 class BadFormulaError(BadInputError):

@@ -317,6 +317,19 @@ def test_the_api_raises_typed_errors_for_bad_options() -> None:
         nav.plan("go to Vaduz", threshold=2.0)
     with pytest.raises(TypeError, match="unknown plan option"):
         nav.plan_ltl("F(a)", {"a": "Vaduz"}, plannr="exact")
+    # a front-end that catches nav-chat's errors catches these too, and is told what to do
+    with pytest.raises(BadInputError, match="did you mean clearance_m"):
+        nav.plan_ltl("F(a)", {"a": "Vaduz"}, clearence_m=5.0)
+    with pytest.raises(BadInputError, match=r"a \(lat, lon\) pair"):
+        nav.plan_ltl("F(a)", {"a": "Vaduz"}, start=(47.1, 9.5, 0.0))
+    for bad in (5, [1, 2], None):
+        with pytest.raises(BadInputError, match="bind it to a place name"):
+            nav.plan_ltl("F(a)", {"a": bad})  # type: ignore[dict-item]
+    with pytest.raises(BadInputError, match="options must be PlanOptions"):
+        nav.plan_ltl("F(a)", {"a": "Vaduz"}, options=5)  # type: ignore[arg-type]
+    # options as a plain mapping are read as the fields they name
+    a_s = nav.plan_ltl("F(a)", {"a": "Vaduz"}, options={"planner": "a-s"})  # type: ignore[arg-type]
+    assert a_s.planner == "a-s"
 
 
 _JSON = st.recursive(

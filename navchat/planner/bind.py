@@ -16,7 +16,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from navchat.errors import UnknownPlaceError
+from navchat.errors import BadInputError, UnknownPlaceError
 from navchat.maps.hmap import LEVEL_NAMES, OSM_TYPES, Feature, HierarchicalMap
 from navchat.maps.indexes import NameIndex, name_index
 from navchat.maps.normalize import normalize_name
@@ -93,6 +93,8 @@ def resolve_bindings(
     ------
     UnknownPlaceError
         When a name or reference matches nothing.
+    BadInputError
+        When a binding is none of a name, a reference or features.
     """
     out: dict[str, list[Feature]] = {}
     for prop, value in bindings.items():
@@ -101,7 +103,15 @@ def resolve_bindings(
         elif isinstance(value, Feature):
             out[prop] = [value]
         else:
-            out[prop] = list(value)
+            given = value if isinstance(value, Sequence) else [value]
+            feats = [f for f in given if isinstance(f, Feature)]
+            if not isinstance(value, Sequence) or len(feats) != len(given):
+                msg = (
+                    f"proposition {prop!r} is bound to {value!r}; bind it to a place name, "
+                    "an osm:TYPE/ID reference or map features"
+                )
+                raise BadInputError(msg)
+            out[prop] = feats
             if not out[prop]:
                 msg = f"proposition {prop!r} is bound to no feature; bind it to a place"
                 raise UnknownPlaceError(msg)

@@ -16,11 +16,13 @@ navchat.errors.BadInputError: unknown planner 'fast'; choose one of exact, na-ns
 
 from __future__ import annotations
 
+import difflib
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
-from navchat.errors import BadInputError
+from navchat.errors import BadInputError, UnknownOptionError
 
 __all__ = ["DEFAULT_CLEARANCE_M", "PLANNERS", "PlanOptions"]
 
@@ -102,20 +104,35 @@ class PlanOptions:
             raise BadInputError(msg)
 
     @classmethod
-    def of(cls, options: PlanOptions | None = None, **overrides: Any) -> PlanOptions:
-        """``options`` (default: all defaults) with some fields replaced.
+    def of(
+        cls, options: PlanOptions | Mapping[str, Any] | None = None, **overrides: Any
+    ) -> PlanOptions:
+        """``options`` (default: all defaults; a mapping: those fields) with some fields replaced.
+
+        >>> PlanOptions.of({"k": 3}, planner="a-s").k
+        3
 
         Raises
         ------
-        TypeError
-            For a keyword that is not an option.
+        UnknownOptionError
+            For a keyword that is not an option (a ``TypeError`` too).
         BadInputError
-            When a value is out of range.
+            When a value is out of range, or ``options`` is neither options nor a mapping.
         """
+        if isinstance(options, Mapping):
+            overrides, options = {**options, **overrides}, None
+        elif options is not None and not isinstance(options, PlanOptions):
+            msg = f"options must be PlanOptions or a mapping of them, not {type(options).__name__}"
+            raise BadInputError(msg)
         known = {f.name for f in fields(cls)}
         unknown = sorted(set(overrides) - known)
         if unknown:
-            msg = f"unknown plan option(s) {', '.join(unknown)}; known: {', '.join(sorted(known))}"
-            raise TypeError(msg)
+            close = difflib.get_close_matches(unknown[0], known, n=1)
+            hint = f"; did you mean {close[0]}?" if close else ""
+            msg = (
+                f"unknown plan option(s) {', '.join(unknown)}{hint} "
+                f"(known: {', '.join(sorted(known))})"
+            )
+            raise UnknownOptionError(msg)
         base = options if options is not None else cls()
         return replace(base, **overrides) if overrides else base

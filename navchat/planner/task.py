@@ -130,6 +130,16 @@ def _one_start(hmap: HierarchicalMap, name: str) -> Feature:
     raise AmbiguousPlaceError(msg, candidates)
 
 
+def _pair(start: object) -> tuple[float, float]:
+    """A start given as numbers: exactly two of them, latitude then longitude."""
+    try:
+        lat, lon = (float(v) for v in start)  # type: ignore[attr-defined]
+    except (TypeError, ValueError):
+        msg = f"a start is 'LAT,LON', a place name or a (lat, lon) pair, not {start!r}"
+        raise BadInputError(msg) from None
+    return lat, lon
+
+
 def parse_start(
     hmap: HierarchicalMap, start: str | tuple[float, float] | None
 ) -> tuple[float, float]:
@@ -154,7 +164,7 @@ def parse_start(
             feat = _one_start(hmap, start)
             lat, lon = feat.lat, feat.lon
     else:
-        lat, lon = float(start[0]), float(start[1])
+        lat, lon = _pair(start)
     if not (-90 <= lat <= 90 and -180 <= lon <= 180):
         msg = f"start {lat},{lon} is not a latitude,longitude pair"
         raise BadInputError(msg)
