@@ -13,7 +13,7 @@ from navchat.nl.features import mention_numbers
 from navchat.nl.lifting import to_tokens
 from navchat.nl.order import order_cues, order_disagreements
 from navchat.nl.reading import add_return, choose, role_reading, sure_alone
-from navchat.nl.roles import agrees, disagreements, limited, read_roles, returns_to_start
+from navchat.nl.roles import agrees, disagreements, limited, read_roles, return_at
 from navchat.nl.training.datagen import generate
 from navchat.nl.training.datasets import paper_tasks, people
 from navchat.nl.words import say
@@ -76,12 +76,12 @@ def test_roles_come_from_the_words_around_each_place(
 
 
 def test_a_return_to_the_start_is_found_without_a_place() -> None:
-    assert returns_to_start("go to Warren and come back", [(6, 12)])
-    assert returns_to_start("fly to Block Island and return home")
-    assert returns_to_start("visit Narragansett, then back to where you started")
+    assert return_at("go to Warren and come back", [(6, 12)]) == 17
+    assert return_at("fly to Block Island and return home") is not None
+    assert return_at("visit Narragansett, then back to where you started") is not None
     text = "go to Lincoln, then Warren, and then back to Lincoln"
-    assert not returns_to_start(text, [(6, 13), (20, 26), (45, 52)])
-    assert not returns_to_start("go to Warren and come back to Lincoln", [(6, 12), (30, 37)])
+    assert return_at(text, [(6, 13), (20, 26), (45, 52)]) is None
+    assert return_at("go to Warren and come back to Lincoln", [(6, 12), (30, 37)]) is None
 
 
 def test_every_gold_reading_of_the_peoples_sets_agrees_with_the_roles() -> None:
@@ -201,3 +201,21 @@ def test_planner_equivalence_and_flips() -> None:
     assert flips(parse("F(a) & G(!b) & G(!c)"), parse("F(a) & F(b) & F(c)")) == ["b", "c"]
     assert flips(parse("F(a)"), parse("G(!a)")) == ["a"]
     assert flips(parse("!b U a"), parse("F(a) & G(!b)")) == []
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["go to Lincoln then come back and then go to Cumberland",
+     "go to Lincoln, return home, then fly to Warren"],
+)  # fmt: skip
+def test_a_return_said_before_another_place_is_asked_about(text: str) -> None:
+    # a return is flown at the end; a place the words name after it would be visited first
+    from navchat.nl.translate import Translator, default_model_path
+
+    if not (default_model_path() / "model.safetensors").is_file():
+        pytest.skip("no shipped model")
+    with pytest.raises(AmbiguousReadingError, match="comes back before it goes to") as info:
+        Translator.load().translate(text)
+    assert all(c.get("fits_words") is False for c in info.value.candidates)
+    # said at the end, or after the places, it is flown as before
+    assert Translator.load().translate("visit Cumberland and then come back").start is not None

@@ -42,7 +42,7 @@ previous mention, or the start, and this one):
 5. No cue: **unknown** (no constraint).
 
 A return to the start with no place named ("and come back", "return home",
-"back to where you started") is found separately (:func:`returns_to_start`).
+"back to where you started") is found separately (:func:`return_at`).
 
 >>> r = read_roles("go to Middletown; avoid Newport and Portsmouth",
 ...                [(6, 16), (24, 31), (36, 46)])
@@ -81,7 +81,7 @@ __all__ = [
     "limited",
     "occurrences",
     "read_roles",
-    "returns_to_start",
+    "return_at",
 ]
 
 
@@ -282,15 +282,15 @@ def read_roles(text: str, spans: Sequence[tuple[int, int]]) -> Roles:
         after = low[spans[i + 1][1] : spans[i + 2][0] if i + 2 < len(spans) else len(text)]
         if roles[i] == "unknown" and LIST_ONLY.fullmatch(gap) and _AFTER_AVOID.match(after):
             roles[i] = "avoid"
-    return Roles(tuple(roles), returns_to_start(text, spans))
+    return Roles(tuple(roles), return_at(text, spans) is not None)
 
 
-def returns_to_start(text: str, spans: Sequence[tuple[int, int]] = ()) -> bool:
-    """Whether the command ends with a return to its start ("and come back", "return home")."""
+def return_at(text: str, spans: Sequence[tuple[int, int]] = ()) -> int | None:
+    """Where the command's return to its start is said ("and come back"), None: nowhere."""
     low = _norm(text)
     for s, e in reversed(spans):  # the places' own words never count
         low = low[:s] + " " * (e - s) + low[e:]
-    return _RETURN_HOME.search(low) is not None
+    return None if (found := _RETURN_HOME.search(low)) is None else found.start()
 
 
 # -- checking a reading against the roles ----------------------------------

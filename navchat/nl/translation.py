@@ -9,8 +9,9 @@ and replayed on cached proposals without the model.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any
 
@@ -20,7 +21,7 @@ from navchat.nl.beam import Candidate
 from navchat.nl.lifting import canonical, from_tokens, relabel
 from navchat.nl.order import OrderCues, order_cues
 from navchat.nl.reading import Reading, add_return, choose, sure_alone
-from navchat.nl.roles import read_roles, returns_to_start
+from navchat.nl.roles import read_roles, return_at
 from navchat.nl.words import say
 
 __all__ = ["START_EXPRESSION", "Proposal", "Translation", "options_in_words", "settle"]
@@ -134,9 +135,17 @@ def settle(prop: Proposal, check_roles: bool = True) -> Translation:
         if reading is None:  # greedy decoding (beam 1): the greedy reading is the n-best
             reading, options = choose([prop.first], roles, text, order)
     n = max(numbers)
-    start = f"p{n + 1}" if returns_to_start(text, spans) else None
+    back = return_at(text, spans)
+    start = f"p{n + 1}" if back is not None else None
     if start is not None:
         texts[start] = START_EXPRESSION
+    if back is not None and reading is not None and _then_after(text, back, spans[-1][0]):
+        # "go to Lincoln, come back, then Cumberland": a return is flown last, so a place
+        # named after it would be visited before it, against the words
+        later = text[spans[-1][0] : spans[-1][1]]
+        raise _ambiguous(prop.utterance, [replace(reading, source="unfit")], texts, start,
+                         f"it comes back before it goes to {later!r}, and a return is flown "
+                         "only at the end")  # fmt: skip
     if reading is None:
         raise _ambiguous(prop.utterance, options, texts, start)
     formula = reading.formula if start is None else add_return(reading.formula, start)
@@ -179,10 +188,22 @@ def options_in_words(candidates: Sequence[Mapping[str, object]]) -> str:
     )
 
 
+_THEN = re.compile(r"\b(?:then|next|after that|afterwards|later)\b", re.IGNORECASE)
+
+
+def _then_after(text: str, back: int, place: int) -> bool:
+    """Whether the words go on to a place after the return ("come back, then go to X")."""
+    return back < place and _THEN.search(text, back, place) is not None
+
+
 def _ambiguous(
-    utterance: str, options: list[Reading], texts: Mapping[str, str], start: str | None
+    utterance: str,
+    options: list[Reading],
+    texts: Mapping[str, str],
+    start: str | None,
+    why: str = "",
 ) -> AmbiguousReadingError:
-    """The error that asks which reading was meant."""
+    """The error that asks which reading was meant (``why``: what makes it unclear)."""
     shown = []
     for r in options:
         lifted, props, words, letter = _in_words(r, texts, start)
@@ -200,8 +221,9 @@ def _ambiguous(
     said = options_in_words(shown)
     if not shown:
         said = "(no reading fits the command's words)"
+    because = f" ({why})" if why else ""
     msg = (
-        f"the command {utterance!r} is unclear: did you mean {said}? "
+        f"the command {utterance!r} is unclear{because}: did you mean {said}? "
         "Say which, or rephrase the command"
     )
     return AmbiguousReadingError(msg, tuple(shown))
