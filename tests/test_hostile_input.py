@@ -397,3 +397,11 @@ def test_random_bytes_never_break_batch(data: bytes) -> None:
             assert record["status"] in ("ok", "error") and isinstance(record["line"], int)
             if record["status"] == "error":
                 assert record["error"]["code"] != "internal_error", record
+
+
+def test_the_api_refuses_a_picture_into_a_missing_folder(tmp_path: Path) -> None:
+    nav = Navigator.open("liechtenstein")
+    plan = nav.plan_ltl("F(a)", {"a": "Vaduz"}, start="Schaan")
+    with pytest.raises(BadInputError, match="its folder does not exist"):
+        nav.render(plan, tmp_path / "no" / "such" / "plan.png")
+    assert nav.render(plan, tmp_path / "plan.png").stat().st_size > 1000

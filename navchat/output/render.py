@@ -282,9 +282,12 @@ def render_plan(record: Mapping[str, Any], hmap: HierarchicalMap, path: str | Pa
     Raises
     ------
     BadInputError
-        For another extension or a record that is not a plan.
+        For another extension, a folder that does not exist, or a record that is not a plan.
     """
     out = Path(path)
+    if not out.parent.is_dir():
+        msg = f"cannot write {str(out)!r}: its folder does not exist; create it first"
+        raise BadInputError(msg)
     suffix = out.suffix.lower()
     if suffix == ".png":
         render_plan_png(record, hmap, out)
