@@ -225,3 +225,18 @@ def test_a_batch_line_may_set_its_clearance_and_a_misspelt_key_is_refused(
     assert "no line takes 'clearance'" in records[1]["error"]["message"]
     assert "finite number of metres, zero or more" in records[2]["error"]["message"]
     assert records[3]["clearance_m"] == 25.0  # the run's own
+
+
+def test_batch_reads_commands_piped_in(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # an operator's script: `... | nav-chat batch -`
+    import io
+    import sys
+
+    piped = io.TextIOWrapper(io.BytesIO(b"go to Vaduz\nfly to Nowhereville\ngo to Schaan\n"))
+    monkeypatch.setattr(sys, "stdin", piped)
+    assert main(["batch", "-", "--map", "liechtenstein"]) == 1  # one line failed
+    records = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+    assert [r["line"] for r in records] == [1, 2, 3]
+    assert [r["status"] for r in records] == ["ok", "error", "ok"]

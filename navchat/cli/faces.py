@@ -38,7 +38,9 @@ def register(app: typer.Typer) -> None:
 
 def batch(
     file: Annotated[
-        Path, typer.Argument(help="One utterance per line, or JSONL with 'utterance', 'start'.")
+        Path, typer.Argument(
+            help="One utterance per line, or JSONL with 'utterance', 'start' ('-': stdin)."
+        )
     ],
     out: Annotated[
         Path | None, typer.Option("-o", "--out", help="Write JSON lines here (default stdout).")

@@ -13,6 +13,7 @@ usual.
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -78,13 +79,15 @@ def _skip_rest(stream: BinaryIO, number: int) -> None:
 
 
 def open_lines(path: Path) -> BinaryIO:
-    """Open an input file for :func:`iter_lines`.
+    """Open an input file for :func:`iter_lines` (``-``: standard input).
 
     Raises
     ------
     BadInputError
         When the file is missing, a folder, or unreadable.
     """
+    if str(path) == "-":  # commands piped in: `... | nav-chat batch -`
+        return sys.stdin.buffer
     if path.is_dir():
         msg = f"{path} is a folder: give a text file with one item per line"
         raise BadInputError(msg)
