@@ -129,6 +129,9 @@ def test_translation_record_and_immutability(tr: Translator) -> None:
         ("去波士顿然后避开坎伯兰", "English"),
         ("go to Bos\x00ton", "control character"),
         ("go to Boston\x1b[31m", "control character"),
+        # a time is not a place: it was flown to a landmark called "Coastal Sunset"
+        ("reach Tiverton before sunset", "'before sunset' is a time, not a place"),
+        ("go to Warren by noon", "'by noon' is a time"),
     ],
 )
 def test_bad_input_has_a_clear_error(tr: Translator, text: str, words: str) -> None:
@@ -160,3 +163,7 @@ def test_bad_model_folder_is_bad_input(tmp_path: Path) -> None:
     (tmp_path / "model.safetensors").write_bytes(b"not weights")
     with pytest.raises(BadInputError):
         Translator.load(tmp_path)
+
+
+def test_a_place_named_like_a_time_is_still_a_place(tr: Translator) -> None:
+    assert "Sunset Beach" in tr.translate("go to Sunset Beach").propositions.values()

@@ -17,7 +17,7 @@ from navchat.errors import BadInputError
 from navchat.nl.vocabulary import phrases
 from navchat.textcheck import check_text
 
-__all__ = ["MAX_CHARS", "check_english", "check_utterance"]
+__all__ = ["MAX_CHARS", "check_english", "check_no_times", "check_utterance"]
 
 MAX_CHARS = 1000
 
@@ -85,3 +85,38 @@ def check_english(text: str, spans: list[tuple[int, int]]) -> None:
     if only_places or long_place or (len(words) >= 2 and known / len(words) < 0.5):
         msg = "the utterance does not read as English: nav-chat understands English commands only"
         raise BadInputError(msg)
+
+
+# A time of day or a meal, said as when (after "before", "by", "until"...): not a place.
+_TIME = re.compile(
+    r"(?:the\s+)?(?:sunset|sundown|sunrise|sunup|dawn|dusk|daybreak|nightfall|dark|noon|midday|"
+    r"midnight|tonight|today|tomorrow|lunch(?:time)?|dinner(?:time)?|breakfast|morning|"
+    r"afternoon|evening|night|weekend|\d{1,2}(?::\d\d)?\s*(?:am|pm|a\.m\.|p\.m\.)|"
+    r"\d{1,2}\s*o'?clock)",
+    re.IGNORECASE,
+)
+_WHEN = re.compile(
+    r"\b(?:before|after|by|until|till|til|at|around|ahead of|no later than)\s*$", re.IGNORECASE
+)
+
+
+def check_no_times(text: str, spans: list[tuple[int, int]]) -> None:
+    """Refuse a time the tagger took for a place ("reach Tiverton before sunset").
+
+    nav-chat plans where the robot goes, not when; flying to a landmark
+    called "Coastal Sunset" instead would be a route for a misread command.
+
+    >>> check_no_times("go to Warren before sunset", [(6, 12), (20, 26)])
+    Traceback (most recent call last):
+    ...
+    navchat.errors.BadInputError: 'before sunset' is a time, not a place: ...
+    """
+    for s, e in spans:
+        when = _WHEN.search(text[:s])
+        if when is not None and _TIME.fullmatch(text[s:e].strip()):
+            said = f"{text[when.start() : s].strip()} {text[s:e].strip()}"
+            msg = (
+                f"{said!r} is a time, not a place: nav-chat plans where the robot goes, "
+                "not when; leave it out of the command"
+            )
+            raise BadInputError(msg)

@@ -26,7 +26,7 @@ from navchat.nl.features import (
     mention_numbers,
     spans_from_tags,
 )
-from navchat.nl.inputs import MAX_CHARS, check_english, check_utterance
+from navchat.nl.inputs import MAX_CHARS, check_english, check_no_times, check_utterance
 from navchat.nl.lifting import VOCAB
 from navchat.nl.netconfig import ModelConfig
 from navchat.nl.reading import sure_alone
@@ -193,6 +193,7 @@ class Translator:
             msg = "no place is named in the utterance: say where, e.g. 'go to Boston'"
             raise BadInputError(msg)
         check_english(text, spans)
+        check_no_times(text, spans)
         numbers = mention_numbers(text, spans)
         n = max(numbers)
         if n > 6:
