@@ -219,3 +219,19 @@ def test_a_return_said_before_another_place_is_asked_about(text: str) -> None:
     assert all(c.get("fits_words") is False for c in info.value.candidates)
     # said at the end, or after the places, it is flown as before
     assert Translator.load().translate("visit Cumberland and then come back").start is not None
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["go to Woonsocket, no wait, go to North Smithfield", "go to Warren, I mean Bristol",
+     "go to Lincoln, scratch that, go to Cumberland"],
+)  # fmt: skip
+def test_a_command_that_corrects_itself_is_asked_about(text: str) -> None:
+    # it was flown to both places, the one taken back first
+    from navchat.nl.translate import Translator, default_model_path
+
+    if not (default_model_path() / "model.safetensors").is_file():
+        pytest.skip("no shipped model")
+    with pytest.raises(AmbiguousReadingError, match="it corrects itself") as info:
+        Translator.load().translate(text)
+    assert all(c.get("fits_words") is False for c in info.value.candidates)

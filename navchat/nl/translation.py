@@ -139,6 +139,11 @@ def settle(prop: Proposal, check_roles: bool = True) -> Translation:
     start = f"p{n + 1}" if back is not None else None
     if start is not None:
         texts[start] = START_EXPRESSION
+    fix = _SELF_FIX.search(text, spans[0][1], spans[-1][0]) if len(spans) > 1 else None
+    if fix is not None and reading is not None:
+        # "go to Woonsocket, no wait, go to North Smithfield": which places are meant?
+        why = f"it corrects itself ({fix.group(0)!r}); say the command as meant"
+        raise _ambiguous(prop.utterance, [replace(reading, source="unfit")], texts, start, why)
     if back is not None and reading is not None and _then_after(text, back, spans[-1][0]):
         # "go to Lincoln, come back, then Cumberland": a return is flown last, so a place
         # named after it would be visited before it, against the words
@@ -188,6 +193,12 @@ def options_in_words(candidates: Sequence[Mapping[str, object]]) -> str:
     )
 
 
+# a correction said in the middle of a command
+_SELF_FIX = re.compile(
+    r"\b(?:no,?\s+wait|wait,?\s+no|actually,?\s+(?:no|make\s+(?:it|that))|i\s+mean|"
+    r"scratch\s+that|never\s*mind|make\s+that|sorry,?\s+(?:no|i\s+mean))\b",
+    re.IGNORECASE,
+)
 _THEN = re.compile(r"\b(?:then|next|after that|afterwards|later)\b", re.IGNORECASE)
 
 
