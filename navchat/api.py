@@ -272,15 +272,18 @@ class Navigator:
         UnknownPlaceError
             When an expression matches nothing on the map.
         BadInputError
-            When an avoided expression matches too many places to avoid them all.
+            When an avoided expression matches too many places to avoid them all,
+            or a place to visit is every place of a kind ("every state forest").
         """
         from navchat.grounding.avoided import ground_avoided
+        from navchat.grounding.categories import refuse_every
         from navchat.ltl.occurrences import occurrences
 
         occ = occurrences(parse(translation.lifted))
         held = [p for p, (_, neg, always, _) in occ.items() if always and not neg]
         within = translation.propositions.get(held[0]) if len(held) == 1 else None
         out: dict[str, Grounding] = {}
+        before = {p: translation.utterance[:s] for p, s, _ in reversed(translation.spans)}
         for letter, expression in translation.propositions.items():
             if letter == translation.start:
                 continue
@@ -290,6 +293,7 @@ class Navigator:
             if neg and not pos:
                 out[letter] = ground_avoided(self._map, expression, k, threshold, near)
                 continue
+            refuse_every(expression, before.get(letter, ""))  # "visit every state forest"
             out[letter] = self.ground(expression, k=k, threshold=threshold, near=near)
         return out
 

@@ -405,3 +405,13 @@ def test_the_api_refuses_a_picture_into_a_missing_folder(tmp_path: Path) -> None
     with pytest.raises(BadInputError, match="its folder does not exist"):
         nav.render(plan, tmp_path / "no" / "such" / "plan.png")
     assert nav.render(plan, tmp_path / "plan.png").stat().st_size > 1000
+
+
+def test_visiting_every_place_of_a_kind_is_refused_not_flown_to_one() -> None:
+    # "go to all the schools" bound every school and flew to the nearest one
+    nav = Navigator.open("liechtenstein")
+    for command in ("go to all the schools", "fly over each of the schools"):
+        with pytest.raises(BadInputError, match="asks to visit every one of them"):
+            nav.plan(command)
+    assert nav.plan("go to a school").waypoints  # one of a kind still plans
+    assert nav.plan("go to Vaduz and avoid every school").lifted == "F(a) & G(!b)"

@@ -17,15 +17,24 @@ kind named.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
+from navchat.errors import BadInputError
 from navchat.grounding.index import tokenize
 from navchat.maps.describe import COMMON_KINDS
 
-__all__ = ["NAMED_KIND_SIMILARITY", "category_kinds", "kind_said", "singular"]
+__all__ = [
+    "NAMED_KIND_SIMILARITY",
+    "category_kinds",
+    "kind_said",
+    "quantified",
+    "refuse_every",
+    "singular",
+]
 
 # An expression at least this similar to a kind names that kind.
 NAMED_KIND_SIMILARITY = 0.86
@@ -37,6 +46,48 @@ _NOT_CATEGORIES = frozenset({"place", "yes"})
 _MAX_RELATED = 4
 # Words that say how many of a kind, never which kind: "every hospital", "all state forests".
 _QUANTIFIERS = frozenset({"all", "every", "each"})
+
+
+def quantified(text: str) -> bool:
+    """Whether ``text`` speaks of every place of a kind ("every school", "all state forests").
+
+    >>> quantified("all state forests"), quantified("the school"), quantified("Allentown")
+    (True, False, False)
+    """
+    words = tokenize(text)
+    return bool(words) and words[0] in _QUANTIFIERS
+
+
+_EVERY_BEFORE = re.compile(r"\b(?:every|(?:all|each)(?:\s+of)?(?:\s+the)?)\s*$", re.I)
+
+
+def refuse_every(expression: str, before: str = "") -> None:
+    """Refuse a place to visit that is every place of a kind ("visit every state forest").
+
+    A proposition is true in any of its places, so the plan would visit one.
+    ``before`` is the command's text before the expression (its quantifier
+    may stand outside it: "visit every [state forest]").
+
+    >>> refuse_every("state forest", "visit a ")
+    >>> refuse_every("state forest", "visit all the ")
+    Traceback (most recent call last):
+    ...
+    navchat.errors.BadInputError: 'all the state forest' asks to visit every one of them, ...
+
+    Raises
+    ------
+    BadInputError
+        When ``expression`` is :func:`quantified`, or ``before`` ends in a quantifier.
+    """
+    said = _EVERY_BEFORE.search(before)
+    if said is not None:
+        expression = f"{said.group(0).strip()} {expression}"
+    if said is not None or quantified(expression):
+        msg = (
+            f"{expression!r} asks to visit every one of them, and nav-chat visits one place "
+            "per name: say 'a ...' for any one of them, or name each (at most 6)"
+        )
+        raise BadInputError(msg)
 
 
 def _kind_words(text: str) -> list[str]:
