@@ -22,6 +22,11 @@ from navchat.nl.words import say
          ["Lincoln", "Pawtucket", "Cumberland"], {("p2", "p3")}),
         ("stay out of Pawtucket and Central Falls till you get to Cumberland, then Warren",
          ["Pawtucket", "Central Falls", "Cumberland", "Warren"], {("p1", "p3"), ("p2", "p3")}),
+        # "pass" ends it too: read as "until you reach", it was flown avoiding only until Warwick
+        ("go to Warwick while staying out of Cranston until you pass West Warwick",
+         ["Warwick", "Cranston", "West Warwick"], {("p2", "p3")}),
+        ("keep out of Pawtucket till crossing into Cumberland, then Warren",
+         ["Pawtucket", "Cumberland", "Warren"], {("p1", "p2")}),
         # no until between them: nothing to hold
         ("avoid Pawtucket, go to Cumberland and then Warren",
          ["Pawtucket", "Cumberland", "Warren"], set()),
@@ -63,3 +68,16 @@ def test_the_misread_command_is_asked_about_with_its_reading_first() -> None:
     assert second["words"].startswith("avoid Pawtucket until you reach Warren")
     assert second["fits_words"] is False and "fits_words" not in first
     assert "Warren, then Cumberland (though your words say otherwise)?" in info.value.message
+
+
+@pytest.mark.skipif(
+    not (default_model_path() / "model.safetensors").is_file(), reason="no shipped model"
+)
+def test_until_you_pass_it_is_asked_about_like_until_you_reach_it() -> None:
+    # flown avoiding Cranston only until Warwick, then on to West Warwick
+    with pytest.raises(AmbiguousReadingError) as info:
+        Translator.load().translate(
+            "go to Warwick while staying out of Cranston until you pass West Warwick"
+        )
+    first = info.value.candidates[0]
+    assert first["words"] == "go to Warwick; avoid Cranston until you reach West Warwick"

@@ -38,7 +38,8 @@ _UNTIL = re.compile(
     r"(?:(?:you|we|it|the robot|the drone|they)\s+)?(?:(?:have|has|are|is|finally|first)\s+)?"
     r"(?:reach\w*|get(?:s|ting)? (?:to|into|in)|got to|arriv\w* (?:at|in)|mak\w* it to|visit\w*|"
     r"been (?:to|in|through)|hit\w*|com\w* to|go(?:es|ne|ing)? (?:to|through|into)|"
-    r"pass\w* (?:through|by)|enter\w*|(?:fly|flies|flying|flown|drive\w*) (?:to|over|into))?"
+    r"pass\w*(?: (?:through|by))?|cross\w*(?: into)?|enter\w*|"
+    r"(?:fly|flies|flying|flown|drive\w*) (?:to|over|into))?"
     r"\s*(?:the\s+)?$"
 )
 
