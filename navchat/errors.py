@@ -125,9 +125,12 @@ class AmbiguousReadingError(BadInputError):
 
     code = "ambiguous_reading"
 
-    def __init__(self, message: str, candidates: tuple[dict[str, object], ...] = ()) -> None:
+    def __init__(
+        self, message: str, candidates: tuple[dict[str, object], ...] = (), why: str = ""
+    ) -> None:
         super().__init__(message)
         self.candidates = candidates
+        self.why = why  # what makes it unclear, when the words say ("it corrects itself ...")
 
     def to_dict(self) -> dict[str, object]:  # type: ignore[override]
         """The ``error`` object, with the candidate readings."""

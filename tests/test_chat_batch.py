@@ -240,3 +240,9 @@ def test_batch_reads_commands_piped_in(
     records = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
     assert [r["line"] for r in records] == [1, 2, 3]
     assert [r["status"] for r in records] == ["ok", "error", "ok"]
+
+
+def test_chat_says_what_makes_a_command_unclear(nav: Navigator) -> None:
+    # the question alone offered a reading 'your words say otherwise', without saying why
+    answer = ChatSession(nav).handle("go to Vaduz, I mean Schaan")
+    assert answer.startswith("It corrects itself ('I mean'); say the command as meant. Did you")

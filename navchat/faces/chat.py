@@ -278,7 +278,8 @@ class ChatSession:
             self.asking = (utterance, err.candidates)
             said = options_in_words(err.candidates)
             numbers = " or ".join(str(i) for i in range(1, len(err.candidates) + 1))
-            return f"Did you mean {said}? Say {numbers}, or rephrase the command."
+            why = f"{err.why[:1].upper()}{err.why[1:]}. " if err.why else ""
+            return f"{why}Did you mean {said}? Say {numbers}, or rephrase the command."
         groundings = self.nav.ground_translation(translation, k=self.k, threshold=self.threshold)
         return self._ask_or_plan(utterance, translation, groundings)
 

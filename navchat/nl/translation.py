@@ -237,4 +237,4 @@ def _ambiguous(
         f"the command {utterance!r} is unclear{because}: did you mean {said}? "
         "Say which, or rephrase the command"
     )
-    return AmbiguousReadingError(msg, tuple(shown))
+    return AmbiguousReadingError(msg, tuple(shown), why)
