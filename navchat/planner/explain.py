@@ -22,7 +22,7 @@ from navchat.ltl.formula import (
 )
 from navchat.maps.geo import contained_in
 from navchat.maps.hmap import Feature, HierarchicalMap, Level, haversine_m
-from navchat.planner.labels import Region
+from navchat.planner.labels import Region, boxes_meeting_legs
 
 __all__ = ["describe_bindings", "describe_formula", "describe_route", "describe_used"]
 
@@ -177,16 +177,11 @@ def _near_route(
 ) -> np.ndarray:
     """Indices of the regions whose bounds meet the box of some leg of the flight (or the start).
 
-    Only those can hold the start or meet a leg: a proposition bound to
-    thousands of places ("avoid every school") is read near the route alone.
+    Only those can hold the start or meet a leg.
     """
     box = np.asarray([r.bounds() for r in regions], float).reshape(-1, 4)
     a, b = (slice(None, -1), slice(1, None)) if len(lat) > 1 else (slice(None), slice(None))
-    lo_x, hi_x = np.minimum(lon[a], lon[b]), np.maximum(lon[a], lon[b])
-    lo_y, hi_y = np.minimum(lat[a], lat[b]), np.maximum(lat[a], lat[b])
-    x0, y0, x1, y1 = (box[:, j : j + 1] for j in range(4))
-    meets = (lo_x <= x1) & (hi_x >= x0) & (lo_y <= y1) & (hi_y >= y0)
-    return np.flatnonzero(meets.any(axis=1))
+    return np.flatnonzero(boxes_meeting_legs(box, lat[a], lon[a], lat[b], lon[b]).any(axis=1))
 
 
 def describe_used(

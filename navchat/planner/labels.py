@@ -34,6 +34,7 @@ __all__ = [
     "EdgeLetters",
     "Region",
     "boundary_landmarks",
+    "boxes_meeting_legs",
     "edge_letters",
     "letter_nodes",
     "point_mask",
@@ -67,6 +68,24 @@ def point_mask(
     return mask
 
 
+def boxes_meeting_legs(
+    box: NDArray[np.float64],
+    a_lat: NDArray[np.float64],
+    a_lon: NDArray[np.float64],
+    b_lat: NDArray[np.float64],
+    b_lon: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """``(region, leg)``: whether region box ``box[r]`` meets the box of leg ``a→b``.
+
+    Only those regions can hold a point of the leg: a proposition bound to
+    thousands of places ("avoid every school") is read near each leg alone.
+    """
+    lo_x, hi_x = np.minimum(a_lon, b_lon), np.maximum(a_lon, b_lon)
+    lo_y, hi_y = np.minimum(a_lat, b_lat), np.maximum(a_lat, b_lat)
+    x0, y0, x1, y1 = (box[:, i : i + 1] for i in range(4))
+    return np.asarray((lo_x <= x1) & (hi_x >= x0) & (lo_y <= y1) & (hi_y >= y0))
+
+
 def _flat_bounds(
     regions: Sequence[Sequence[Region]],
 ) -> tuple[list[tuple[int, Region]], NDArray[np.float64]]:
@@ -87,12 +106,9 @@ def segment_sequences(
     a_lat, a_lon = np.atleast_1d(a_lat).astype(float), np.atleast_1d(a_lon).astype(float)
     b_lat, b_lon = np.atleast_1d(b_lat).astype(float), np.atleast_1d(b_lon).astype(float)
     n = a_lat.shape[0]
-    lo_x, hi_x = np.minimum(a_lon, b_lon), np.maximum(a_lon, b_lon)
-    lo_y, hi_y = np.minimum(a_lat, b_lat), np.maximum(a_lat, b_lat)
     spans: list[list[tuple[float, float, int]]] = [[] for _ in range(n)]
     flat, box = _flat_bounds(regions)
-    x0, y0, x1, y1 = (box[:, i : i + 1] for i in range(4))
-    meets = (lo_x <= x1) & (hi_x >= x0) & (lo_y <= y1) & (hi_y >= y0)  # (region, segment)
+    meets = boxes_meeting_legs(box, a_lat, a_lon, b_lat, b_lon)
     for r in np.flatnonzero(meets.any(axis=1)):
         bit, reg = flat[r]
         near = np.flatnonzero(meets[r])
