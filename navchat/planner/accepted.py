@@ -28,8 +28,9 @@ from numpy.typing import NDArray
 
 from navchat.ltl.dfa import DFA
 from navchat.maps.hmap import haversine_m
-from navchat.planner.labels import Region, point_mask
+from navchat.planner.labels import Region
 from navchat.planner.seglabels import letter_arrays, pack
+from navchat.planner.thin import from_start
 
 __all__ = ["shortest_accepted"]
 
@@ -76,9 +77,7 @@ def shortest_accepted(
     keep = list(range(n))
     if n < 2 or n > _MAX_CORNERS:
         return keep
-    plat = np.concatenate([[start[0]], np.asarray(lat, np.float64)])
-    plon = np.concatenate([[start[1]], np.asarray(lon, np.float64)])
-    node = point_mask(regions, plat, plon).astype(np.int64)
+    plat, plon, node = from_start(regions, start, lat, lon)
     i, j = np.triu_indices(n + 1, 1)  # every segment from a point to a later one
     try:
         out, count = letter_arrays(pack(regions), plat[i], plon[i], plat[j], plon[j], node[i],

@@ -29,7 +29,7 @@ from navchat.planner.kernels.segments import shortest_shortcuts
 from navchat.planner.labels import Region, point_mask, segment_sequences
 from navchat.planner.seglabels import letter_arrays, pack
 
-__all__ = ["collapse", "route_sequence", "thin_route"]
+__all__ = ["collapse", "from_start", "route_sequence", "thin_route"]
 
 
 def collapse(seq: Sequence[int]) -> list[int]:
@@ -72,9 +72,7 @@ def thin_route(
     n = len(lat)
     if n <= 1:
         return list(range(n))
-    plat = np.concatenate([[start[0]], np.asarray(lat, float)])
-    plon = np.concatenate([[start[1]], np.asarray(lon, float)])
-    node = point_mask(regions, plat, plon).astype(np.int64)
+    plat, plon, node = from_start(regions, start, lat, lon)
     packed = pack(regions)
     out, count = letter_arrays(packed, plat[:-1], plon[:-1], plat[1:], plon[1:], node[:-1],
                                node[1:])  # fmt: skip
@@ -86,6 +84,18 @@ def thin_route(
         keep.append(k - 1)
         k = int(pred[k])
     return keep[::-1]
+
+
+def from_start(
+    regions: Sequence[Sequence[Region]],
+    start: tuple[float, float],
+    lat: NDArray[np.float64],
+    lon: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64]]:
+    """The flight's points, the start first, and each point's letter."""
+    plat = np.concatenate([[start[0]], np.asarray(lat, np.float64)])
+    plon = np.concatenate([[start[1]], np.asarray(lon, np.float64)])
+    return plat, plon, point_mask(regions, plat, plon).astype(np.int64)
 
 
 def _positions(
