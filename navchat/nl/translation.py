@@ -139,18 +139,9 @@ def settle(prop: Proposal, check_roles: bool = True) -> Translation:
     start = f"p{n + 1}" if back is not None else None
     if start is not None:
         texts[start] = START_EXPRESSION
-    fix = _SELF_FIX.search(text, spans[0][1], spans[-1][0]) if len(spans) > 1 else None
-    if fix is not None and reading is not None:
-        # "go to Woonsocket, no wait, go to North Smithfield": which places are meant?
-        why = f"it corrects itself ({fix.group(0)!r}); say the command as meant"
-        raise _ambiguous(prop.utterance, [replace(reading, source="unfit")], texts, start, why)
-    if back is not None and reading is not None and _then_after(text, back, spans[-1][0]):
-        # "go to Lincoln, come back, then Cumberland": a return is flown last, so a place
-        # named after it would be visited before it, against the words
-        later = text[spans[-1][0] : spans[-1][1]]
-        raise _ambiguous(prop.utterance, [replace(reading, source="unfit")], texts, start,
-                         f"it comes back before it goes to {later!r}, and a return is flown "
-                         "only at the end")  # fmt: skip
+    against = _against_the_words(text, spans, back) if reading is not None else None
+    if reading is not None and against is not None:
+        raise _ambiguous(prop.utterance, [replace(reading, source="unfit")], texts, start, against)
     if reading is None:
         raise _ambiguous(prop.utterance, options, texts, start)
     formula = reading.formula if start is None else add_return(reading.formula, start)
@@ -202,9 +193,25 @@ _SELF_FIX = re.compile(
 _THEN = re.compile(r"\b(?:then|next|after that|afterwards|later)\b", re.IGNORECASE)
 
 
-def _then_after(text: str, back: int, place: int) -> bool:
-    """Whether the words go on to a place after the return ("come back, then go to X")."""
-    return back < place and _THEN.search(text, back, place) is not None
+def _against_the_words(
+    text: str, spans: Sequence[tuple[int, int]], back: int | None
+) -> str | None:
+    """Why any reading would go against the words, which no reading can mend (None: nothing).
+
+    "go to Woonsocket, no wait, go to North Smithfield" corrects itself; "go to
+    Lincoln, come back, then Cumberland" names a place after the return, which
+    is flown last.
+    """
+    fix = _SELF_FIX.search(text, spans[0][1], spans[-1][0]) if len(spans) > 1 else None
+    if fix is not None:
+        return f"it corrects itself ({fix.group(0)!r}); say the command as meant"
+    last = spans[-1]
+    if back is not None and back < last[0] and _THEN.search(text, back, last[0]) is not None:
+        return (
+            f"it comes back before it goes to {text[last[0] : last[1]]!r}, and a return is "
+            "flown only at the end"
+        )
+    return None
 
 
 def _ambiguous(
